@@ -1,0 +1,81 @@
+//! `sphmoments bench`: throughput figures.
+
+use crate::bench::{MomentsBench, moments_benchmark};
+use crate::kernel::KernelKind;
+
+/// Arguments of `sphmoments bench`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    #[command(subcommand)]
+    what: What,
+}
+
+#[derive(clap::Subcommand, Debug)]
+enum What {
+    /// Moments of a jittered lattice (h = 3 dx, jitter 0.1 dx) against a traversal-only baseline.
+    Moments {
+        /// Spatial dimension (2 or 3).
+        #[arg(long, default_value_t = 2, value_parser = super::parse_dim)]
+        dim: usize,
+        /// Number of particles (rounded to a full lattice); several values: a scaling table.
+        #[arg(long, default_value = "1000000", value_delimiter = ',')]
+        n: Vec<usize>,
+        /// Kernel.
+        #[arg(long, default_value = "wendland-c2", value_parser = super::parse_kernel)]
+        kernel: KernelKind,
+        /// Repetitions; the best time of each phase is reported.
+        #[arg(long, default_value_t = 3)]
+        repeat: usize,
+    },
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    match args.what {
+        What::Moments {
+            dim,
+            n,
+            kernel,
+            repeat,
+        } => {
+            println!("threads: {}", rayon::current_num_threads());
+            println!("{}", header());
+            let mut rows = Vec::new();
+            for &n in &n {
+                let b = match dim {
+                    2 => moments_benchmark::<2>(n, kernel, repeat)?,
+                    _ => moments_benchmark::<3>(n, kernel, repeat)?,
+                };
+                println!("{}", row(&b));
+                rows.push(b);
+            }
+            if rows.len() >= 2 {
+                let (a, b) = (&rows[0], &rows[rows.len() - 1]);
+                let slope = ((b.t_cells + b.t_moments) / (a.t_cells + a.t_moments)).ln()
+                    / (b.n as f64 / a.n as f64).ln();
+                println!("log-log slope of time vs N: {slope:.3} (1 = linear)");
+            }
+        }
+    }
+    Ok(())
+}
+
+fn header() -> String {
+    "| dim | N | pairs | particles/s | pairs/s | cells (s) | moments (s) | baseline (s) | ratio | peak RSS (MB) |\n|---|---|---|---|---|---|---|---|---|---|".to_string()
+}
+
+fn row(b: &MomentsBench) -> String {
+    format!(
+        "| {} | {} | {} | {:.3e} | {:.3e} | {:.4} | {:.4} | {:.4} | {:.2} | {} |",
+        b.dim,
+        b.n,
+        b.pairs,
+        b.particles_per_s(),
+        b.pairs_per_s(),
+        b.t_cells,
+        b.t_moments,
+        b.t_baseline,
+        b.ratio(),
+        b.peak_rss
+            .map_or("n/a".to_string(), |m| format!("{:.0}", m as f64 / 1e6))
+    )
+}

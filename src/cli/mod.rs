@@ -1,0 +1,107 @@
+//! The `sphmoments` command line: parses arguments (clap) and calls the library.
+//!
+//! Exit codes (DESIGN.md §4): 0 success, 2 bad input or usage, 1 internal failure.
+
+mod bench;
+mod input;
+mod kernels;
+mod moments;
+mod reproduce;
+
+use clap::{Parser, Subcommand};
+use std::ffi::OsString;
+use std::process::ExitCode;
+
+/// Where is a particle discretization poor, and which particles should be refined?
+///
+/// Computes the SPH interpolation moments matrix of every particle and the diagnostics of
+/// Heinzelmann et al. (det_err, ‖Σr_ab‖, N_h, λ_min, cheap matrix). The kernel support radius is
+/// h (W = 0 for r ≥ h); codes whose support is k·h_s pass h = k·h_s.
+#[derive(Parser, Debug)]
+#[command(name = "sphmoments", version, about, long_about = None, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Print the kernel table (name, α_d, μ̂₂, c_K) and optionally write W and dW/dr curves.
+    Kernels(kernels::Args),
+    /// Compute the moments matrix and diagnostics of every particle of a file.
+    Moments(moments::Args),
+    /// Throughput benchmarks.
+    Bench(bench::Args),
+    /// Run everything the project reproduces and write a report (default into out/).
+    Reproduce(reproduce::Args),
+}
+
+/// Run the command line with the given arguments (the first is the program name).
+pub fn run(args: impl IntoIterator<Item = impl Into<OsString> + Clone>) -> ExitCode {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let result = match cli.command {
+        Command::Kernels(a) => kernels::run(a),
+        Command::Moments(a) => moments::run(a),
+        Command::Bench(a) => bench::run(a),
+        Command::Reproduce(a) => reproduce::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", one_line(&e));
+            ExitCode::from(exit_code(&e))
+        }
+    }
+}
+
+/// The error and its causes on one line.
+fn one_line(e: &anyhow::Error) -> String {
+    e.chain()
+        .map(|c| c.to_string())
+        .collect::<Vec<_>>()
+        .join(": ")
+}
+
+/// 2 for input errors, 1 for internal failures.
+fn exit_code(e: &anyhow::Error) -> u8 {
+    for cause in e.chain() {
+        if let Some(err) = cause.downcast_ref::<crate::Error>() {
+            return if err.is_user_error() { 2 } else { 1 };
+        }
+        if cause.downcast_ref::<UsageError>().is_some() {
+            return 2;
+        }
+    }
+    1
+}
+
+/// A usage problem found after parsing (e.g. a flag combination), exit code 2.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct UsageError(pub String);
+
+/// Shorthand for a usage error.
+pub(crate) fn usage(msg: impl Into<String>) -> anyhow::Error {
+    UsageError(msg.into()).into()
+}
+
+/// Parse a kernel name for clap.
+pub(crate) fn parse_kernel(s: &str) -> Result<crate::kernel::KernelKind, String> {
+    crate::kernel::KernelKind::from_name(s).map_err(|e| e.to_string())
+}
+
+/// Parse a dimension (2 or 3) for clap.
+pub(crate) fn parse_dim(s: &str) -> Result<usize, String> {
+    match s {
+        "2" => Ok(2),
+        "3" => Ok(3),
+        _ => Err(format!("dimension must be 2 or 3, got `{s}`")),
+    }
+}

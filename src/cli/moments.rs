@@ -1,0 +1,34 @@
+//! `sphmoments moments`: per-particle moments matrix and diagnostics.
+
+use super::input::{InputArgs, write_output};
+use crate::moments;
+use std::path::PathBuf;
+
+/// Arguments of `sphmoments moments`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    #[command(flatten)]
+    input: InputArgs,
+    /// Also compute det_err_con of the cheap matrix M_con (∇W ≈ −(c_K/h²) r W, paper Eq. 13).
+    #[arg(long)]
+    cheap: bool,
+    /// Output file (.csv): id,x,y[,z],n_h,sum_r,det_err,lambda_min,m00…m{d}{d}[,det_err_con],
+    /// then the input's other columns.
+    #[arg(short, long, value_name = "FILE")]
+    output: PathBuf,
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    match args.input.dim {
+        2 => run_dim::<2>(&args),
+        _ => run_dim::<3>(&args),
+    }
+}
+
+fn run_dim<const D: usize>(args: &Args) -> anyhow::Result<()> {
+    let input = args.input.load::<D>()?;
+    let diag = moments::compute(&input.positions, &input.volumes, &input.kernel, args.cheap)?;
+    write_output(&args.output, diag.to_table(&input.positions), input.extra)?;
+    eprintln!("{} particles -> {}", diag.len(), args.output.display());
+    Ok(())
+}

@@ -1,0 +1,317 @@
+//! SPH kernels in the support-radius-h convention (paper Eq. 5–6, DESIGN.md §1).
+//!
+//! `W(r, h) = α_d / h^d · f(ζ)`, ζ = r/h, W = 0 for ζ ≥ 1, and
+//! `∇_a W_ab = (dW/dr) · r_ab / r` with r_ab = r_a − r_b (0 at r = 0).
+//!
+//! Each kernel provides its closed-form normalisation α_d (∫ W dV = 1), its dimensionless second
+//! moment μ̂₂ = (1/h²) ∫ r² W dV and the consistency constant c_K = d / μ̂₂, with which
+//! ∇W ≈ −(c_K/h²) r W reproduces the identity in the continuum limit (paper Eq. 9, made
+//! dimensionally consistent).
+//!
+//! # Example
+//! ```
+//! use sphmoments::kernel::{Kernel, KernelKind};
+//! let k = Kernel::<2>::new(KernelKind::WendlandC2, 0.1).unwrap();
+//! // W(0) = α₂/h² = 7/(π h²)
+//! assert!((k.value(0.0) - 7.0 / (std::f64::consts::PI * 0.01)).abs() < 1e-12);
+//! assert_eq!(k.value(0.1), 0.0);
+//! ```
+
+pub mod quadrature;
+mod shapes;
+
+pub use shapes::{GAUSSIAN_A, Shape, StaticShape};
+
+use crate::error::Error;
+use std::f64::consts::PI;
+
+/// The seven kernels of DESIGN.md §1 (CLI names in [`KernelKind::name`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum KernelKind {
+    /// Wendland C2, f = (1−ζ)⁴(1+4ζ) (Wendland 1995; the paper's main kernel, Eq. 5).
+    WendlandC2,
+    /// Wendland C4, f = (1−ζ)⁶(1+6ζ+35ζ²/3) (Wendland 1995).
+    WendlandC4,
+    /// Wendland C6, f = (1−ζ)⁸(1+8ζ+25ζ²+32ζ³) (Wendland 1995).
+    WendlandC6,
+    /// Poly6, f = (1−ζ²)³ (Müller et al. 2003).
+    Poly6,
+    /// Cubic M4 B-spline with q = 2ζ (Monaghan & Lattanzio 1985), support h.
+    CubicSpline,
+    /// Quintic M6 B-spline with q = 3ζ (Morris 1996), support h.
+    QuinticSpline,
+    /// Gaussian f = exp(−9ζ²) truncated at ζ = 1 (cut at three smoothing lengths).
+    Gaussian,
+}
+
+impl KernelKind {
+    /// All kernels, in table order.
+    pub const ALL: [KernelKind; 7] = [
+        KernelKind::WendlandC2,
+        KernelKind::WendlandC4,
+        KernelKind::WendlandC6,
+        KernelKind::Poly6,
+        KernelKind::CubicSpline,
+        KernelKind::QuinticSpline,
+        KernelKind::Gaussian,
+    ];
+
+    /// CLI name (`wendland-c2`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            KernelKind::WendlandC2 => "wendland-c2",
+            KernelKind::WendlandC4 => "wendland-c4",
+            KernelKind::WendlandC6 => "wendland-c6",
+            KernelKind::Poly6 => "poly6",
+            KernelKind::CubicSpline => "cubic-spline",
+            KernelKind::QuinticSpline => "quintic-spline",
+            KernelKind::Gaussian => "gaussian",
+        }
+    }
+
+    /// Parse a CLI name.
+    pub fn from_name(name: &str) -> Result<Self, Error> {
+        Self::ALL
+            .into_iter()
+            .find(|k| k.name() == name)
+            .ok_or_else(|| {
+                Error::InvalidInput(format!(
+                    "unknown kernel `{name}` (expected one of: {})",
+                    Self::names()
+                ))
+            })
+    }
+
+    /// Comma-separated list of all names.
+    pub fn names() -> String {
+        Self::ALL.map(|k| k.name()).join(", ")
+    }
+
+    /// Closed-form normalisation α_d with ∫ W dV = 1 (DESIGN.md §1, PHYSICS.md §1.1–1.2).
+    /// Dimension `dim` ∈ {1, 2, 3}; panics otherwise (programmer error).
+    pub fn alpha(self, dim: usize) -> f64 {
+        assert!((1..=3).contains(&dim), "dimension must be 1, 2 or 3");
+        let d = dim - 1;
+        match self {
+            KernelKind::WendlandC2 => [1.5, 7.0 / PI, 21.0 / (2.0 * PI)][d],
+            KernelKind::WendlandC4 => [27.0 / 16.0, 9.0 / PI, 495.0 / (32.0 * PI)][d],
+            KernelKind::WendlandC6 => [15.0 / 8.0, 78.0 / (7.0 * PI), 1365.0 / (64.0 * PI)][d],
+            KernelKind::Poly6 => [35.0 / 32.0, 4.0 / PI, 315.0 / (64.0 * PI)][d],
+            KernelKind::CubicSpline => [4.0 / 3.0, 40.0 / (7.0 * PI), 8.0 / PI][d],
+            KernelKind::QuinticSpline => {
+                [243.0 / 40.0, 15309.0 / (478.0 * PI), 2187.0 / (40.0 * PI)][d]
+            }
+            KernelKind::Gaussian => 1.0 / (sphere_area(dim) * gaussian_moment(dim - 1)),
+        }
+    }
+
+    /// Dimensionless second moment μ̂₂ = (1/h²) ∫ r² W dV = α_d |S^{d−1}| ∫₀¹ f(ζ) ζ^{d+1} dζ.
+    ///
+    /// Exact up to rounding: polynomial pieces are integrated by a Gauss–Legendre rule exact for
+    /// their degree; the Gaussian uses the closed form with erf.
+    pub fn mu2(self, dim: usize) -> f64 {
+        let radial = match self {
+            KernelKind::Gaussian => gaussian_moment(dim + 1),
+            _ => quadrature::integrate_pieces(
+                |z| self.shape(z) * z.powi(dim as i32 + 1),
+                self.breakpoints(),
+                16,
+            ),
+        };
+        self.alpha(dim) * sphere_area(dim) * radial
+    }
+
+    /// Consistency constant c_K = d / μ̂₂ (units: none; the gradient factor is c_K / h²).
+    pub fn c_k(self, dim: usize) -> f64 {
+        dim as f64 / self.mu2(dim)
+    }
+
+    /// Continuum value of −∫ r_j ∂_i W dV / δ_ij: 1 for kernels with W(1) = 0, and
+    /// 1 − α_d e^{−a} |B_d| for the truncated Gaussian (the missing boundary term of the jump).
+    pub fn gradient_moment(self, dim: usize) -> f64 {
+        // f(1⁻): zero for every compact kernel, e^{−a} for the truncated Gaussian.
+        let f_at_cut = if self == KernelKind::Gaussian {
+            (-GAUSSIAN_A).exp()
+        } else {
+            0.0
+        };
+        1.0 - self.alpha(dim) * f_at_cut * ball_volume(dim)
+    }
+}
+
+/// Surface area |S^{d−1}| of the unit sphere in d dimensions (2, 2π, 4π).
+pub fn sphere_area(dim: usize) -> f64 {
+    match dim {
+        1 => 2.0,
+        2 => 2.0 * PI,
+        3 => 4.0 * PI,
+        _ => panic!("dimension must be 1, 2 or 3"),
+    }
+}
+
+/// Volume |B_d| of the unit ball (2, π, 4π/3).
+pub fn ball_volume(dim: usize) -> f64 {
+    sphere_area(dim) / dim as f64
+}
+
+/// I_n = ∫₀¹ ζⁿ exp(−a ζ²) dζ in closed form: I₀ = √π erf(√a)/(2√a), I₁ = (1 − e^{−a})/(2a),
+/// I_n = ((n−1) I_{n−2} − e^{−a}) / (2a).
+fn gaussian_moment(n: usize) -> f64 {
+    let a = GAUSSIAN_A;
+    let ea = (-a).exp();
+    match n {
+        0 => PI.sqrt() * libm::erf(a.sqrt()) / (2.0 * a.sqrt()),
+        1 => (1.0 - ea) / (2.0 * a),
+        _ => ((n as f64 - 1.0) * gaussian_moment(n - 2) - ea) / (2.0 * a),
+    }
+}
+
+/// A kernel of kind `kind` with support radius `h` in `D` dimensions.
+#[derive(Clone, Copy, Debug)]
+pub struct Kernel<const D: usize> {
+    kind: KernelKind,
+    h: f64,
+    inv_h: f64,
+    /// α_d / h^D
+    norm: f64,
+    /// α_d / h^{D+1}
+    norm_grad: f64,
+}
+
+impl<const D: usize> Kernel<D> {
+    /// Kernel with support radius `h` (length unit of the positions). Errors if h is not a
+    /// positive finite number.
+    pub fn new(kind: KernelKind, h: f64) -> Result<Self, Error> {
+        const { assert!(D >= 1 && D <= 3, "kernels exist in 1, 2 and 3 dimensions") };
+        if !(h.is_finite() && h > 0.0) {
+            return Err(Error::InvalidInput(format!(
+                "support radius h must be positive and finite, got {h}"
+            )));
+        }
+        let alpha = kind.alpha(D);
+        let inv_h = 1.0 / h;
+        let norm = alpha * inv_h.powi(D as i32);
+        Ok(Self {
+            kind,
+            h,
+            inv_h,
+            norm,
+            norm_grad: norm * inv_h,
+        })
+    }
+
+    /// Which kernel.
+    pub fn kind(&self) -> KernelKind {
+        self.kind
+    }
+
+    /// Support radius h (length).
+    pub fn support_radius(&self) -> f64 {
+        self.h
+    }
+
+    /// W(r) (1/length^D).
+    #[inline(always)]
+    pub fn value(&self, r: f64) -> f64 {
+        self.norm * self.kind.shape(r * self.inv_h)
+    }
+
+    /// dW/dr (1/length^{D+1}).
+    #[inline(always)]
+    pub fn dwdr(&self, r: f64) -> f64 {
+        self.norm_grad * self.kind.shape_derivative(r * self.inv_h)
+    }
+
+    /// (W, dW/dr) at distance r.
+    #[inline(always)]
+    pub fn value_and_dwdr(&self, r: f64) -> (f64, f64) {
+        let z = r * self.inv_h;
+        (
+            self.norm * self.kind.shape(z),
+            self.norm_grad * self.kind.shape_derivative(z),
+        )
+    }
+
+    /// ∇_a W_ab = (dW/dr) r_ab / r for r_ab = r_a − r_b; zero at r = 0.
+    #[inline(always)]
+    pub fn gradient(&self, r_ab: [f64; D]) -> [f64; D] {
+        let r = r_ab.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if r == 0.0 {
+            return [0.0; D];
+        }
+        let s = self.dwdr(r) / r;
+        r_ab.map(|x| s * x)
+    }
+
+    /// W(r) and ∇_a W for r_ab = r_a − r_b given r² = |r_ab|²: (1/length^D, 1/length^{D+1}).
+    #[inline(always)]
+    pub fn value_and_gradient(&self, r_ab: [f64; D], r2: f64) -> (f64, [f64; D]) {
+        let (f, g) = self
+            .kind
+            .shape_and_derivative_over_z(r2.sqrt() * self.inv_h);
+        let s = self.norm_grad * self.inv_h * g;
+        (self.norm * f, r_ab.map(|x| s * x))
+    }
+
+    /// The same kernel with its shape fixed at compile time, for hot loops:
+    /// `visitor.visit(TypedKernel<D, StaticShape<K>>)` is monomorphised per kernel.
+    pub fn dispatch<V: KernelVisitor<D>>(&self, visitor: V) -> V::Output {
+        let t = |k: usize| (self.norm, self.norm_grad * self.inv_h, self.inv_h, k);
+        match self.kind {
+            KernelKind::WendlandC2 => visitor.visit(TypedKernel::new(t(0), StaticShape::<0>)),
+            KernelKind::WendlandC4 => visitor.visit(TypedKernel::new(t(1), StaticShape::<1>)),
+            KernelKind::WendlandC6 => visitor.visit(TypedKernel::new(t(2), StaticShape::<2>)),
+            KernelKind::Poly6 => visitor.visit(TypedKernel::new(t(3), StaticShape::<3>)),
+            KernelKind::CubicSpline => visitor.visit(TypedKernel::new(t(4), StaticShape::<4>)),
+            KernelKind::QuinticSpline => visitor.visit(TypedKernel::new(t(5), StaticShape::<5>)),
+            KernelKind::Gaussian => visitor.visit(TypedKernel::new(t(6), StaticShape::<6>)),
+        }
+    }
+
+    /// Consistency factor c = c_K / h² (1/length²) of the cheap matrix (DESIGN.md §2).
+    pub fn consistency_factor(&self) -> f64 {
+        self.kind.c_k(D) * self.inv_h * self.inv_h
+    }
+}
+
+/// A kernel whose shape is a compile-time type (see [`Kernel::dispatch`]).
+#[derive(Clone, Copy, Debug)]
+pub struct TypedKernel<const D: usize, S: Shape> {
+    norm: f64,
+    norm_grad_over_r: f64,
+    inv_h: f64,
+    shape: S,
+}
+
+impl<const D: usize, S: Shape> TypedKernel<D, S> {
+    fn new((norm, norm_grad_over_r, inv_h, _): (f64, f64, f64, usize), shape: S) -> Self {
+        Self {
+            norm,
+            norm_grad_over_r,
+            inv_h,
+            shape,
+        }
+    }
+
+    /// W and ∇_a W for r_ab with r² = |r_ab|² (same values as [`Kernel::value_and_gradient`]).
+    #[inline(always)]
+    pub fn value_and_gradient(&self, r_ab: [f64; D], r2: f64) -> (f64, [f64; D]) {
+        let (w, s) = self.value_and_gradient_factor(r2);
+        (w, r_ab.map(|x| s * x))
+    }
+
+    /// W and the scalar s with ∇_a W = s · r_ab (1/length^D, 1/length^{D+2}).
+    #[inline(always)]
+    pub fn value_and_gradient_factor(&self, r2: f64) -> (f64, f64) {
+        let (f, g) = self.shape.eval(r2.sqrt() * self.inv_h);
+        (self.norm * f, self.norm_grad_over_r * g)
+    }
+}
+
+/// Code generic over the kernel shape, called through [`Kernel::dispatch`].
+pub trait KernelVisitor<const D: usize> {
+    /// Result type.
+    type Output;
+    /// Run with a compile-time kernel.
+    fn visit<S: Shape>(self, kernel: TypedKernel<D, S>) -> Self::Output;
+}

@@ -1,0 +1,234 @@
+//! Uniform cell list with cell size ≥ h, particles counting-sorted by cell.
+
+use super::NeighborList;
+use crate::error::Error;
+use rayon::prelude::*;
+
+/// Relative margin added to the cell size so that floating-point rounding of the cell
+/// coordinates can never put two particles closer than h two cells apart.
+const CELL_MARGIN: f64 = 1e-6;
+
+/// A cell list over a fixed set of positions.
+///
+/// Cells are cubes of side `cell_size ≥ h` on a grid anchored at the bounding-box minimum,
+/// x fastest. Particles are counting-sorted by cell (stable, so ascending index inside a cell);
+/// the neighbours of a particle are visited in a fixed order (neighbour cells in lexicographic
+/// order, particles in sorted order), which makes every per-particle sum independent of the
+/// thread count.
+#[derive(Clone, Debug)]
+pub struct CellList<const D: usize> {
+    h2: f64,
+    origin: [f64; D],
+    inv_cell: f64,
+    dims: [usize; D],
+    cell_start: Vec<u32>,
+    order: Vec<u32>,
+    sorted: Vec<[f64; D]>,
+    cell_of_sorted: Vec<u32>,
+}
+
+impl<const D: usize> CellList<D> {
+    /// Build the cell list for `positions` and search radius `h` (length unit of the positions).
+    ///
+    /// Errors on h ≤ 0, non-finite h or positions, or more than 2³² − 1 particles. The number of
+    /// cells is kept ≤ max(4N, 64): for very sparse or spread-out sets the cells grow beyond h
+    /// (still exact, just more candidates per cell).
+    pub fn new(positions: &[[f64; D]], h: f64) -> Result<Self, Error> {
+        const { assert!(D == 2 || D == 3, "particles live in 2 or 3 dimensions") };
+        if !(h.is_finite() && h > 0.0) {
+            return Err(Error::InvalidInput(format!(
+                "search radius h must be positive and finite, got {h}"
+            )));
+        }
+        let n = positions.len();
+        if n >= u32::MAX as usize {
+            return Err(Error::InvalidInput(format!("too many particles ({n})")));
+        }
+        let mut lo = [f64::INFINITY; D];
+        let mut hi = [f64::NEG_INFINITY; D];
+        for (i, p) in positions.iter().enumerate() {
+            for k in 0..D {
+                if !p[k].is_finite() {
+                    return Err(Error::InvalidInput(format!(
+                        "particle {i} has a non-finite coordinate"
+                    )));
+                }
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        if n == 0 {
+            lo = [0.0; D];
+            hi = [0.0; D];
+        }
+        let max_cells = (4 * n).max(64) as f64;
+        let mut cell = h * (1.0 + CELL_MARGIN);
+        let count = |cell: f64| -> f64 {
+            (0..D)
+                .map(|k| ((hi[k] - lo[k]) / cell).floor() + 1.0)
+                .product()
+        };
+        while count(cell) > max_cells {
+            cell *= 1.25;
+        }
+        let mut dims = [1usize; D];
+        for k in 0..D {
+            dims[k] = ((hi[k] - lo[k]) / cell).floor() as usize + 1;
+        }
+        let inv_cell = 1.0 / cell;
+        let n_cells: usize = dims.iter().product();
+        let cell_index = |p: &[f64; D]| -> usize {
+            let mut idx = 0;
+            for k in (0..D).rev() {
+                let c = (((p[k] - lo[k]) * inv_cell) as usize).min(dims[k] - 1);
+                idx = idx * dims[k] + c;
+            }
+            idx
+        };
+        let cells: Vec<u32> = positions.par_iter().map(|p| cell_index(p) as u32).collect();
+        let mut cell_start = vec![0u32; n_cells + 1];
+        for &c in &cells {
+            cell_start[c as usize + 1] += 1;
+        }
+        for c in 0..n_cells {
+            cell_start[c + 1] += cell_start[c];
+        }
+        let mut fill = cell_start.clone();
+        let mut order = vec![0u32; n];
+        for (i, &c) in cells.iter().enumerate() {
+            let slot = &mut fill[c as usize];
+            order[*slot as usize] = i as u32;
+            *slot += 1;
+        }
+        let sorted: Vec<[f64; D]> = order.par_iter().map(|&i| positions[i as usize]).collect();
+        let cell_of_sorted: Vec<u32> = order.par_iter().map(|&i| cells[i as usize]).collect();
+        Ok(Self {
+            h2: h * h,
+            origin: lo,
+            inv_cell,
+            dims,
+            cell_start,
+            order,
+            sorted,
+            cell_of_sorted,
+        })
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.order.len()
+    }
+
+    /// True when empty.
+    pub fn is_empty(&self) -> bool {
+        self.order.is_empty()
+    }
+
+    /// Original index of the particle at sorted position `s`.
+    pub fn order(&self) -> &[u32] {
+        &self.order
+    }
+
+    /// Positions in cell-sorted order.
+    pub fn sorted_positions(&self) -> &[[f64; D]] {
+        &self.sorted
+    }
+
+    /// Grid dimensions (cells per axis).
+    pub fn dims(&self) -> [usize; D] {
+        self.dims
+    }
+
+    /// Grid origin (bounding-box minimum).
+    pub fn origin(&self) -> [f64; D] {
+        self.origin
+    }
+
+    /// Cell side length (≥ h).
+    pub fn cell_size(&self) -> f64 {
+        1.0 / self.inv_cell
+    }
+
+    /// Visit every neighbour b ≠ a (|r_ab| < h) of the particle at sorted position `s`, calling
+    /// `visit(t, r_ab, r²)` with t the neighbour's sorted position and r_ab = r_a − r_b.
+    /// The visiting order is fixed (see the type's docs).
+    #[inline]
+    pub fn for_each_neighbor(&self, s: usize, mut visit: impl FnMut(usize, [f64; D], f64)) {
+        let xa = self.sorted[s];
+        let h2 = self.h2;
+        self.for_each_candidate_range(s, |range| {
+            for t in range {
+                let xb = &self.sorted[t];
+                let mut r = [0.0; D];
+                let mut r2 = 0.0;
+                for k in 0..D {
+                    r[k] = xa[k] - xb[k];
+                    r2 += r[k] * r[k];
+                }
+                if r2 < h2 && t != s {
+                    visit(t, r, r2);
+                }
+            }
+        });
+    }
+
+    /// Call `f` with the sorted-index ranges of the candidate particles of sorted particle `s`:
+    /// one contiguous range per row of 3 neighbouring cells (3 ranges in 2D, 9 in 3D).
+    #[inline]
+    pub fn for_each_candidate_range(&self, s: usize, mut f: impl FnMut(std::ops::Range<usize>)) {
+        let c = self.cell_of_sorted[s] as usize;
+        let cx = c % self.dims[0];
+        let x_lo = cx.saturating_sub(1);
+        let x_hi = (cx + 1).min(self.dims[0] - 1);
+        let row = c / self.dims[0];
+        let visit_row = |row: usize, f: &mut dyn FnMut(std::ops::Range<usize>)| {
+            let base = row * self.dims[0];
+            let a = self.cell_start[base + x_lo] as usize;
+            let b = self.cell_start[base + x_hi + 1] as usize;
+            f(a..b);
+        };
+        if D == 2 {
+            let cy = row;
+            for y in cy.saturating_sub(1)..=(cy + 1).min(self.dims[1] - 1) {
+                visit_row(y, &mut f);
+            }
+        } else {
+            let cy = row % self.dims[1];
+            let cz = row / self.dims[1];
+            for z in cz.saturating_sub(1)..=(cz + 1).min(self.dims[2] - 1) {
+                for y in cy.saturating_sub(1)..=(cy + 1).min(self.dims[1] - 1) {
+                    visit_row(z * self.dims[1] + y, &mut f);
+                }
+            }
+        }
+    }
+
+    /// Neighbour lists in the original particle order (each row sorted ascending).
+    pub fn neighbor_list(&self) -> NeighborList {
+        let n = self.len();
+        let mut rows_sorted: Vec<Vec<u32>> = (0..n)
+            .into_par_iter()
+            .map(|s| {
+                let mut row = Vec::new();
+                self.for_each_neighbor(s, |t, _, _| row.push(self.order[t]));
+                row.sort_unstable();
+                row
+            })
+            .collect();
+        let mut rows = vec![Vec::new(); n];
+        for (s, row) in rows_sorted.iter_mut().enumerate() {
+            rows[self.order[s] as usize] = std::mem::take(row);
+        }
+        NeighborList::from_rows(rows)
+    }
+
+    /// Squared search radius h².
+    pub fn h2(&self) -> f64 {
+        self.h2
+    }
+}
+
+/// Neighbour lists of `positions` within `h`, by cell list.
+pub fn search<const D: usize>(positions: &[[f64; D]], h: f64) -> Result<NeighborList, Error> {
+    Ok(CellList::new(positions, h)?.neighbor_list())
+}
