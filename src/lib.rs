@@ -28,5 +28,6 @@ pub mod kernel;
 pub mod moments;
 pub mod neighbors;
 pub mod plot;
+pub mod report;
 
 pub use error::{Error, Result};
