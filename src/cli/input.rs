@@ -18,11 +18,11 @@ pub struct InputArgs {
     #[arg(long, default_value = "wendland-c2", value_parser = super::parse_kernel)]
     pub kernel: KernelKind,
     /// Kernel support radius h (length unit of the positions; W = 0 for r ≥ h).
-    #[arg(long, value_name = "H")]
+    #[arg(long, value_name = "H", allow_hyphen_values = true)]
     pub h: f64,
     /// Particle volume V = m/ρ (length^dim) for every particle; required when the file has no
     /// volume (or mass and density) columns, ignored otherwise.
-    #[arg(long, value_name = "V")]
+    #[arg(long, value_name = "V", allow_hyphen_values = true)]
     pub volume: Option<f64>,
 }
 

@@ -25,15 +25,15 @@
 //! # Example
 //! ```
 //! use sphmoments::{kernel::{Kernel, KernelKind}, moments};
-//! // a 21×21 square lattice, spacing 0.1, h = 3 dx: the centre particle has M ≈ I
-//! let dx = 0.1;
+//! // a 21×21 square lattice, spacing 1/8, h = 3 dx: the centre particle has M ≈ I
+//! let dx = 0.125;
 //! let pos: Vec<[f64; 2]> = (0..441).map(|k| [(k % 21) as f64 * dx, (k / 21) as f64 * dx]).collect();
 //! let vol = vec![dx * dx; pos.len()];
 //! let k = Kernel::<2>::new(KernelKind::WendlandC2, 3.0 * dx).unwrap();
 //! let d = moments::compute(&pos, &vol, &k, false).unwrap();
 //! let c = 220;
 //! assert!((d.m(c, 0, 0) - 1.0).abs() < 1e-2 && d.m(c, 0, 1).abs() < 1e-12);
-//! assert_eq!(d.n_h[c], 28);
+//! assert_eq!(d.n_h[c], 24); // lattice points with i² + j² < 9
 //! ```
 
 mod table;

@@ -1,0 +1,59 @@
+//! Small helpers shared by the integration tests.
+#![allow(dead_code)]
+
+/// Square lattice of n×n particles with spacing dx, centred at the origin (n odd ⇒ a particle
+/// sits at the origin), x fastest.
+pub fn square(n: usize, dx: f64) -> Vec<[f64; 2]> {
+    let c = (n / 2) as f64;
+    (0..n * n)
+        .map(|k| [((k % n) as f64 - c) * dx, ((k / n) as f64 - c) * dx])
+        .collect()
+}
+
+/// Cubic lattice of n³ particles, spacing dx, centred at the origin.
+pub fn cube(n: usize, dx: f64) -> Vec<[f64; 3]> {
+    let c = (n / 2) as f64;
+    (0..n * n * n)
+        .map(|k| {
+            [
+                ((k % n) as f64 - c) * dx,
+                (((k / n) % n) as f64 - c) * dx,
+                ((k / n / n) as f64 - c) * dx,
+            ]
+        })
+        .collect()
+}
+
+/// Hexagonal (triangular) lattice with nearest-neighbour distance dx, rows of n particles,
+/// centred near the origin; particle volume √3/2 dx².
+pub fn hexagonal(n: usize, dx: f64) -> Vec<[f64; 2]> {
+    let dy = dx * 3f64.sqrt() / 2.0;
+    let c = (n / 2) as f64;
+    let mut out = Vec::new();
+    for j in 0..n {
+        let shift = if (j as i64 - (n / 2) as i64).rem_euclid(2) == 1 {
+            0.5
+        } else {
+            0.0
+        };
+        for i in 0..n {
+            out.push([((i as f64 - c) + shift) * dx, (j as f64 - c) * dy]);
+        }
+    }
+    out
+}
+
+/// Index of the particle closest to `p`.
+pub fn closest<const D: usize>(pos: &[[f64; D]], p: [f64; D]) -> usize {
+    let d = |q: &[f64; D]| (0..D).map(|k| (q[k] - p[k]).powi(2)).sum::<f64>();
+    (0..pos.len())
+        .min_by(|&a, &b| d(&pos[a]).total_cmp(&d(&pos[b])))
+        .unwrap()
+}
+
+/// max_ij |M_ij − I_ij| of a (d+1)² row-major matrix.
+pub fn dev_from_identity(m: &[f64], side: usize) -> f64 {
+    (0..side * side)
+        .map(|k| (m[k] - if k / side == k % side { 1.0 } else { 0.0 }).abs())
+        .fold(0.0, f64::max)
+}
