@@ -15,8 +15,6 @@
 //! Dimensions: positions are `[f64; D]` with `const D` ∈ {2, 3}; the (D+1)×(D+1) matrices are
 //! handled in [`dim`]. All quantities are `f64`, in the user's consistent unit system.
 #![warn(missing_docs)]
-// Index loops over the dimension (`for k in 0..D`) mirror the formulas; keep them.
-#![allow(clippy::needless_range_loop)]
 
 pub mod bench;
 pub mod cli;
