@@ -157,14 +157,15 @@ impl<const D: usize> CellList<D> {
         let xa = self.sorted[s];
         let h2 = self.h2;
         self.for_each_candidate_range(s, |range| {
-            for t in range {
-                let xb = &self.sorted[t];
+            let start = range.start;
+            for (k, xb) in self.sorted[range].iter().enumerate() {
                 let mut r = [0.0; D];
                 let mut r2 = 0.0;
                 for k in 0..D {
                     r[k] = xa[k] - xb[k];
                     r2 += r[k] * r[k];
                 }
+                let t = start + k;
                 if r2 < h2 && t != s {
                     visit(t, r, r2);
                 }
