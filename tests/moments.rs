@@ -360,3 +360,30 @@ fn invalid_volumes_are_errors() {
     assert!(moments::compute(&p, &[1.0, f64::NAN], &k, false).is_err());
     assert!(moments::compute(&p, &[1.0, -1.0], &k, false).is_err());
 }
+
+/// Coincident particles (r_ab = 0, b ≠ a) are neighbours with W(0) and zero gradient: every
+/// kernel gives finite diagnostics (f′(ζ)/ζ is finite at ζ = 0).
+#[test]
+fn coincident_particles_give_finite_values() {
+    for kind in KernelKind::ALL {
+        let k = Kernel::<2>::new(kind, 0.3).unwrap();
+        let pos = [[0.0, 0.0], [0.0, 0.0], [0.1, 0.05]];
+        let d = moments::compute(&pos, &[0.01; 3], &k, true).unwrap();
+        assert!(
+            d.m.iter()
+                .chain(&d.det_err)
+                .chain(&d.lambda_min)
+                .all(|x| x.is_finite()),
+            "{}",
+            kind.name()
+        );
+        assert_eq!(d.n_h[0], 2);
+        assert_eq!(d.m(0, 0, 0), d.m(1, 0, 0));
+        let (f0, fdz0) = kind.shape_and_derivative_over_z(0.0);
+        assert!(
+            f0.is_finite() && fdz0.is_finite() && fdz0 <= 0.0,
+            "{}",
+            kind.name()
+        );
+    }
+}

@@ -154,7 +154,14 @@ impl KernelKind {
                 let (a, b) = (pos(2.0 / 3.0 - z), pos(1.0 / 3.0 - z));
                 let (q4, a4, b4) = (pow4(q), pow4(a), pow4(b));
                 let f = q4 * q - 6.0 * a4 * a + 15.0 * b4 * b;
-                (f, -5.0 * (q4 - 6.0 * a4 + 15.0 * b4) / z)
+                let fdz = if z < 1.0 / 3.0 {
+                    // the inner piece's f′ has no constant term: f′/ζ = −5 (8/9 − 8ζ² + 10ζ³),
+                    // finite at ζ = 0 (no 0/0 for coincident particles)
+                    -5.0 * (8.0 / 9.0 + z * z * (10.0 * z - 8.0))
+                } else {
+                    -5.0 * (q4 - 6.0 * a4 + 15.0 * b4) / z
+                };
+                (f, fdz)
             }
             KernelKind::Gaussian => {
                 let e = (-GAUSSIAN_A * z * z).exp();

@@ -259,40 +259,56 @@ fn accumulate<const D: usize, S: Shape>(
     w0: f64,
     cheap: bool,
 ) -> Acc<D> {
-    let side = D + 1;
-    let mut acc = Acc::<D> {
-        m: [0.0; 16],
-        s2: [0.0; 9],
-        sum_r: [0.0; D],
-        n_h: 0,
-    };
-    acc.m[0] = vol[s] * w0;
+    // Scalar locals (not the output array) so that the sums stay in registers.
+    let mut m00 = vol[s] * w0; // self term V_a W(0)
+    let mut first = [0.0; D]; // −Σ V r^j W
+    let mut grad = [0.0; D]; // Σ V ∂_i W
+    let mut block = [[0.0; D]; D]; // −Σ V r^j ∂_i W
+    let mut s2 = [[0.0; D]; D]; // Σ V W r^i r^j (cheap matrix)
+    let mut sum_r = [0.0; D];
+    let mut n_h = 0u32;
     cells.for_each_neighbor(s, |t, r, r2| {
         let (w, gs) = kernel.value_and_gradient_factor(r2);
         let vb = vol[t];
         let vw = vb * w;
         let g = vb * gs; // V_b ∇_a W_ab = g · r_ab
-        acc.m[0] += vw;
+        m00 += vw;
         for j in 0..D {
-            acc.m[1 + j] -= vw * r[j];
-            acc.sum_r[j] += r[j];
+            first[j] -= vw * r[j];
+            sum_r[j] += r[j];
         }
         for i in 0..D {
             let gi = g * r[i]; // V_b ∂_i W_ab
-            acc.m[(1 + i) * side] += gi;
+            grad[i] += gi;
             for j in 0..D {
-                acc.m[(1 + i) * side + 1 + j] -= r[j] * gi;
+                block[i][j] -= r[j] * gi;
             }
         }
         if cheap {
             for i in 0..D {
                 for j in 0..D {
-                    acc.s2[i * D + j] += vw * r[i] * r[j];
+                    s2[i][j] += vw * r[i] * r[j];
                 }
             }
         }
-        acc.n_h += 1;
+        n_h += 1;
     });
+    let side = D + 1;
+    let mut acc = Acc::<D> {
+        m: [0.0; 16],
+        s2: [0.0; 9],
+        sum_r,
+        n_h,
+    };
+    acc.m[0] = m00;
+    for i in 0..D {
+        acc.m[1 + i] = first[i];
+        acc.m[(1 + i) * side] = grad[i];
+        for j in 0..D {
+            acc.m[(1 + i) * side + 1 + j] = block[i][j];
+            acc.s2[i * D + j] = s2[i][j];
+        }
+    }
     acc
 }
 

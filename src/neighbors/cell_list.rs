@@ -177,29 +177,30 @@ impl<const D: usize> CellList<D> {
     /// one contiguous range per row of 3 neighbouring cells (3 ranges in 2D, 9 in 3D).
     #[inline]
     pub fn for_each_candidate_range(&self, s: usize, mut f: impl FnMut(std::ops::Range<usize>)) {
+        let nx = self.dims[0];
         let c = self.cell_of_sorted[s] as usize;
-        let cx = c % self.dims[0];
+        let cx = c % nx;
         let x_lo = cx.saturating_sub(1);
-        let x_hi = (cx + 1).min(self.dims[0] - 1);
-        let row = c / self.dims[0];
-        let visit_row = |row: usize, f: &mut dyn FnMut(std::ops::Range<usize>)| {
-            let base = row * self.dims[0];
-            let a = self.cell_start[base + x_lo] as usize;
-            let b = self.cell_start[base + x_hi + 1] as usize;
-            f(a..b);
-        };
-        if D == 2 {
-            let cy = row;
-            for y in cy.saturating_sub(1)..=(cy + 1).min(self.dims[1] - 1) {
-                visit_row(y, &mut f);
-            }
+        let x_hi = (cx + 1).min(nx - 1);
+        let row = c / nx;
+        let (ny, cy) = if D == 2 {
+            (self.dims[1], row)
         } else {
-            let cy = row % self.dims[1];
-            let cz = row / self.dims[1];
-            for z in cz.saturating_sub(1)..=(cz + 1).min(self.dims[2] - 1) {
-                for y in cy.saturating_sub(1)..=(cy + 1).min(self.dims[1] - 1) {
-                    visit_row(z * self.dims[1] + y, &mut f);
-                }
+            (self.dims[1], row % self.dims[1])
+        };
+        let (z_lo, z_hi) = if D == 2 {
+            (0, 0)
+        } else {
+            let cz = row / ny;
+            (cz.saturating_sub(1), (cz + 1).min(self.dims[2] - 1))
+        };
+        for z in z_lo..=z_hi {
+            for y in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
+                let base = (z * ny + y) * nx;
+                f(
+                    self.cell_start[base + x_lo] as usize
+                        ..self.cell_start[base + x_hi + 1] as usize,
+                );
             }
         }
     }
