@@ -38,7 +38,8 @@ impl MomentsBench {
         self.pairs as f64 / (self.t_cells + self.t_moments)
     }
 
-    /// Full computation (cells + moments) over the traversal-only baseline (cells + traversal).
+    /// Full computation (cells + moments) over the traversal-only baseline (cells + traversal);
+    /// `t_moments / t_baseline` is the same ratio without the shared cell build.
     pub fn ratio(&self) -> f64 {
         (self.t_cells + self.t_moments) / (self.t_cells + self.t_baseline)
     }

@@ -60,12 +60,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 }
 
 fn header() -> String {
-    "| dim | N | pairs | particles/s | pairs/s | cells (s) | moments (s) | baseline (s) | ratio | peak RSS (MB) |\n|---|---|---|---|---|---|---|---|---|---|".to_string()
+    "| dim | N | pairs | particles/s | pairs/s | cells (s) | moments (s) | baseline (s) | ratio | loop ratio | peak RSS (MB) |\n|---|---|---|---|---|---|---|---|---|---|---|".to_string()
 }
 
 fn row(b: &MomentsBench) -> String {
     format!(
-        "| {} | {} | {} | {:.3e} | {:.3e} | {:.4} | {:.4} | {:.4} | {:.2} | {} |",
+        "| {} | {} | {} | {:.3e} | {:.3e} | {:.4} | {:.4} | {:.4} | {:.2} | {:.2} | {} |",
         b.dim,
         b.n,
         b.pairs,
@@ -75,6 +75,7 @@ fn row(b: &MomentsBench) -> String {
         b.t_moments,
         b.t_baseline,
         b.ratio(),
+        b.t_moments / b.t_baseline,
         b.peak_rss
             .map_or("n/a".to_string(), |m| format!("{:.0}", m as f64 / 1e6))
     )
