@@ -1,6 +1,6 @@
 //! `sphmoments moments`: per-particle moments matrix and diagnostics.
 
-use super::input::{InputArgs, write_output};
+use super::input::{InputArgs, write_output_view};
 use crate::moments;
 use std::path::PathBuf;
 
@@ -12,7 +12,7 @@ pub struct Args {
     /// Also compute det_err_con of the cheap matrix M_con (∇W ≈ −(c_K/h²) r W, paper Eq. 13).
     #[arg(long)]
     cheap: bool,
-    /// Output file (.csv): id,x,y[,z],n_h,sum_r,det_err,lambda_min,m00…m{d}{d}[,det_err_con],
+    /// Output file, format by extension: .csv, .vtu (ParaView) or .npz (NumPy). Columns: id,x,y[,z],n_h,sum_r,det_err,lambda_min,m00…m{d}{d}[,det_err_con],
     /// then the input's other columns.
     #[arg(short, long, value_name = "FILE")]
     output: PathBuf,
@@ -28,7 +28,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 fn run_dim<const D: usize>(args: &Args) -> anyhow::Result<()> {
     let input = args.input.load::<D>()?;
     let diag = moments::compute(&input.positions, &input.volumes, &input.kernel, args.cheap)?;
-    write_output(&args.output, diag.to_table(&input.positions), input.extra)?;
+    let table = diag.table_view(&input.positions);
+    write_output_view(&args.output, &input.positions, table, &input.extra)?;
     eprintln!("{} particles -> {}", diag.len(), args.output.display());
     Ok(())
 }

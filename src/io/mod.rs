@@ -2,8 +2,21 @@
 //!
 //! Every write goes to a temporary file in the target directory that is renamed into place, so
 //! an interrupted run never leaves a half-written file (DESIGN.md §3).
+//!
+//! Formats follow the file extension ([`read_particles`], [`write_view`]): CSV (`.csv`), VTK XML
+//! (`.vtu`, `.vtp` in; `.vtu` out), legacy VTK (`.vtk` in) and NumPy (`.npz` out).
 
 pub mod csv;
+pub mod npz;
+pub mod points;
+pub mod progress;
+pub mod view;
+pub mod vtk_legacy;
+pub mod vtk_xml;
+pub mod vtu;
+
+pub use points::VolumeSource;
+pub use view::{ColumnView, TableView};
 
 use crate::error::Error;
 use std::io::Write;
@@ -108,4 +121,149 @@ pub fn atomic_write(
         let _ = std::fs::remove_file(&tmp);
         Error::io(path, e)
     })
+}
+
+/// Read a whole file into memory, with a clear error for directories and missing files.
+pub fn read_bytes(path: &Path) -> Result<Vec<u8>, Error> {
+    if path.is_dir() {
+        return Err(Error::io(
+            path,
+            std::io::Error::other("is a directory, expected a file"),
+        ));
+    }
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let size = file.metadata().map(|m| m.len()).unwrap_or(0);
+    let mut bytes = Vec::with_capacity(size as usize);
+    let mut reader = progress::Reader::new(file, progress::bytes(size, "reading"));
+    std::io::Read::read_to_end(&mut reader, &mut bytes).map_err(|e| Error::io(path, e))?;
+    Ok(bytes)
+}
+
+/// File formats known by extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Comma-separated values with a header line (`.csv`).
+    Csv,
+    /// VTK XML UnstructuredGrid (`.vtu`).
+    Vtu,
+    /// VTK XML PolyData (`.vtp`, input only).
+    Vtp,
+    /// Legacy VTK (`.vtk`, input only).
+    LegacyVtk,
+    /// NumPy archive (`.npz`, output only).
+    Npz,
+}
+
+impl Format {
+    /// The format of `path` by its extension (case-insensitive).
+    pub fn of(path: &Path) -> Option<Format> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        Some(match ext.as_str() {
+            "csv" => Format::Csv,
+            "vtu" => Format::Vtu,
+            "vtp" => Format::Vtp,
+            "vtk" => Format::LegacyVtk,
+            "npz" => Format::Npz,
+            _ => return None,
+        })
+    }
+}
+
+/// Read particles in `D` dimensions from a `.csv`, `.vtu`, `.vtp` or `.vtk` file. Volumes come
+/// from the arrays named in `source`, or else from recognised names ([`points::VOLUME_NAMES`],
+/// …; CSV: `volume`, or `mass` and `density`).
+pub fn read_particles<const D: usize>(
+    path: &Path,
+    source: &VolumeSource,
+) -> Result<csv::ParticleFile<D>, Error> {
+    let set = match Format::of(path) {
+        Some(Format::Csv) => return read_csv(path, source),
+        Some(Format::Vtu | Format::Vtp) => vtk_xml::read(path)?,
+        Some(Format::LegacyVtk) => vtk_legacy::read(path)?,
+        _ => {
+            return Err(Error::InvalidInput(format!(
+                "{}: unknown input format (use .csv, .vtu, .vtp or .vtk)",
+                path.display()
+            )));
+        }
+    };
+    set.into_particles(path, source)
+}
+
+/// CSV with streaming progress; named volume columns are taken from the carried-through text.
+fn read_csv<const D: usize>(
+    path: &Path,
+    source: &VolumeSource,
+) -> Result<csv::ParticleFile<D>, Error> {
+    if path.is_dir() {
+        return Err(Error::io(
+            path,
+            std::io::Error::other("is a directory, expected a file"),
+        ));
+    }
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let size = file.metadata().map(|m| m.len()).unwrap_or(0);
+    let reader = progress::Reader::new(file, progress::bytes(size, "reading"));
+    let mut p =
+        csv::read_particles_from::<D>(std::io::BufReader::with_capacity(1 << 20, reader), path)?;
+    if *source == VolumeSource::default() {
+        return Ok(p);
+    }
+    let take = |t: &mut Table, name: &str| -> Result<Vec<f64>, Error> {
+        let i = t.names.iter().position(|n| n == name).ok_or_else(|| {
+            Error::InvalidInput(format!("{}: no column `{name}`", path.display()))
+        })?;
+        t.names.remove(i);
+        let Column::Text(cells) = t.columns.remove(i) else {
+            unreachable!("CSV extra columns are text")
+        };
+        cells
+            .iter()
+            .enumerate()
+            .map(|(row, s)| match s.parse::<f64>() {
+                Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+                _ => Err(Error::Parse {
+                    path: path.to_path_buf(),
+                    line: 0,
+                    column: name.to_string(),
+                    message: format!("particle {row}: `{s}` is not a positive number"),
+                }),
+            })
+            .collect()
+    };
+    if let Some(v) = &source.volume {
+        p.volumes = Some(take(&mut p.extra, v)?);
+    } else {
+        let m = take(&mut p.extra, source.mass.as_deref().unwrap_or("mass"))?;
+        let r = take(&mut p.extra, source.density.as_deref().unwrap_or("density"))?;
+        p.volumes = Some(m.iter().zip(&r).map(|(m, r)| m / r).collect());
+    }
+    Ok(p)
+}
+
+/// Write a table view to `.csv`, `.vtu` (with `positions` as points) or `.npz` by the file
+/// extension, atomically. Returns the names of text columns left out of `.vtu`/`.npz` because
+/// they are not numbers.
+pub fn write_view<const D: usize>(
+    path: &Path,
+    positions: &[[f64; D]],
+    table: &TableView,
+) -> Result<Vec<String>, Error> {
+    let format = Format::of(path);
+    if format == Some(Format::Csv) {
+        atomic_write(path, |w| view::write_csv_to(w, table))?;
+        return Ok(vec![]);
+    }
+    let skipped = table.non_numeric().into_iter().map(String::from).collect();
+    match format {
+        Some(Format::Vtu) => vtu::write_vtu_view(path, positions, table, vtu::Encoding::Appended)?,
+        Some(Format::Npz) => npz::write_npz_view(path, table)?,
+        _ => {
+            return Err(Error::InvalidInput(format!(
+                "{}: unknown output format (use .csv, .vtu or .npz)",
+                path.display()
+            )));
+        }
+    }
+    Ok(skipped)
 }

@@ -1,7 +1,8 @@
 //! The moments columns of DESIGN.md §3 as a [`Table`].
 
 use super::Diagnostics;
-use crate::io::{Column, Table};
+use crate::io::view::component;
+use crate::io::{Column, ColumnView, Table, TableView};
 
 const AXES: [&str; 3] = ["x", "y", "z"];
 
@@ -31,6 +32,37 @@ impl Diagnostics {
         }
         if let Some(c) = &self.det_err_con {
             t.push("det_err_con", Column::F64(c.clone()));
+        }
+        t
+    }
+
+    /// The same columns as [`Diagnostics::to_table`], borrowed instead of copied (for writing
+    /// large outputs without doubling the memory).
+    pub fn table_view<'a, const D: usize>(&'a self, positions: &'a [[f64; D]]) -> TableView<'a> {
+        assert_eq!(D, self.dim, "dimension mismatch");
+        let mut t = TableView::default();
+        t.push("id", ColumnView::Index(self.len()));
+        for k in 0..D {
+            t.push(AXES[k], component(positions, k));
+        }
+        t.push("n_h", ColumnView::U32(&self.n_h));
+        t.push("sum_r", ColumnView::F64(&self.sum_r));
+        t.push("det_err", ColumnView::F64(&self.det_err));
+        t.push("lambda_min", ColumnView::F64(&self.lambda_min));
+        let nn = self.side() * self.side();
+        for (k, name) in self.matrix_column_names().into_iter().enumerate() {
+            let data = &self.m;
+            t.push(
+                name,
+                ColumnView::Strided {
+                    data,
+                    offset: k,
+                    stride: nn,
+                },
+            );
+        }
+        if let Some(c) = &self.det_err_con {
+            t.push("det_err_con", ColumnView::F64(c));
         }
         t
     }

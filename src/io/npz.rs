@@ -1,0 +1,58 @@
+//! NumPy `.npz` output: one 1-D array per column (`numpy.load(file)[name]`).
+//!
+//! Floats are `<f8`, counts `<u4`; text columns are written as `<f8` when every cell parses as a
+//! number and are left out otherwise. Arrays are stored uncompressed (as `numpy.savez`).
+
+use super::view::TableView;
+use super::{Table, atomic_write, progress};
+use crate::error::Error;
+use npyz::WriterBuilder;
+use std::path::Path;
+
+/// Write every numeric column of `table` as an array of a `.npz` archive, atomically.
+pub fn write_npz(path: &Path, table: &Table) -> Result<(), Error> {
+    write_npz_view(path, &table.view())
+}
+
+/// Write every numeric column of a borrowed view to a `.npz` archive, atomically.
+pub fn write_npz_view(path: &Path, table: &TableView) -> Result<(), Error> {
+    atomic_write(path, |w| {
+        let mut npz = npyz::npz::NpzWriter::new(w);
+        let n = table.n_rows();
+        let options = npyz::zip::write::FileOptions::default()
+            .compression_method(npyz::zip::CompressionMethod::Stored)
+            .large_file(n as u64 * 8 > u32::MAX as u64 / 2);
+        let bar = progress::rows((n * table.columns.len()) as u64, "writing NPZ");
+        for (k, (name, c)) in table.names.iter().zip(&table.columns).enumerate() {
+            if !c.is_numeric() {
+                continue;
+            }
+            let shape = [n as u64];
+            if c.is_integer() {
+                let mut a = npz
+                    .array::<u32>(name, options)?
+                    .default_dtype()
+                    .shape(&shape)
+                    .begin_nd()?;
+                for i in 0..n {
+                    a.push(&c.u32_at(i))?;
+                }
+                a.finish()?;
+            } else {
+                let mut a = npz
+                    .array::<f64>(name, options)?
+                    .default_dtype()
+                    .shape(&shape)
+                    .begin_nd()?;
+                for i in 0..n {
+                    a.push(&c.f64_at(i))?;
+                }
+                a.finish()?;
+            }
+            bar.set_position(((k + 1) * n) as u64);
+        }
+        bar.finish_and_clear();
+        npz.zip_writer().finish().map_err(std::io::Error::other)?;
+        Ok(())
+    })
+}

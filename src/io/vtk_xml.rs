@@ -1,0 +1,428 @@
+//! Reading VTK XML `.vtu` (UnstructuredGrid) and `.vtp` (PolyData) files: points and point data.
+//!
+//! Supported: `ascii`, inline `binary` (base64) and `appended` (raw or base64) arrays, little-
+//! or big-endian, `UInt32` or `UInt64` headers, all integer and float element types, several
+//! pieces (concatenated). Not supported (clear error): compressed files (`compressor=…`).
+//! Cells are ignored: every point is a particle. Non-numeric arrays (strings) are skipped.
+
+use super::points::{Array, PointSet};
+use crate::error::Error;
+use base64::Engine;
+use std::borrow::Cow;
+use std::path::Path;
+
+fn err(path: &Path, message: impl Into<String>) -> Error {
+    Error::Parse {
+        path: path.to_path_buf(),
+        line: 0,
+        column: String::new(),
+        message: message.into(),
+    }
+}
+
+/// Read the points and point data of a `.vtu` or `.vtp` file.
+pub fn read(path: &Path) -> Result<PointSet, Error> {
+    let bytes = super::read_bytes(path)?;
+    parse(&bytes, path)
+}
+
+/// A start tag with its attributes; `body` is the text up to the next tag.
+struct Tag<'a> {
+    name: &'a str,
+    attrs: Vec<(&'a str, &'a str)>,
+    closing: bool,
+    body: &'a [u8],
+}
+
+impl Tag<'_> {
+    fn attr(&self, key: &str) -> Option<&str> {
+        self.attrs.iter().find(|(k, _)| *k == key).map(|(_, v)| *v)
+    }
+}
+
+/// Split the XML part (everything before the appended data) into tags.
+fn tags<'a>(xml: &'a [u8], path: &Path) -> Result<Vec<Tag<'a>>, Error> {
+    let mut out = Vec::new();
+    let mut i = 0;
+    while let Some(lt) = find(xml, i, b"<") {
+        let rest = &xml[lt..];
+        let end_pat: &[u8] = if rest.starts_with(b"<!--") {
+            b"-->"
+        } else if rest.starts_with(b"<?") {
+            b"?>"
+        } else {
+            b">"
+        };
+        let gt = find(xml, lt + 1, end_pat).ok_or_else(|| err(path, "unterminated XML tag"))?;
+        if end_pat == b">" {
+            let inner = std::str::from_utf8(&xml[lt + 1..gt])
+                .map_err(|_| err(path, "an XML tag is not valid UTF-8"))?;
+            let body_end = find(xml, gt + 1, b"<").unwrap_or(xml.len());
+            let tag = parse_tag(inner, &xml[gt + 1..body_end], path)?;
+            let appended = tag.name == "AppendedData" && !tag.closing;
+            out.push(tag);
+            if appended {
+                break;
+            }
+        }
+        i = gt + end_pat.len();
+    }
+    Ok(out)
+}
+
+fn find(hay: &[u8], from: usize, pat: &[u8]) -> Option<usize> {
+    hay.get(from..)?
+        .windows(pat.len())
+        .position(|w| w == pat)
+        .map(|p| p + from)
+}
+
+fn parse_tag<'a>(inner: &'a str, body: &'a [u8], path: &Path) -> Result<Tag<'a>, Error> {
+    let (closing, inner) = match inner.strip_prefix('/') {
+        Some(s) => (true, s),
+        None => (false, inner),
+    };
+    let inner = inner.strip_suffix('/').unwrap_or(inner);
+    let name_end = inner.find(char::is_whitespace).unwrap_or(inner.len());
+    let name = &inner[..name_end];
+    let mut attrs = Vec::new();
+    let mut rest = inner[name_end..].trim_start();
+    while !rest.is_empty() {
+        let eq = rest
+            .find('=')
+            .ok_or_else(|| err(path, format!("malformed attribute in <{name}>")))?;
+        let key = rest[..eq].trim();
+        let after = rest[eq + 1..].trim_start();
+        let quote = after
+            .chars()
+            .next()
+            .filter(|c| *c == '"' || *c == '\'')
+            .ok_or_else(|| err(path, format!("unquoted attribute `{key}` in <{name}>")))?;
+        let close = after[1..]
+            .find(quote)
+            .ok_or_else(|| err(path, format!("unterminated attribute `{key}` in <{name}>")))?;
+        attrs.push((key, &after[1..1 + close]));
+        rest = after[close + 2..].trim_start();
+    }
+    Ok(Tag {
+        name,
+        attrs,
+        closing,
+        body,
+    })
+}
+
+/// File-wide settings of the `<VTKFile>` element.
+struct Format {
+    big_endian: bool,
+    header_u64: bool,
+}
+
+/// Parse a `.vtu`/`.vtp` document held in memory; `path` is only used in messages.
+pub fn parse(bytes: &[u8], path: &Path) -> Result<PointSet, Error> {
+    let tags = tags(bytes, path)?;
+    let root = tags
+        .iter()
+        .find(|t| t.name == "VTKFile" && !t.closing)
+        .ok_or_else(|| err(path, "not a VTK XML file (no <VTKFile> element)"))?;
+    match root.attr("type") {
+        Some("UnstructuredGrid" | "PolyData") => {}
+        other => {
+            return Err(err(
+                path,
+                format!(
+                    "VTK XML type `{}` is not supported (expected UnstructuredGrid or PolyData)",
+                    other.unwrap_or("")
+                ),
+            ));
+        }
+    }
+    if root.attr("compressor").is_some_and(|c| !c.is_empty()) {
+        return Err(err(
+            path,
+            "compressed VTK XML files are not supported; save the file uncompressed",
+        ));
+    }
+    let format = Format {
+        big_endian: root.attr("byte_order") == Some("BigEndian"),
+        header_u64: root.attr("header_type") == Some("UInt64"),
+    };
+    let appended = appended_data(bytes, &tags, path)?;
+    let mut set = PointSet::default();
+    let mut section = "";
+    let mut piece_points = 0usize;
+    let mut piece_start = 0usize;
+    for t in &tags {
+        match (t.name, t.closing) {
+            ("Piece", false) => {
+                piece_points = t
+                    .attr("NumberOfPoints")
+                    .and_then(|s| s.trim().parse().ok())
+                    .ok_or_else(|| err(path, "<Piece> without a valid NumberOfPoints"))?;
+                piece_start = set.points.len();
+            }
+            ("Points" | "PointData" | "CellData" | "Cells" | "Verts" | "FieldData", c) => {
+                section = if c { "" } else { t.name };
+            }
+            ("DataArray", false) if section == "Points" => {
+                let values = values(t, &format, appended, path)?;
+                if values.len() != 3 * piece_points {
+                    return Err(err(
+                        path,
+                        format!(
+                            "Points has {} values, expected 3 × {piece_points}",
+                            values.len()
+                        ),
+                    ));
+                }
+                set.points
+                    .extend(values.chunks_exact(3).map(|c| [c[0], c[1], c[2]]));
+            }
+            ("DataArray", false) if section == "PointData" => {
+                add_point_array(&mut set, t, &format, appended, piece_start, path)?;
+            }
+            _ => {}
+        }
+    }
+    Ok(set)
+}
+
+fn add_point_array(
+    set: &mut PointSet,
+    t: &Tag,
+    format: &Format,
+    appended: Option<(&[u8], bool)>,
+    piece_start: usize,
+    path: &Path,
+) -> Result<(), Error> {
+    if element_size(t.attr("type").unwrap_or("")).is_none() {
+        return Ok(()); // strings and other non-numeric arrays are not particle data
+    }
+    let name = t.attr("Name").unwrap_or("unnamed").to_string();
+    let components: usize = t
+        .attr("NumberOfComponents")
+        .map_or(Some(1), |s| s.trim().parse().ok())
+        .filter(|&c| c > 0)
+        .ok_or_else(|| err(path, format!("array `{name}`: invalid NumberOfComponents")))?;
+    let values = values(t, format, appended, path)?;
+    match set.arrays.iter_mut().find(|a| a.name == name) {
+        Some(a) if a.components == components => a.values.extend(values),
+        Some(_) => {
+            return Err(err(
+                path,
+                format!("array `{name}` changes size between pieces"),
+            ));
+        }
+        None if piece_start == 0 => set.arrays.push(Array {
+            name,
+            components,
+            values,
+        }),
+        None => {
+            return Err(err(
+                path,
+                format!("array `{name}` is missing in the first piece"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The appended block (bytes after `_`) and whether it is base64.
+fn appended_data<'a>(
+    bytes: &'a [u8],
+    tags: &[Tag],
+    path: &Path,
+) -> Result<Option<(&'a [u8], bool)>, Error> {
+    let Some(t) = tags.iter().find(|t| t.name == "AppendedData") else {
+        return Ok(None);
+    };
+    let base64 = match t.attr("encoding") {
+        Some("raw") => false,
+        Some("base64") => true,
+        other => {
+            return Err(err(
+                path,
+                format!("unknown AppendedData encoding `{}`", other.unwrap_or("")),
+            ));
+        }
+    };
+    let start = t.body.as_ptr() as usize - bytes.as_ptr() as usize;
+    let underscore =
+        find(bytes, start, b"_").ok_or_else(|| err(path, "AppendedData without the `_` marker"))?;
+    Ok(Some((&bytes[underscore + 1..], base64)))
+}
+
+fn element_size(ty: &str) -> Option<usize> {
+    Some(match ty {
+        "Int8" | "UInt8" => 1,
+        "Int16" | "UInt16" => 2,
+        "Int32" | "UInt32" | "Float32" => 4,
+        "Int64" | "UInt64" | "Float64" => 8,
+        _ => return None,
+    })
+}
+
+/// The values of one `<DataArray>` as f64.
+fn values(
+    t: &Tag,
+    format: &Format,
+    appended: Option<(&[u8], bool)>,
+    path: &Path,
+) -> Result<Vec<f64>, Error> {
+    let name = t.attr("Name").unwrap_or("Points");
+    let ty = t.attr("type").unwrap_or("");
+    if element_size(ty).is_none() {
+        return Err(err(
+            path,
+            format!("array `{name}` has unsupported type `{ty}`"),
+        ));
+    }
+    let raw = match t.attr("format") {
+        Some("ascii") => return ascii_values(t.body, name, path),
+        Some("binary") => decode_block(t.body, true, format, name, path)?.into_owned(),
+        Some("appended") => {
+            let (data, base64) = appended.ok_or_else(|| {
+                err(
+                    path,
+                    format!("array `{name}` is appended but the file has no AppendedData"),
+                )
+            })?;
+            let offset: usize = t
+                .attr("offset")
+                .and_then(|s| s.trim().parse().ok())
+                .filter(|&o| o <= data.len())
+                .ok_or_else(|| err(path, format!("array `{name}` has an invalid offset")))?;
+            return Ok(convert(
+                &decode_block(&data[offset..], base64, format, name, path)?,
+                ty,
+                format.big_endian,
+            ));
+        }
+        other => {
+            return Err(err(
+                path,
+                format!(
+                    "array `{name}` has unknown format `{}`",
+                    other.unwrap_or("")
+                ),
+            ));
+        }
+    };
+    Ok(convert(&raw, ty, format.big_endian))
+}
+
+fn ascii_values(body: &[u8], name: &str, path: &Path) -> Result<Vec<f64>, Error> {
+    let text =
+        std::str::from_utf8(body).map_err(|_| err(path, format!("array `{name}` is not text")))?;
+    text.split_ascii_whitespace()
+        .map(|s| {
+            s.parse::<f64>()
+                .map_err(|_| err(path, format!("array `{name}`: `{s}` is not a number")))
+        })
+        .collect()
+}
+
+/// A header (byte count) followed by that many bytes, raw or base64. Base64 blocks may encode
+/// header and data as one stream (VTK's uncompressed form) or as two (header padded with `=`).
+fn decode_block<'a>(
+    data: &'a [u8],
+    base64: bool,
+    format: &Format,
+    name: &str,
+    path: &Path,
+) -> Result<Cow<'a, [u8]>, Error> {
+    let hsize = if format.header_u64 { 8 } else { 4 };
+    let bad = || {
+        err(
+            path,
+            format!("array `{name}`: truncated or corrupt binary data"),
+        )
+    };
+    if base64 {
+        return decode_base64(data, hsize, format.big_endian)
+            .ok_or_else(bad)
+            .map(Cow::Owned);
+    }
+    let raw = data;
+    if raw.len() < hsize {
+        return Err(bad());
+    }
+    let count = read_uint(&raw[..hsize], format.big_endian);
+    let count = usize::try_from(count).map_err(|_| bad())?;
+    let body = raw.get(hsize..).ok_or_else(bad)?;
+    if count > body.len() {
+        return Err(bad());
+    }
+    Ok(Cow::Borrowed(&body[..count]))
+}
+
+/// Base64 block: header and data as one stream (VTK's uncompressed form), or as two streams
+/// (the header's own encoding then ends in `=`). `None` when truncated or corrupt.
+fn decode_base64(data: &[u8], hsize: usize, big_endian: bool) -> Option<Vec<u8>> {
+    let end = data.iter().position(|&c| c == b'<').unwrap_or(data.len());
+    let text: Vec<u8> = data[..end]
+        .iter()
+        .copied()
+        .filter(|c| !c.is_ascii_whitespace())
+        .collect();
+    let engine = &base64::engine::general_purpose::STANDARD;
+    let hchars = hsize.div_ceil(3) * 4;
+    let head = engine.decode(text.get(..hchars)?).ok()?;
+    let count = usize::try_from(read_uint(head.get(..hsize)?, big_endian)).ok()?;
+    let separate = text[hchars - 1] == b'=';
+    let (start, chars) = if separate {
+        (hchars, count.div_ceil(3).checked_mul(4)?)
+    } else {
+        (0, count.checked_add(hsize)?.div_ceil(3).checked_mul(4)?)
+    };
+    let mut out = engine
+        .decode(text.get(start..start.checked_add(chars)?)?)
+        .ok()?;
+    let skip = if separate { 0 } else { hsize };
+    if out.len() < skip + count {
+        return None;
+    }
+    out.truncate(skip + count);
+    out.drain(..skip);
+    Some(out)
+}
+
+fn read_uint(b: &[u8], big_endian: bool) -> u64 {
+    let mut v = 0u64;
+    for k in 0..b.len() {
+        let byte = if big_endian { b[k] } else { b[b.len() - 1 - k] };
+        v = (v << 8) | u64::from(byte);
+    }
+    v
+}
+
+/// Convert raw elements of VTK type `ty` to f64 (trailing partial elements are dropped; the
+/// caller's count check reports them).
+pub(crate) fn convert(raw: &[u8], ty: &str, big_endian: bool) -> Vec<f64> {
+    let size = element_size(ty).unwrap_or(8);
+    raw.chunks_exact(size)
+        .map(|c| {
+            let mut b = [0u8; 8];
+            if big_endian {
+                b[..size].copy_from_slice(c);
+                b[..size].reverse();
+            } else {
+                b[..size].copy_from_slice(c);
+            }
+            let u = u64::from_le_bytes(b);
+            match ty {
+                "Int8" => (u as u8 as i8) as f64,
+                "UInt8" => (u as u8) as f64,
+                "Int16" => (u as u16 as i16) as f64,
+                "UInt16" => (u as u16) as f64,
+                "Int32" => (u as u32 as i32) as f64,
+                "UInt32" => (u as u32) as f64,
+                "Int64" => (u as i64) as f64,
+                "UInt64" => u as f64,
+                "Float32" => f32::from_bits(u as u32) as f64,
+                _ => f64::from_bits(u),
+            }
+        })
+        .collect()
+}
