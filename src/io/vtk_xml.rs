@@ -120,6 +120,16 @@ struct Format {
 
 /// Parse a `.vtu`/`.vtp` document held in memory; `path` is only used in messages.
 pub fn parse(bytes: &[u8], path: &Path) -> Result<PointSet, Error> {
+    if find(bytes, 0, b"<VTKFile").is_none() {
+        return Err(err(path, "not a VTK XML file (no <VTKFile> element)"));
+    }
+    let tail = bytes.trim_ascii_end();
+    if !tail.ends_with(b"</VTKFile>") {
+        return Err(err(
+            path,
+            "truncated file (it does not end with </VTKFile>)",
+        ));
+    }
     let tags = tags(bytes, path)?;
     let root = tags
         .iter()
