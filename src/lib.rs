@@ -20,6 +20,7 @@
 
 pub mod bench;
 pub mod cli;
+pub mod criterion;
 pub mod dim;
 pub mod error;
 pub mod generators;

@@ -3,6 +3,7 @@
 //! Exit codes (DESIGN.md §4): 0 success, 2 bad input or usage, 1 internal failure.
 
 mod bench;
+mod classify;
 mod input;
 mod kernels;
 mod moments;
@@ -30,6 +31,8 @@ enum Command {
     Kernels(kernels::Args),
     /// Compute the moments matrix and diagnostics of every particle of a file.
     Moments(moments::Args),
+    /// Classify every particle: free surface, low resolution, non-uniform, refine.
+    Classify(classify::Args),
     /// Throughput benchmarks.
     Bench(bench::Args),
     /// Run everything the project reproduces and write a report (default into out/).
@@ -49,6 +52,7 @@ pub fn run(args: impl IntoIterator<Item = impl Into<OsString> + Clone>) -> ExitC
     let result = match cli.command {
         Command::Kernels(a) => kernels::run(a),
         Command::Moments(a) => moments::run(a),
+        Command::Classify(a) => classify::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Reproduce(a) => reproduce::run(a),
     };

@@ -1,0 +1,74 @@
+//! `sphmoments classify`: moments diagnostics plus the adaptivity criterion's flags.
+
+use super::input::{InputArgs, write_output};
+use crate::criterion::{self, Params, SurfaceMethod};
+use crate::moments;
+use std::path::PathBuf;
+
+/// Arguments of `sphmoments classify`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    #[command(flatten)]
+    input: InputArgs,
+    /// Free-surface detector: `paper` (diagonal of the first-order block against its set
+    /// median), `marrone` (Marrone et al. 2010, λ_min and scan region) or `both` (surface where
+    /// both agree; both sets of columns are written).
+    #[arg(long, default_value = "paper", value_parser = parse_method)]
+    surface_method: SurfaceMethod,
+    /// Paper's method: surface when min_i M[1+i][1+i] < (1 − DROP)·median (dimensionless).
+    #[arg(long, value_name = "DROP", default_value_t = Params::default().surface_drop)]
+    surface_drop: f64,
+    /// Marrone: candidate threshold on λ_min (dimensionless; the published value is 0.75).
+    #[arg(long, value_name = "LAMBDA", default_value_t = Params::default().marrone_lambda_candidate)]
+    lambda_candidate: f64,
+    /// Marrone: λ_min at or below which a particle is surface without the scan test.
+    #[arg(long, value_name = "LAMBDA", default_value_t = Params::default().marrone_lambda_isolated)]
+    lambda_isolated: f64,
+    /// Low resolution when the truncation-corrected neighbour ratio is below 1 − DROP.
+    #[arg(long, value_name = "DROP", default_value_t = Params::default().resolution_drop)]
+    resolution_drop: f64,
+    /// Output file (.csv): the moments columns, then free_surface,low_resolution,nonuniform,
+    /// refine (0/1), surface_score,low_resolution_score,nonuniform_score, then the input's
+    /// other columns.
+    #[arg(short, long, value_name = "FILE")]
+    output: PathBuf,
+}
+
+fn parse_method(s: &str) -> Result<SurfaceMethod, String> {
+    SurfaceMethod::from_name(s).map_err(|e| e.to_string())
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    match args.input.dim {
+        2 => run_dim::<2>(&args),
+        _ => run_dim::<3>(&args),
+    }
+}
+
+fn run_dim<const D: usize>(args: &Args) -> anyhow::Result<()> {
+    let input = args.input.load::<D>()?;
+    let params = Params {
+        surface_method: args.surface_method,
+        surface_drop: args.surface_drop,
+        marrone_lambda_candidate: args.lambda_candidate,
+        marrone_lambda_isolated: args.lambda_isolated,
+        resolution_drop: args.resolution_drop,
+        ..Params::default()
+    };
+    let diag = moments::compute(&input.positions, &input.volumes, &input.kernel, false)?;
+    let c = criterion::classify(&input.positions, &diag, args.input.h, &params)?;
+    let mut table = diag.to_table(&input.positions);
+    c.append_to(&mut table);
+    write_output(&args.output, table, input.extra)?;
+    let n = diag.len().max(1) as f64;
+    let names = ["free_surface", "low_resolution", "nonuniform", "refine"];
+    for (name, count) in names.iter().zip(c.counts()) {
+        eprintln!(
+            "{name}: {count} of {} ({:.2} %)",
+            diag.len(),
+            100.0 * count as f64 / n
+        );
+    }
+    eprintln!("{} particles -> {}", diag.len(), args.output.display());
+    Ok(())
+}
