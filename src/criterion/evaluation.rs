@@ -99,7 +99,7 @@ impl Score {
 
     /// True when recall ≥ 0.98 and FPR ≤ 1 % (a missing class counts as met).
     pub fn meets_target(&self) -> bool {
-        !(self.recall < 0.98) && !(self.fpr > 0.01)
+        (self.recall.is_nan() || self.recall >= 0.98) && (self.fpr.is_nan() || self.fpr <= 0.01)
     }
 }
 

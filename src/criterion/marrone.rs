@@ -39,7 +39,7 @@ pub fn surface<const D: usize>(
         .map(|s| {
             let a = order[s] as usize;
             let lambda = diag.lambda_min[a];
-            let f = if !(lambda > p.marrone_lambda_isolated) {
+            let f = if lambda.is_nan() || lambda <= p.marrone_lambda_isolated {
                 true
             } else if lambda <= p.marrone_lambda_candidate {
                 match normal::<D>(diag, a, h) {

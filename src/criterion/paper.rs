@@ -47,12 +47,14 @@ pub fn surface(
 ) -> (SurfaceResult, RobustStat) {
     let d = min_diagonal(diag);
     let e = imbalance(diag, h);
-    let first: Vec<bool> = d.iter().map(|&x| !(x >= 1.0 - drop)).collect();
+    let first: Vec<bool> = d.iter().map(|&x| x.is_nan() || x < 1.0 - drop).collect();
     let stat = RobustStat::of(&d, |a| !first[a], 1.0);
     let flag = d
         .iter()
         .zip(&e)
-        .map(|(&x, &ea)| !(x >= (1.0 - drop) * stat.median) && !(ea <= min_imbalance))
+        .map(|(&x, &ea)| {
+            (x.is_nan() || x < (1.0 - drop) * stat.median) && (ea.is_nan() || ea > min_imbalance)
+        })
         .collect();
     let score = d.iter().map(|&x| 1.0 - x / stat.median).collect();
     (SurfaceResult { flag, score }, stat)
@@ -81,7 +83,7 @@ pub fn imbalance(diag: &Diagnostics, h: f64) -> Vec<f64> {
 /// 3D: removed V(s) = π(1−s)²(2+s)/3 of 4π/3, first moment π(1−s²)²h/4. Then
 /// e_cut = moment/(remaining measure) · (d+1)/d. f ≤ 0 gives 0; s is found by bisection.
 pub fn cut_imbalance(f: f64, dim: usize) -> f64 {
-    if !(f > 0.0) {
+    if f.is_nan() || f <= 0.0 {
         return 0.0;
     }
     let f = f.min(0.999);

@@ -2,7 +2,7 @@
 
 use super::{Evaluated, Score};
 use crate::criterion::cases::{self, Arrangement};
-use crate::criterion::{Params, classify, marrone, paper};
+use crate::criterion::{Params, SurfaceMethod, classify, marrone, paper};
 use crate::error::Error;
 use crate::kernel::Kernel;
 use crate::moments;
@@ -75,9 +75,7 @@ pub fn is_lattice_or_jitter(a: Arrangement) -> bool {
 }
 
 /// The cases a sweep runs over, per subset (thin films score recall only: no interior).
-fn subsets<'a, const D: usize>(
-    cases: &'a [Evaluated<D>],
-) -> Vec<(&'static str, Vec<&'a Evaluated<D>>)> {
+fn subsets<const D: usize>(cases: &[Evaluated<D>]) -> Vec<(&'static str, Vec<&Evaluated<D>>)> {
     let keep = |_: &&Evaluated<D>| true;
     vec![
         (
@@ -198,15 +196,22 @@ fn resolution_scores<const D: usize>(
             let h = ratio * t.case.dx;
             let kernel = Kernel::<D>::new(cfg.kernel, h)?;
             let diag = moments::compute(&t.case.positions, &t.case.volumes, &kernel, false)?;
-            let p = Params {
-                resolution_drop: drop,
-                ..Params::default()
-            };
-            let c = classify(&t.case.positions, &diag, h, &p)?;
-            let score = Score::of(&c.low_resolution, |a| {
-                (t.case.depth[a] > h && t.interface_distance[a] > h).then_some(t.coarse[a])
-            });
-            out.push((format!("{D}D jitter {jitter} h/dx {ratio}"), score));
+            for method in [SurfaceMethod::Paper, SurfaceMethod::Marrone] {
+                let p = Params {
+                    resolution_drop: drop,
+                    surface_method: method,
+                    ..Params::default()
+                };
+                let c = classify(&t.case.positions, &diag, h, &p)?;
+                let score = Score::of(&c.low_resolution, |a| {
+                    (t.case.depth[a] > h && t.interface_distance[a] > h).then_some(t.coarse[a])
+                });
+                let name = format!(
+                    "{D}D jitter {jitter} h/dx {ratio}, surface: {}",
+                    method.name()
+                );
+                out.push((name, score));
+            }
         }
     }
     Ok(out)
