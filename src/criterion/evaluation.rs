@@ -306,7 +306,9 @@ pub fn run(out_dir: &Path) -> Result<Section, Error> {
     section.figures.push((
         fig,
         "Particles coloured by flag (Wendland C2, h/dx = 3): surface by the paper's method and \
-         by Marrone's, refine (low resolution or non-uniform) on a two-resolution block"
+         by Marrone's (top, middle); all flags on a two-resolution block (bottom), where the \
+         paper's detector takes the coarse half (h = 1.5 of its spacing) for surface and \
+         Marrone's scan test does not"
             .into(),
     ));
     Ok(section)

@@ -85,19 +85,21 @@ pub fn flags(out_dir: &Path, cfg: &Config, params: &Params) -> Result<PathBuf, E
     let h = 3.0 * t.case.dx;
     let kernel = Kernel::<2>::new(cfg.kernel, h)?;
     let diag = moments::compute(&t.case.positions, &t.case.volumes, &kernel, false)?;
-    let c = classify(&t.case.positions, &diag, h, params)?;
-    charts.push(chart(
-        "two resolutions (right half 2 dx), jitter 0.1",
-        &t.case.positions,
-        &bulk_groups(&c),
-    ));
-    let e = Evaluated::<2>::new(Arrangement::Jitter25, Shape::Ball, 3.0, &small)?;
-    let c = classify(&e.case.positions, &e.diag, e.h, params)?;
-    charts.push(chart(
-        "disk, jitter 0.25 dx: all flags",
-        &e.case.positions,
-        &bulk_groups(&c),
-    ));
+    for method in [SurfaceMethod::Paper, SurfaceMethod::Marrone] {
+        let p = Params {
+            surface_method: method,
+            ..*params
+        };
+        let c = classify(&t.case.positions, &diag, h, &p)?;
+        charts.push(chart(
+            &format!(
+                "two resolutions (right half 2 dx), jitter 0.1: surface by {}",
+                method.name()
+            ),
+            &t.case.positions,
+            &bulk_groups(&c),
+        ));
+    }
     let stem = out_dir.join("criterion_flags");
     plot::save_grid(
         &charts,
