@@ -256,3 +256,41 @@ fn generated_sets_have_the_stated_spacing() {
         .count();
     assert!(uncovered < 100, "{uncovered} of 10000 probes uncovered");
 }
+
+#[test]
+fn both_methods_find_a_cartesian_cube_exactly_and_normals_point_out() {
+    let cfg = small();
+    for ratio in [2.0, 3.0] {
+        let e = Evaluated::<3>::new(Arrangement::Cartesian, Shape::Block, ratio, &cfg).unwrap();
+        let ([p, m, _], _) = e.surface_scores(&Params::default()).unwrap();
+        for s in [p, m] {
+            assert_eq!((s.recall, s.fpr), (1.0, 0.0), "h/dx {ratio}: {s:?}");
+        }
+    }
+    // the normal of the centre of the bottom face is −z (mirror symmetry in x and y)
+    let pos = sphmoments::generators::cartesian::<3>(1.0, [9.0, 9.0, 9.0]).unwrap();
+    let k = Kernel::<3>::new(KernelKind::WendlandC2, 3.0).unwrap();
+    let d = moments::compute(&pos, &vec![1.0; pos.len()], &k, false).unwrap();
+    let a = pos.iter().position(|p| *p == [4.5, 4.5, 0.5]).unwrap();
+    let n = marrone::normal::<3>(&d, a, 3.0).unwrap();
+    assert!(
+        n[0].abs() < 1e-6 && n[1].abs() < 1e-6 && (n[2] + 1.0).abs() < 1e-9,
+        "{n:?}"
+    );
+}
+
+#[test]
+fn paper_flag_is_its_score_above_the_drop() {
+    let cfg = small();
+    let e = Evaluated::<2>::new(Arrangement::Jitter25, Shape::Ball, 3.0, &cfg).unwrap();
+    let c = classify(&e.case.positions, &e.diag, e.h, &Params::default()).unwrap();
+    for (f, s) in c.free_surface.iter().zip(&c.surface_score) {
+        assert_eq!(*f, *s > 0.2, "score {s}");
+    }
+    // the reference is the bulk median of D, close to the continuum value 1
+    assert!(
+        (c.stats.diagonal.median - 1.0).abs() < 0.1,
+        "{:?}",
+        c.stats.diagonal
+    );
+}
