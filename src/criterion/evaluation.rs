@@ -244,15 +244,21 @@ pub struct SurfaceRow {
 }
 
 /// Every arrangement × shape × ratio case of dimension D, with diagnostics.
+/// A progress bar on stderr (hidden when stderr is not a terminal).
 pub fn all_cases<const D: usize>(cfg: &Config) -> Result<Vec<Evaluated<D>>, Error> {
+    let total = Arrangement::ALL.len() * Shape::ALL.len() * cfg.ratios.len();
+    let bar = indicatif::ProgressBar::new(total as u64)
+        .with_message(format!("criterion evaluation, {D}D sets"));
     let mut out = Vec::new();
     for arrangement in Arrangement::ALL {
         for shape in Shape::ALL {
             for &ratio in &cfg.ratios {
                 out.push(Evaluated::<D>::new(arrangement, shape, ratio, cfg)?);
+                bar.inc(1);
             }
         }
     }
+    bar.finish_and_clear();
     Ok(out)
 }
 
