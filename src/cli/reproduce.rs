@@ -45,6 +45,10 @@ fn steps() -> Vec<Step> {
             title: "Moments of built-in grids",
             run: grids_section,
         },
+        Step {
+            title: "Adaptivity criterion: evaluation on generated sets",
+            run: |out| Ok(crate::criterion::evaluation::run(out)?),
+        },
     ]
 }
 
