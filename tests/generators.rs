@@ -336,3 +336,163 @@ fn invalid_parameters_are_errors() {
     assert!(lattice::<3>(LatticeKind::Cartesian, 1e-5, [0.0; 3], [1.0; 3]).is_err());
     assert!(poisson_disk::<2>([0.0; 2], [1.0; 2], f64::NAN, 1).is_err());
 }
+
+mod cli {
+    use std::process::Command;
+
+    fn generate(args: &[&str]) -> std::process::Output {
+        Command::new(env!("CARGO_BIN_EXE_sphmoments"))
+            .arg("generate")
+            .args(args)
+            .output()
+            .unwrap()
+    }
+
+    #[test]
+    fn same_seed_gives_the_same_bytes_and_another_seed_does_not() {
+        let dir = tempfile::tempdir().unwrap();
+        let f = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+        let common = [
+            "poisson",
+            "--dim",
+            "2",
+            "--dx",
+            "0.05",
+            "--extent",
+            "1,0.5",
+            "--free-surface",
+            "hole:0.5,0.25:0.1",
+            "--remove-fraction",
+            "0.1",
+            "--add-fraction",
+            "0.02",
+            "--add-min-dist",
+            "0.01",
+        ];
+        for (name, seed) in [("a.csv", "3"), ("b.csv", "3"), ("c.csv", "4")] {
+            let out = generate(&[&common[..], &["--seed", seed, "-o", &f(name)]].concat());
+            assert!(
+                out.status.success(),
+                "{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+        let read = |n: &str| std::fs::read(f(n)).unwrap();
+        assert_eq!(read("a.csv"), read("b.csv"));
+        assert_ne!(read("a.csv"), read("c.csv"));
+        // the file reads back as particles with volumes, none inside the hole
+        let p =
+            sphmoments::io::csv::read_particles::<2>(std::path::Path::new(&f("a.csv"))).unwrap();
+        assert!(p.volumes.is_some());
+        assert!(
+            p.positions
+                .iter()
+                .all(|x| (x[0] - 0.5).hypot(x[1] - 0.25) > 0.1)
+        );
+    }
+
+    #[test]
+    fn lattice_file_has_the_lattice_count() {
+        let dir = tempfile::tempdir().unwrap();
+        let out_file = dir.path().join("c.csv");
+        let o = out_file.to_str().unwrap();
+        let out = generate(&[
+            "cartesian",
+            "--dim",
+            "3",
+            "--dx",
+            "0.1",
+            "--extent",
+            "1,0.5,0.3",
+            "-o",
+            o,
+        ]);
+        assert!(out.status.success());
+        let text = std::fs::read_to_string(&out_file).unwrap();
+        assert_eq!(
+            text.lines().next().unwrap(),
+            "x,y,z,volume,spacing,boundary_distance"
+        );
+        assert_eq!(text.lines().count(), 1 + 150);
+    }
+
+    #[test]
+    fn bad_input_exits_with_2_and_one_line() {
+        let dir = tempfile::tempdir().unwrap();
+        let csv = dir.path().join("x.csv");
+        let c = csv.to_str().unwrap();
+        let vtu = dir.path().join("x.vtu");
+        let cases: Vec<Vec<&str>> = vec![
+            vec![
+                "fcc", "--dim", "2", "--dx", "0.1", "--extent", "1,1", "-o", c,
+            ],
+            vec![
+                "cartesian",
+                "--dim",
+                "3",
+                "--dx",
+                "0.1",
+                "--extent",
+                "1,1",
+                "-o",
+                c,
+            ],
+            vec![
+                "cartesian",
+                "--dim",
+                "2",
+                "--dx",
+                "-1",
+                "--extent",
+                "1,1",
+                "-o",
+                c,
+            ],
+            vec![
+                "cartesian",
+                "--dim",
+                "2",
+                "--dx",
+                "0.1",
+                "--extent",
+                "1,1",
+                "--free-surface",
+                "cone:1:2",
+                "-o",
+                c,
+            ],
+            vec![
+                "cartesian",
+                "--dim",
+                "2",
+                "--dx",
+                "0.1",
+                "--extent",
+                "1,1",
+                "--remove-fraction",
+                "1.5",
+                "-o",
+                c,
+            ],
+            vec![
+                "cartesian",
+                "--dim",
+                "2",
+                "--dx",
+                "0.1",
+                "--extent",
+                "1,1",
+                "-o",
+                vtu.to_str().unwrap(),
+            ],
+        ];
+        for args in cases {
+            let out = generate(&args);
+            assert_eq!(out.status.code(), Some(2), "{args:?}");
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+            assert!(err.starts_with("error: "), "{err}");
+        }
+        assert!(!csv.exists() && !vtu.exists());
+    }
+}

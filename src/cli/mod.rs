@@ -3,6 +3,7 @@
 //! Exit codes (DESIGN.md §4): 0 success, 2 bad input or usage, 1 internal failure.
 
 mod bench;
+mod generate;
 mod input;
 mod kernels;
 mod moments;
@@ -28,6 +29,8 @@ struct Cli {
 enum Command {
     /// Print the kernel table (name, α_d, μ̂₂, c_K) and optionally write W and dW/dr curves.
     Kernels(kernels::Args),
+    /// Generate a particle arrangement (lattice, jittered, Poisson-disk; with modifiers).
+    Generate(generate::Args),
     /// Compute the moments matrix and diagnostics of every particle of a file.
     Moments(moments::Args),
     /// Throughput benchmarks.
@@ -48,6 +51,7 @@ pub fn run(args: impl IntoIterator<Item = impl Into<OsString> + Clone>) -> ExitC
     };
     let result = match cli.command {
         Command::Kernels(a) => kernels::run(a),
+        Command::Generate(a) => generate::run(a),
         Command::Moments(a) => moments::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Reproduce(a) => reproduce::run(a),

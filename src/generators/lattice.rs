@@ -98,11 +98,25 @@ pub fn jittered<const D: usize>(
     amplitude_fraction: f64,
     seed: u64,
 ) -> Result<ParticleSet<D>, Error> {
-    fraction("jitter amplitude (fraction of dx)", amplitude_fraction)?;
     let mut set = lattice(kind, dx, lo, hi)?;
-    jitter(&mut set.positions, amplitude_fraction * dx, seed);
-    set.refresh_boundary_distance();
+    set.jitter_relative(amplitude_fraction, seed)?;
     Ok(set)
+}
+
+impl<const D: usize> ParticleSet<D> {
+    /// Displace every coordinate of particle i uniformly by up to `fraction`·spacing_i
+    /// (0 ≤ fraction < 1), seeded; on a uniform set this draws exactly what [`jitter`] draws.
+    pub fn jitter_relative(&mut self, fraction_of_spacing: f64, seed: u64) -> Result<(), Error> {
+        fraction("jitter amplitude (fraction of dx)", fraction_of_spacing)?;
+        let mut rng = Pcg64::seed_from_u64(seed);
+        for (p, s) in self.positions.iter_mut().zip(&self.spacing) {
+            for x in p.iter_mut() {
+                *x += fraction_of_spacing * s * (2.0 * rng.random::<f64>() - 1.0);
+            }
+        }
+        self.refresh_boundary_distance();
+        Ok(())
+    }
 }
 
 /// Two resolutions with the same h (the paper's "low spatial resolution"): the left half of the

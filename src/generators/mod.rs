@@ -24,10 +24,12 @@ mod lattice;
 mod modify;
 mod poisson;
 mod shape;
+mod spec;
 
 pub use lattice::{LatticeKind, cartesian, jitter, jittered, lattice, two_resolution};
 pub use poisson::poisson_disk;
 pub use shape::{Region, Shape};
+pub use spec::{Arrangement, FreeSurface, Spec};
 
 use crate::error::Error;
 use crate::io::{Column, Table};
