@@ -29,5 +29,6 @@ pub mod moments;
 pub mod neighbors;
 pub mod plot;
 pub mod report;
+pub mod study;
 
 pub use error::{Error, Result};

@@ -92,6 +92,22 @@ pub struct Chart {
     pub y_range: Option<(f64, f64)>,
     /// Equal scaling of x and y (for particle plots).
     pub equal_aspect: bool,
+    /// Corner of the plot area holding the legend.
+    pub legend_position: LegendPosition,
+}
+
+/// Where the legend sits inside the plot area.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LegendPosition {
+    /// Upper right corner (the default).
+    #[default]
+    UpperRight,
+    /// Upper left corner.
+    UpperLeft,
+    /// Lower right corner.
+    LowerRight,
+    /// Lower left corner.
+    LowerLeft,
 }
 
 /// The palette: colour-blind-friendly (Okabe–Ito) followed by a few extra colours.
@@ -136,6 +152,7 @@ impl Chart {
             x_range: None,
             y_range: None,
             equal_aspect: false,
+            legend_position: LegendPosition::UpperRight,
         }
     }
 
@@ -249,7 +266,12 @@ impl Chart {
                 .label_font(("sans-serif", fs(13.0)))
                 .background_style(WHITE.mix(0.85))
                 .border_style(BLACK.mix(0.5))
-                .position(SeriesLabelPosition::UpperRight)
+                .position(match self.legend_position {
+                    LegendPosition::UpperRight => SeriesLabelPosition::UpperRight,
+                    LegendPosition::UpperLeft => SeriesLabelPosition::UpperLeft,
+                    LegendPosition::LowerRight => SeriesLabelPosition::LowerRight,
+                    LegendPosition::LowerLeft => SeriesLabelPosition::LowerLeft,
+                })
                 .draw()
                 .map_err(|e| e.to_string())?;
         }

@@ -8,6 +8,7 @@ mod input;
 mod kernels;
 mod moments;
 mod reproduce;
+mod study;
 
 use clap::{Parser, Subcommand};
 use std::ffi::OsString;
@@ -35,6 +36,8 @@ enum Command {
     Moments(moments::Args),
     /// Throughput benchmarks.
     Bench(bench::Args),
+    /// The paper's analysis on built-in particle sets: Figs. 1–4, tables, sweeps, report.md.
+    Study(study::Args),
     /// Run everything the project reproduces and write a report (default into out/).
     Reproduce(reproduce::Args),
 }
@@ -55,6 +58,7 @@ pub fn run(args: impl IntoIterator<Item = impl Into<OsString> + Clone>) -> ExitC
         Command::Moments(a) => moments::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Reproduce(a) => reproduce::run(a),
+        Command::Study(a) => study::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
