@@ -62,8 +62,8 @@ pub struct Args {
     /// to AXIS (x, y or z). Lengths in the unit of dx.
     #[arg(long, value_name = "SPEC", help_heading = "Modifiers")]
     free_surface: Vec<String>,
-    /// Rearrange the particles of the sub-box X0,Y0[,Z0],X1,Y1[,Z1] (length) at random,
-    /// at least 0.5·dx apart.
+    /// Rearrange the particles of the sub-box X0,Y0[,Z0],X1,Y1[,Z1] (length) at random
+    /// positions, at least --add-min-dist from all others.
     #[arg(long, value_name = "BOX", value_delimiter = ',', num_args = 1.., help_heading = "Modifiers")]
     perturb_region: Option<Vec<f64>>,
     /// Delete this fraction of the particles at random (0 ≤ F < 1).

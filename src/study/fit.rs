@@ -94,32 +94,52 @@ pub struct GradientRelation {
 
 /// δ(c) = sup |f′ + c ζ f| / sup |f′|.
 pub fn delta(kind: KernelKind, c: f64) -> f64 {
-    let max_df = zeta_grid()
-        .map(|z| kind.shape_derivative(z).abs())
-        .fold(0.0, f64::max);
-    zeta_grid()
-        .map(|z| (kind.shape_derivative(z) + c * z * kind.shape(z)).abs())
-        .fold(0.0, f64::max)
-        / max_df
+    Samples::new(kind).delta(c)
+}
+
+/// ζ, f(ζ) and f′(ζ) on the grid, sampled once.
+struct Samples {
+    z: Vec<f64>,
+    f: Vec<f64>,
+    df: Vec<f64>,
+    max_df: f64,
+}
+
+impl Samples {
+    fn new(kind: KernelKind) -> Self {
+        let z: Vec<f64> = zeta_grid().collect();
+        let f: Vec<f64> = z.iter().map(|&z| kind.shape(z)).collect();
+        let df: Vec<f64> = z.iter().map(|&z| kind.shape_derivative(z)).collect();
+        let max_df = df.iter().map(|d| d.abs()).fold(0.0, f64::max);
+        Self { z, f, df, max_df }
+    }
+
+    fn delta(&self, c: f64) -> f64 {
+        let worst = (0..self.z.len())
+            .map(|i| (self.df[i] + c * self.z[i] * self.f[i]).abs())
+            .fold(0.0, f64::max);
+        worst / self.max_df
+    }
 }
 
 /// The constants of `kind` in dimension `dim` (c_K depends on it; c(ζ) does not).
 pub fn gradient_relation(kind: KernelKind, dim: usize) -> GradientRelation {
+    let s = Samples::new(kind);
     // δ(c) is a maximum of |affine in c| functions: convex, so golden-section search finds c*.
     let (mut a, mut b) = (0.0f64, 60.0f64);
     let g = (5f64.sqrt() - 1.0) / 2.0;
-    for _ in 0..80 {
+    for _ in 0..60 {
         let c1 = b - g * (b - a);
         let c2 = a + g * (b - a);
-        if delta(kind, c1) <= delta(kind, c2) {
+        if s.delta(c1) <= s.delta(c2) {
             b = c2;
         } else {
             a = c1;
         }
     }
     let c_star = 0.5 * (a + b);
-    let c_min = zeta_grid()
-        .map(|z| c_of_zeta(kind, z))
+    let c_min = (0..s.z.len())
+        .map(|i| -s.df[i] / (s.z[i] * s.f[i]))
         .fold(f64::INFINITY, f64::min);
     GradientRelation {
         c_at_0: c_of_zeta(kind, 1e-9),
@@ -127,10 +147,8 @@ pub fn gradient_relation(kind: KernelKind, dim: usize) -> GradientRelation {
         c_half: c_of_zeta(kind, 0.5),
         c_k: kind.c_k(dim),
         c_star,
-        delta_star: delta(kind, c_star),
-        delta_ck: delta(kind, kind.c_k(dim)),
-        max_df: zeta_grid()
-            .map(|z| kind.shape_derivative(z).abs())
-            .fold(0.0, f64::max),
+        delta_star: s.delta(c_star),
+        delta_ck: s.delta(kind.c_k(dim)),
+        max_df: s.max_df,
     }
 }

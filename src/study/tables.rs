@@ -135,6 +135,22 @@ pub fn det_table(runs: &[CaseRun]) -> String {
     s
 }
 
+/// Over interior particles of every case with `kernel` in `dim`: (mean det_err,
+/// mean det_err_con, Pearson r between them).
+pub fn det_summary(runs: &[CaseRun], dim: usize, kernel: KernelKind) -> (f64, f64, f64) {
+    let pairs: Vec<(f64, f64)> = runs
+        .iter()
+        .filter(|r| r.dim == dim && r.kernel == kernel)
+        .flat_map(|r| det_pairs(r, true))
+        .collect();
+    let n = pairs.len().max(1) as f64;
+    (
+        pairs.iter().map(|p| p.0).sum::<f64>() / n,
+        pairs.iter().map(|p| p.1).sum::<f64>() / n,
+        line_fit(&pairs).r2.max(0.0).sqrt(),
+    )
+}
+
 /// (det_err, det_err_con) of every (interior, if asked) particle.
 fn det_pairs(r: &CaseRun, interior_only: bool) -> Vec<(f64, f64)> {
     let con = r.diag.det_err_con.as_deref().unwrap_or(&[]);

@@ -5,7 +5,9 @@ use super::cases::{CASE_NAMES, H_OVER_DX, spacing};
 use super::figures::Figure;
 use super::fit::gradient_relation;
 use super::sweeps::{Sweep, sweep_table};
-use super::tables::{det_table, gradient_table, max_asymmetry, measured_delta, slope_table};
+use super::tables::{
+    det_summary, det_table, gradient_table, max_asymmetry, measured_delta, slope_table,
+};
 use crate::kernel::KernelKind;
 use crate::report::Section;
 use std::fmt::Write as _;
@@ -26,6 +28,7 @@ fn slope(a: &Analysis, case: &str, dim: usize, kernel: KernelKind) -> (f64, f64)
 
 /// The report section.
 pub fn section(a: &Analysis, figures: Vec<Figure>, plot_seconds: f64) -> Section {
+    let start = std::time::Instant::now();
     let mut s = Section::new("Study: the moments matrix on generated particle sets");
     let mut md = String::new();
     let n_particles: usize = a
@@ -47,11 +50,7 @@ pub fn section(a: &Analysis, figures: Vec<Figure>, plot_seconds: f64) -> Section
         spacing(3),
         a.runs.len()
     );
-    let _ = writeln!(
-        md,
-        "Time: computation {:.2} s, figures {:.2} s.\n",
-        a.compute_seconds, plot_seconds
-    );
+    let intro_len = md.len();
     findings(a, &mut md);
     md.push_str("\n### Slope of M[1][0] against M[0][1] (x-parts) per kernel and dimension\n\n");
     md.push_str(
@@ -90,6 +89,14 @@ pub fn section(a: &Analysis, figures: Vec<Figure>, plot_seconds: f64) -> Section
         );
         md.push_str(&sweep_table(sw));
     }
+    let time = format!(
+        "Time: moments of all cases and sweeps {:.2} s, tables and text {:.2} s, figures \
+         (PNG + SVG) {:.2} s.\n\n",
+        a.compute_seconds,
+        start.elapsed().as_secs_f64(),
+        plot_seconds
+    );
+    md.insert_str(intro_len, &time);
     s.markdown = md;
     s.figures = figures;
     s
@@ -149,17 +156,34 @@ fn findings(a: &Analysis, md: &mut String) {
         max_asymmetry(&a.runs, 2),
         max_asymmetry(&a.runs, 3)
     );
-    md.push_str(
-        "**The cheap matrix tracks det_err (table below).** With c = c_K/h², det_err_con follows \
-         det_err closely on interior particles of every arrangement; the largest differences are \
-         at free surfaces, where the truncated support breaks the continuum argument behind c_K.\n\n",
+    let (e, ec, r) = det_summary(&a.runs, 2, wc2);
+    let r_min = [2, 3]
+        .iter()
+        .flat_map(|&d| KernelKind::ALL.iter().map(move |&k| (d, k)))
+        .map(|(d, k)| det_summary(&a.runs, d, k).2)
+        .fold(1.0, f64::min);
+    let _ = writeln!(
+        md,
+        "**The cheap matrix tracks det_err (table below).** With c = c_K/h², on interior \
+         particles of all 2D cases the mean det_err_con is {ec:.3e} against {e:.3e} for det_err \
+         (Wendland C2), Pearson r = {r:.4}; over every kernel and dimension r ≥ {r_min:.4}. The \
+         largest differences are at free surfaces, where the truncated support breaks the \
+         continuum argument behind c_K.\n"
     );
-    md.push_str(
-        "**(N_h, ‖Σr_ab‖) classes locate the surface (Fig. 2).** On the lattice with a hole the \
-         interior forms one class (full N_h, ‖Σr_ab‖ = 0); layers parallel to the box faces and \
-         the rim of the hole form classes of lower N_h and growing ‖Σr_ab‖, so the pair separates \
-         surface from bulk without the matrix.\n\n",
-    );
+    if let Some(fs) = a.get("free-surface", 2, wc2) {
+        let full = fs.diag.n_h.iter().copied().max().unwrap_or(0);
+        let bulk = (0..fs.len())
+            .filter(|&i| fs.diag.n_h[i] == full && fs.diag.sum_r[i] < 1e-9 * fs.h)
+            .count();
+        let _ = writeln!(
+            md,
+            "**(N_h, ‖Σr_ab‖) classes locate the surface (Fig. 2).** On the lattice with a hole \
+             the bulk forms one class ({bulk} of {} particles with N_h = {full}, ‖Σr_ab‖ = 0); \
+             layers parallel to the box faces and the rim of the hole form classes of lower N_h \
+             and larger ‖Σr_ab‖, so the pair separates surface from bulk without the matrix.\n",
+            fs.len()
+        );
+    }
     sweep_findings(&a.sweeps, md);
 }
 
