@@ -128,7 +128,7 @@ pub fn gradient_relation(kind: KernelKind, dim: usize) -> GradientRelation {
     // δ(c) is a maximum of |affine in c| functions: convex, so golden-section search finds c*.
     let (mut a, mut b) = (0.0f64, 60.0f64);
     let g = (5f64.sqrt() - 1.0) / 2.0;
-    for _ in 0..60 {
+    for _ in 0..100 {
         let c1 = b - g * (b - a);
         let c2 = a + g * (b - a);
         if s.delta(c1) <= s.delta(c2) {
