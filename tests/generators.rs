@@ -496,3 +496,35 @@ mod cli {
         assert!(!csv.exists() && !vtu.exists());
     }
 }
+
+#[test]
+fn spec_applies_modifiers_in_order_and_films_follow_the_lattice_layers() {
+    use sphmoments::generators::{Arrangement, FreeSurface, Spec};
+    let dx = 0.1;
+    let mut spec = Spec::new(Arrangement::Lattice(LatticeKind::Fcc), dx, vec![1.0; 3], 1);
+    spec.free_surface
+        .push(FreeSurface::Film { axis: 2, layers: 3 });
+    let set = spec.build::<3>().unwrap();
+    let mut zs: Vec<f64> = set.positions.iter().map(|p| p[2]).collect();
+    zs.sort_by(f64::total_cmp);
+    zs.dedup();
+    assert_eq!(zs.len(), 3);
+    // two resolutions, jittered by a fraction of each particle's own spacing
+    let mut spec = Spec::new(
+        Arrangement::Jittered { fraction: 0.2 },
+        0.05,
+        vec![1.0; 2],
+        2,
+    );
+    spec.two_resolution = Some(0.1);
+    spec.remove_fraction = 0.1;
+    let set = spec.build::<2>().unwrap();
+    let base = two_resolution::<2>(LatticeKind::Cartesian, 0.05, 0.1, [0.0; 2], [1.0; 2]).unwrap();
+    assert_eq!(
+        set.len(),
+        base.len() - (0.1 * base.len() as f64).round() as usize
+    );
+    assert_eq!(spec.build::<2>().unwrap(), set);
+    // a dimension mismatch is an error, not a panic
+    assert!(spec.build::<3>().is_err());
+}

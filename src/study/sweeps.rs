@@ -127,8 +127,13 @@ pub fn sweep_figure(s: &Sweep, out: &Path) -> Result<Figure, Error> {
     let mut charts = Vec::new();
     for (title, y, f) in quantities {
         let mut c = Chart::new(format!("{title} (interior)"), s.label, y);
-        c.legend_position = LegendPosition::UpperLeft;
         let per_kernel = title == "mean det_err";
+        // det_err falls with h/dx and grows with disorder: keep the legend off the curves
+        c.legend_position = match (per_kernel, s.stem == "sweep_h_over_dx") {
+            (true, true) => LegendPosition::UpperRight,
+            (true, false) => LegendPosition::LowerRight,
+            _ => LegendPosition::UpperLeft,
+        };
         for (k, kind) in KernelKind::ALL.iter().enumerate() {
             // N_h and ‖Σr‖ do not depend on the kernel (same support h): draw them once
             if !per_kernel && k > 0 {
