@@ -148,6 +148,13 @@ fn findings(a: &Analysis, md: &mut String) {
         worst.0.name(),
         if all_hold { "yes" } else { "no" }
     );
+    structure_findings(a, md);
+    sweep_findings(&a.sweeps, md);
+}
+
+/// Block symmetry, the cheap matrix and the (N_h, ‖Σr‖) classes.
+fn structure_findings(a: &Analysis, md: &mut String) {
+    let wc2 = KernelKind::WendlandC2;
     let _ = writeln!(
         md,
         "**The lower-right block is symmetric for radial kernels.** ∂_iW r^j = W′(r) r^i r^j / r \
@@ -184,7 +191,6 @@ fn findings(a: &Analysis, md: &mut String) {
             fs.len()
         );
     }
-    sweep_findings(&a.sweeps, md);
 }
 
 fn sweep_findings(sweeps: &[Sweep], md: &mut String) {
