@@ -417,11 +417,36 @@ mod cli {
     }
 
     #[test]
+    fn vtu_output_is_written_by_extension() {
+        let dir = tempfile::tempdir().unwrap();
+        let f = dir.path().join("c.vtu");
+        let o = f.to_str().unwrap();
+        let out = generate(&[
+            "hexagonal",
+            "--dim",
+            "2",
+            "--dx",
+            "0.1",
+            "--extent",
+            "1,1",
+            "-o",
+            o,
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8_lossy(&std::fs::read(&f).unwrap()).to_string();
+        assert!(text.contains("UnstructuredGrid") && text.contains("boundary_distance"));
+    }
+
+    #[test]
     fn bad_input_exits_with_2_and_one_line() {
         let dir = tempfile::tempdir().unwrap();
         let csv = dir.path().join("x.csv");
         let c = csv.to_str().unwrap();
-        let vtu = dir.path().join("x.vtu");
+        let vtu = dir.path().join("x.xyz");
         let cases: Vec<Vec<&str>> = vec![
             vec![
                 "fcc", "--dim", "2", "--dx", "0.1", "--extent", "1,1", "-o", c,

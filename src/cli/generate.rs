@@ -2,8 +2,7 @@
 
 use super::usage;
 use crate::generators::{Arrangement, FreeSurface, LatticeKind, ParticleSet, Spec};
-use crate::io::csv;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Arrangement names on the command line.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -38,7 +37,8 @@ pub struct Args {
     /// Seed of every random step (same seed ⇒ same file, byte for byte).
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Output file (.csv): x,y[,z],volume,spacing,boundary_distance.
+    /// Output file, format by extension (.csv, .vtu, …): columns x,y[,z], volume, spacing,
+    /// boundary_distance.
     #[arg(short, long, value_name = "FILE")]
     output: PathBuf,
     /// Jitter amplitude as a fraction of dx, for `jittered` (0 ≤ F < 1).
@@ -90,23 +90,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         2 => summary(spec.build::<2>()?),
         _ => summary(spec.build::<3>()?),
     };
-    write(&args.output, &table.0)?;
+    super::input::write_output(&args.output, table.0, crate::io::Table::default())?;
     println!("wrote {} particles to {}", table.1, args.output.display());
     Ok(())
 }
 
 fn summary<const D: usize>(set: ParticleSet<D>) -> (crate::io::Table, usize) {
     (set.to_table(), set.len())
-}
-
-fn write(path: &Path, table: &crate::io::Table) -> anyhow::Result<()> {
-    match path.extension().and_then(|e| e.to_str()) {
-        Some("csv") => Ok(csv::write_table(path, table)?),
-        _ => Err(usage(format!(
-            "{}: unsupported output format (use .csv)",
-            path.display()
-        ))),
-    }
 }
 
 /// Turn the flags into a [`Spec`], checking what the library cannot know (flag spellings).
