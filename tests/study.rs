@@ -185,3 +185,19 @@ fn study_command_writes_every_figure_and_the_report() {
     }
     assert!(report.contains("| 2 | gaussian | 18.0200 | 18.0000 |"));
 }
+
+#[test]
+fn run_into_gives_paths_relative_to_the_report_directory() {
+    let dir = tempfile::tempdir().unwrap();
+    let options = StudyOptions {
+        progress: false,
+        sweeps: false,
+    };
+    let section = sphmoments::study::run_into(dir.path(), "study", &options).unwrap();
+    assert_eq!(section.figures.len(), 5);
+    for (path, caption) in &section.figures {
+        assert!(path.starts_with("study"), "{}", path.display());
+        assert!(dir.path().join(path).is_file(), "{}", path.display());
+        assert!(!caption.is_empty());
+    }
+}

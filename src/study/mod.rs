@@ -132,6 +132,17 @@ pub fn run(out_dir: &Path, options: &StudyOptions) -> Result<Section, Error> {
     Ok(section)
 }
 
+/// As [`run`], into `report_dir/subdir`, with figure paths relative to `report_dir`: the form a
+/// combined report (e.g. `sphmoments reproduce`) embeds, as one line
+/// `study::run_into(out, "study", &StudyOptions::default())`.
+pub fn run_into(report_dir: &Path, subdir: &str, options: &StudyOptions) -> Result<Section, Error> {
+    let mut section = run(&report_dir.join(subdir), options)?;
+    for (path, _) in &mut section.figures {
+        *path = Path::new(subdir).join(&*path);
+    }
+    Ok(section)
+}
+
 /// Draw every figure.
 fn draw(a: &Analysis, out: &Path) -> Result<Vec<figures::Figure>, Error> {
     let wc2 = KernelKind::WendlandC2;
