@@ -4,10 +4,12 @@
 
 mod bench;
 mod classify;
+mod generate;
 mod input;
 mod kernels;
 mod moments;
 mod reproduce;
+mod study;
 
 use clap::{Parser, Subcommand};
 use std::ffi::OsString;
@@ -29,12 +31,16 @@ struct Cli {
 enum Command {
     /// Print the kernel table (name, α_d, μ̂₂, c_K) and optionally write W and dW/dr curves.
     Kernels(kernels::Args),
+    /// Generate a particle arrangement (lattice, jittered, Poisson-disk; with modifiers).
+    Generate(generate::Args),
     /// Compute the moments matrix and diagnostics of every particle of a file.
     Moments(moments::Args),
     /// Classify every particle: free surface, low resolution, non-uniform, refine.
     Classify(classify::Args),
     /// Throughput benchmarks.
     Bench(bench::Args),
+    /// The paper's analysis on built-in particle sets: Figs. 1–4, tables, sweeps, report.md.
+    Study(study::Args),
     /// Run everything the project reproduces and write a report (default into out/).
     Reproduce(reproduce::Args),
 }
@@ -51,10 +57,12 @@ pub fn run(args: impl IntoIterator<Item = impl Into<OsString> + Clone>) -> ExitC
     };
     let result = match cli.command {
         Command::Kernels(a) => kernels::run(a),
+        Command::Generate(a) => generate::run(a),
         Command::Moments(a) => moments::run(a),
         Command::Classify(a) => classify::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Reproduce(a) => reproduce::run(a),
+        Command::Study(a) => study::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
