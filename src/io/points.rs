@@ -177,11 +177,11 @@ impl PointSet {
         src: &VolumeSource,
     ) -> Result<(Option<Vec<f64>>, Vec<usize>), Error> {
         let explicit_md = src.mass.is_some() || src.density.is_some();
-        if src.volume.is_some() || !explicit_md {
-            if let Some(v) = self.find(path, &src.volume, VOLUME_NAMES)? {
-                let vol = self.positive(path, v)?.to_vec();
-                return Ok((Some(vol), vec![v]));
-            }
+        if (src.volume.is_some() || !explicit_md)
+            && let Some(v) = self.find(path, &src.volume, VOLUME_NAMES)?
+        {
+            let vol = self.positive(path, v)?.to_vec();
+            return Ok((Some(vol), vec![v]));
         }
         let m = self.find(path, &src.mass, MASS_NAMES)?;
         let d = self.find(path, &src.density, DENSITY_NAMES)?;

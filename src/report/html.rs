@@ -37,8 +37,8 @@ fn wrap_pairs(s: &str, mark: &str, tag: &str) -> String {
     let mut out = String::new();
     for (k, p) in parts.iter().enumerate() {
         if k > 0 {
-            let pairs_closed = k % 2 == 0;
-            let last_unpaired = k == parts.len() - 1 && parts.len() % 2 == 0;
+            let pairs_closed = k.is_multiple_of(2);
+            let last_unpaired = k == parts.len() - 1 && parts.len().is_multiple_of(2);
             if last_unpaired {
                 out.push_str(mark);
             } else if pairs_closed {
