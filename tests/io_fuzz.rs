@@ -214,3 +214,22 @@ fn regression_inputs_do_not_panic() {
     }
     assert!(n > 0, "no regression inputs in {}", dir.display());
 }
+
+#[test]
+fn mutated_files_on_disk_never_panic_the_streaming_vtu_reader() {
+    // `vtk_xml::read` streams raw appended data from the file instead of parsing it in memory
+    let dir = tempfile::tempdir().unwrap();
+    let seed = &seeds()[0];
+    let mut rng = Rng(0x51_7cc1_b727_220a);
+    let path = dir.path().join("m.vtu");
+    for _ in 0..600 {
+        let input = mutate(seed, &mut rng);
+        std::fs::write(&path, &input).unwrap();
+        let r = catch_unwind(AssertUnwindSafe(|| {
+            if let Ok(set) = vtk_xml::read(&path) {
+                let _ = set.into_particles::<2>(&path, &VolumeSource::default());
+            }
+        }));
+        assert!(r.is_ok(), "panic on {:?}", String::from_utf8_lossy(&input));
+    }
+}

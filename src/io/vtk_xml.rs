@@ -9,6 +9,9 @@ use super::points::{Array, PointSet};
 use crate::error::Error;
 use base64::Engine;
 use std::borrow::Cow;
+use std::cell::RefCell;
+use std::fs::File;
+use std::io::{Read, Seek, SeekFrom};
 use std::path::Path;
 
 fn err(path: &Path, message: impl Into<String>) -> Error {
@@ -20,10 +23,108 @@ fn err(path: &Path, message: impl Into<String>) -> Error {
     }
 }
 
-/// Read the points and point data of a `.vtu` or `.vtp` file.
+/// Read the points and point data of a `.vtu` or `.vtp` file. Files with raw appended data
+/// are streamed: only the XML header is held, each array is read from its offset in turn.
 pub fn read(path: &Path) -> Result<PointSet, Error> {
-    let bytes = super::read_bytes(path)?;
-    parse(&bytes, path)
+    if path.is_dir() {
+        return Err(Error::io(
+            path,
+            std::io::Error::other("is a directory, expected a file"),
+        ));
+    }
+    let io_err = |e| Error::io(path, e);
+    let mut file = File::open(path).map_err(io_err)?;
+    let len = file.metadata().map_err(io_err)?.len();
+    let bar = super::progress::bytes(len, "reading");
+    let mut head = Vec::new();
+    let mut chunk = vec![0u8; 1 << 16];
+    let mut appended_at = None;
+    let split = loop {
+        let n = file.read(&mut chunk).map_err(io_err)?;
+        if n == 0 {
+            break None;
+        }
+        bar.inc(n as u64);
+        let from = head.len().saturating_sub(16);
+        head.extend_from_slice(&chunk[..n]);
+        if appended_at.is_none() {
+            appended_at = find(&head, from, b"<AppendedData");
+        }
+        if let Some(a) = appended_at
+            && let Some(u) = find(&head, a, b"_")
+        {
+            break Some((a, u));
+        }
+    };
+    let raw = split.filter(|&(a, u)| {
+        let tag = String::from_utf8_lossy(&head[a..u]);
+        tag.contains("encoding=\"raw\"") || tag.contains("encoding='raw'")
+    });
+    let Some((_, u)) = raw else {
+        file.read_to_end(&mut head).map_err(io_err)?;
+        bar.finish_and_clear();
+        return parse(&head, path);
+    };
+    file.seek(SeekFrom::Start(len.saturating_sub(64)))
+        .map_err(io_err)?;
+    let mut tail = Vec::new();
+    file.read_to_end(&mut tail).map_err(io_err)?;
+    if !tail.trim_ascii_end().ends_with(b"</VTKFile>") {
+        return Err(err(
+            path,
+            "truncated file (it does not end with </VTKFile>)",
+        ));
+    }
+    head.truncate(u + 1);
+    let source = RawFile {
+        file: RefCell::new(file),
+        start: (u + 1) as u64,
+        len,
+        bar,
+    };
+    let set = parse_with(&head, Some(&source), path);
+    source.bar.finish_and_clear();
+    set
+}
+
+/// Raw appended data read from the file on demand.
+struct RawFile {
+    file: RefCell<File>,
+    /// File offset of the first byte after `_`.
+    start: u64,
+    /// File length.
+    len: u64,
+    bar: indicatif::ProgressBar,
+}
+
+impl RawFile {
+    /// The block at `offset`: header, then that many bytes. `None` when it runs past the end.
+    fn block(&self, offset: u64, hsize: usize, big_endian: bool) -> Option<Vec<u8>> {
+        let pos = self.start.checked_add(offset)?;
+        if pos.checked_add(hsize as u64)? > self.len {
+            return None;
+        }
+        let mut f = self.file.borrow_mut();
+        f.seek(SeekFrom::Start(pos)).ok()?;
+        let mut header = [0u8; 8];
+        f.read_exact(&mut header[..hsize]).ok()?;
+        let count = read_uint(&header[..hsize], big_endian);
+        if pos + hsize as u64 + count > self.len {
+            return None;
+        }
+        let mut data = vec![0u8; usize::try_from(count).ok()?];
+        f.read_exact(&mut data).ok()?;
+        self.bar.inc(count);
+        Some(data)
+    }
+}
+
+/// Where the appended data of a file are.
+#[derive(Clone, Copy)]
+enum Appended<'a> {
+    None,
+    Memory(&'a [u8], bool),
+    File(&'a RawFile),
 }
 
 /// A start tag with its attributes; `body` is the text up to the next tag.
@@ -130,6 +231,10 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<PointSet, Error> {
             "truncated file (it does not end with </VTKFile>)",
         ));
     }
+    parse_with(bytes, None, path)
+}
+
+fn parse_with(bytes: &[u8], file: Option<&RawFile>, path: &Path) -> Result<PointSet, Error> {
     let tags = tags(bytes, path)?;
     let root = tags
         .iter()
@@ -157,7 +262,11 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<PointSet, Error> {
         big_endian: root.attr("byte_order") == Some("BigEndian"),
         header_u64: root.attr("header_type") == Some("UInt64"),
     };
-    let appended = appended_data(bytes, &tags, path)?;
+    let appended = match (file, appended_data(bytes, &tags, path)?) {
+        (Some(f), _) => Appended::File(f),
+        (None, Some((data, base64))) => Appended::Memory(data, base64),
+        (None, None) => Appended::None,
+    };
     let mut set = PointSet::default();
     let mut section = "";
     let mut piece_points = 0usize;
@@ -201,7 +310,7 @@ fn add_point_array(
     set: &mut PointSet,
     t: &Tag,
     format: &Format,
-    appended: Option<(&[u8], bool)>,
+    appended: Appended,
     piece_start: usize,
     path: &Path,
 ) -> Result<(), Error> {
@@ -274,12 +383,7 @@ fn element_size(ty: &str) -> Option<usize> {
 }
 
 /// The values of one `<DataArray>` as f64.
-fn values(
-    t: &Tag,
-    format: &Format,
-    appended: Option<(&[u8], bool)>,
-    path: &Path,
-) -> Result<Vec<f64>, Error> {
+fn values(t: &Tag, format: &Format, appended: Appended, path: &Path) -> Result<Vec<f64>, Error> {
     let name = t.attr("Name").unwrap_or("Points");
     let ty = t.attr("type").unwrap_or("");
     if element_size(ty).is_none() {
@@ -291,24 +395,7 @@ fn values(
     let raw = match t.attr("format") {
         Some("ascii") => return ascii_values(t.body, name, path),
         Some("binary") => decode_block(t.body, true, format, name, path)?.into_owned(),
-        Some("appended") => {
-            let (data, base64) = appended.ok_or_else(|| {
-                err(
-                    path,
-                    format!("array `{name}` is appended but the file has no AppendedData"),
-                )
-            })?;
-            let offset: usize = t
-                .attr("offset")
-                .and_then(|s| s.trim().parse().ok())
-                .filter(|&o| o <= data.len())
-                .ok_or_else(|| err(path, format!("array `{name}` has an invalid offset")))?;
-            return Ok(convert(
-                &decode_block(&data[offset..], base64, format, name, path)?,
-                ty,
-                format.big_endian,
-            ));
-        }
+        Some("appended") => return appended_values(t, format, appended, path),
         other => {
             return Err(err(
                 path,
@@ -365,6 +452,45 @@ fn decode_block<'a>(
         return Err(bad());
     }
     Ok(Cow::Borrowed(&body[..count]))
+}
+
+fn appended_values(
+    t: &Tag,
+    format: &Format,
+    appended: Appended,
+    path: &Path,
+) -> Result<Vec<f64>, Error> {
+    let name = t.attr("Name").unwrap_or("Points");
+    let ty = t.attr("type").unwrap_or("");
+    let offset: Option<usize> = t.attr("offset").and_then(|s| s.trim().parse().ok());
+    let bad_offset = || err(path, format!("array `{name}` has an invalid offset"));
+    match appended {
+        Appended::None => Err(err(
+            path,
+            format!("array `{name}` is appended but the file has no AppendedData"),
+        )),
+        Appended::Memory(data, base64) => {
+            let offset = offset.filter(|&o| o <= data.len()).ok_or_else(bad_offset)?;
+            let raw = decode_block(&data[offset..], base64, format, name, path)?;
+            Ok(convert(&raw, ty, format.big_endian))
+        }
+        Appended::File(f) => {
+            let hsize = if format.header_u64 { 8 } else { 4 };
+            let raw = f
+                .block(
+                    offset.ok_or_else(bad_offset)? as u64,
+                    hsize,
+                    format.big_endian,
+                )
+                .ok_or_else(|| {
+                    err(
+                        path,
+                        format!("array `{name}`: truncated or corrupt binary data"),
+                    )
+                })?;
+            Ok(convert(&raw, ty, format.big_endian))
+        }
+    }
 }
 
 /// Base64 block: header and data as one stream (VTK's uncompressed form), or as two streams
