@@ -389,3 +389,67 @@ fn named_arrays_select_volume_mass_and_density() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no point-data array `nope`"));
 }
+
+#[test]
+fn csv_columns_named_like_other_codes_give_the_volume() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let pos = lattice(9, 7, 0.1);
+    let (mut a, mut b, mut c) = (
+        String::from("x,y,volume\n"),
+        String::from("x,y,Mass,Rhop\n"),
+        String::from("x,y,mymass,myrho\n"),
+    );
+    for (k, p) in pos.iter().enumerate() {
+        let (m, rho) = (10.0 + k as f64, 1000.0 + (k % 3) as f64);
+        a.push_str(&format!("{},{},{}\n", p[0], p[1], m / rho));
+        b.push_str(&format!("{},{},{m},{rho}\n", p[0], p[1]));
+        c.push_str(&format!("{},{},{m},{rho}\n", p[0], p[1]));
+    }
+    for (name, text) in [("a.csv", a), ("b.csv", b), ("c.csv", c)] {
+        std::fs::write(d.join(name), text).unwrap();
+    }
+    let go = |input: &str, output: &str, extra: &[&str]| {
+        let (i, o) = (d.join(input), d.join(output));
+        let args = [
+            &[
+                "moments",
+                "-i",
+                s(&i),
+                "--dim",
+                "2",
+                "--h",
+                "0.3",
+                "-o",
+                s(&o),
+            ][..],
+            extra,
+        ]
+        .concat();
+        run_ok(&args);
+        csv_prefix(&d.join(output), 16)
+    };
+    let reference = go("a.csv", "ra.csv", &[]);
+    assert_same_lines(&reference, &go("b.csv", "rb.csv", &[]));
+    assert_same_lines(
+        &reference,
+        &go(
+            "c.csv",
+            "rc.csv",
+            &["--mass-from", "mymass", "--density-from", "myrho"],
+        ),
+    );
+    // without the names the last file has no volumes
+    let out = run(&[
+        "moments",
+        "-i",
+        s(&d.join("c.csv")),
+        "--dim",
+        "2",
+        "--h",
+        "0.3",
+        "-o",
+        s(&d.join("rd.csv")),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+}

@@ -206,9 +206,25 @@ fn read_csv<const D: usize>(
     let reader = progress::Reader::new(file, progress::bytes(size, "reading"));
     let mut p =
         csv::read_particles_from::<D>(std::io::BufReader::with_capacity(1 << 20, reader), path)?;
-    if *source == VolumeSource::default() {
-        return Ok(p);
+    let native = |e: &Option<String>, n: &str| e.as_deref().is_none_or(|x| x == n);
+    if p.volumes.is_some()
+        && native(&source.volume, "volume")
+        && native(&source.mass, "mass")
+        && native(&source.density, "density")
+    {
+        return Ok(p); // the CSV's own volume, or mass and density, columns
     }
+    // explicit names, else the recognised names of other codes (case-insensitive)
+    let pick = |t: &Table, explicit: &Option<String>, known: &[&str]| -> Option<String> {
+        match explicit {
+            Some(n) => Some(n.clone()),
+            None => t
+                .names
+                .iter()
+                .find(|n| known.iter().any(|k| n.eq_ignore_ascii_case(k)))
+                .cloned(),
+        }
+    };
     let take = |t: &mut Table, name: &str| -> Result<Vec<f64>, Error> {
         let i = t.names.iter().position(|n| n == name).ok_or_else(|| {
             Error::InvalidInput(format!("{}: no column `{name}`", path.display()))
@@ -231,12 +247,36 @@ fn read_csv<const D: usize>(
             })
             .collect()
     };
-    if let Some(v) = &source.volume {
-        p.volumes = Some(take(&mut p.extra, v)?);
+    let explicit_md = source.mass.is_some() || source.density.is_some();
+    let volume = if explicit_md {
+        None
     } else {
-        let m = take(&mut p.extra, source.mass.as_deref().unwrap_or("mass"))?;
-        let r = take(&mut p.extra, source.density.as_deref().unwrap_or("density"))?;
-        p.volumes = Some(m.iter().zip(&r).map(|(m, r)| m / r).collect());
+        pick(&p.extra, &source.volume, points::VOLUME_NAMES)
+    };
+    if let Some(v) = volume {
+        p.volumes = Some(take(&mut p.extra, &v)?);
+        return Ok(p);
+    }
+    let mass = pick(&p.extra, &source.mass, points::MASS_NAMES);
+    let density = pick(&p.extra, &source.density, points::DENSITY_NAMES);
+    match (mass, density) {
+        (Some(m), Some(r)) => {
+            let m = take(&mut p.extra, &m)?;
+            let r = take(&mut p.extra, &r)?;
+            p.volumes = Some(m.iter().zip(&r).map(|(m, r)| m / r).collect());
+        }
+        (m, _) if explicit_md => {
+            let missing = if m.is_none() {
+                "mass (--mass-from)"
+            } else {
+                "density (--density-from)"
+            };
+            return Err(Error::InvalidInput(format!(
+                "{}: no {missing} column",
+                path.display()
+            )));
+        }
+        _ => {}
     }
     Ok(p)
 }
