@@ -272,6 +272,36 @@ fn dualsphysics_style_legacy_vtk_is_analysed_like_the_equivalent_csv() {
             &csv_prefix(&d.join("a.csv"), 16),
             &csv_prefix(&d.join("b.csv"), 16),
         );
+        // classify reads the same file the same way: identical flags, and the block's outer
+        // layer (66 of the 20 × 15 particles) is free surface
+        for (input, out) in [("p.vtk", "fa.csv"), ("ref.csv", "fb.csv")] {
+            run_ok(
+                &[
+                    &["classify", "-i", s(&d.join(input)), "-o", s(&d.join(out))][..],
+                    &base,
+                ]
+                .concat(),
+            );
+        }
+        let flags = |f: &str| -> Vec<String> {
+            let text = std::fs::read_to_string(d.join(f)).unwrap();
+            let mut lines = text.lines();
+            let names: Vec<&str> = lines.next().unwrap().split(',').collect();
+            let cols: Vec<usize> = ["free_surface", "low_resolution", "nonuniform", "refine"]
+                .iter()
+                .map(|n| names.iter().position(|m| m == n).expect("flag column"))
+                .collect();
+            lines
+                .map(|l| {
+                    let v: Vec<&str> = l.split(',').collect();
+                    cols.iter().map(|&c| v[c]).collect::<Vec<_>>().join(",")
+                })
+                .collect()
+        };
+        let (fa, fb) = (flags("fa.csv"), flags("fb.csv"));
+        assert_eq!(fa, fb);
+        let surface = fa.iter().filter(|r| r.starts_with('1')).count();
+        assert!(surface >= 66, "outer layer flagged: {surface}");
         // carried through: Idp and the three Vel components; Mass and Rhop became the volume
         let header = std::fs::read_to_string(d.join("a.csv")).unwrap();
         assert!(
