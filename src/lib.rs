@@ -19,6 +19,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod bench;
+pub mod case;
 pub mod cli;
 pub mod dim;
 pub mod error;
@@ -29,5 +30,6 @@ pub mod moments;
 pub mod neighbors;
 pub mod plot;
 pub mod report;
+pub mod solver;
 
 pub use error::{Error, Result};

@@ -27,6 +27,15 @@ enum What {
         #[arg(long, default_value_t = 3)]
         repeat: usize,
     },
+    /// WCSPH steps of the Colagrossi dam break: particle-steps/s (walls counted), time split.
+    Solver {
+        /// Resolutions H/dx; several values: one row each.
+        #[arg(long, default_value = "50,100", value_delimiter = ',')]
+        resolution: Vec<f64>,
+        /// Steps timed per resolution (after one warm-up step).
+        #[arg(long, default_value_t = 200)]
+        steps: u64,
+    },
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -53,6 +62,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 let slope = ((b.t_cells + b.t_moments) / (a.t_cells + a.t_moments)).ln()
                     / (b.n as f64 / a.n as f64).ln();
                 println!("log-log slope of time vs N: {slope:.3} (1 = linear)");
+            }
+        }
+        What::Solver { resolution, steps } => {
+            println!("threads: {}", rayon::current_num_threads());
+            println!("{}", crate::solver::bench::table_header());
+            for &r in &resolution {
+                let b = crate::solver::bench::solver_benchmark(r, steps)?;
+                println!("{}", crate::solver::bench::table_row(&b));
             }
         }
     }

@@ -7,6 +7,7 @@ mod input;
 mod kernels;
 mod moments;
 mod reproduce;
+mod run;
 
 use clap::{Parser, Subcommand};
 use std::ffi::OsString;
@@ -32,6 +33,8 @@ enum Command {
     Moments(moments::Args),
     /// Throughput benchmarks.
     Bench(bench::Args),
+    /// Run a simulation case (TOML): snapshots, probes, summary, figures.
+    Run(run::Args),
     /// Run everything the project reproduces and write a report (default into out/).
     Reproduce(reproduce::Args),
 }
@@ -51,6 +54,7 @@ pub fn run(args: impl IntoIterator<Item = impl Into<OsString> + Clone>) -> ExitC
         Command::Moments(a) => moments::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Reproduce(a) => reproduce::run(a),
+        Command::Run(a) => run::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,379 @@
+//! Case files: versioned TOML (`version = 1`), unknown keys rejected, every error naming the key.
+//!
+//! A case describes a fluid column in an open tank of wall particles (dam break, hydrostatic
+//! tank). All quantities are SI. Layout (`cases/*.toml` are complete examples):
+//!
+//! ```toml
+//! version = 1
+//! name = "dambreak_colagrossi_2d"
+//! dimension = 2                         # 2 or 3; the last axis is vertical
+//! [geometry]
+//! tank = [3.2196, 1.8]                  # inner tank size (m), open at the top
+//! column_min = [0.0, 0.0]               # fluid block corners (m)
+//! column_max = [1.2, 0.6]
+//! walls = "free-slip"                   # or "no-slip"
+//! [fluid]
+//! rest_density = 1000.0                 # kg/m³
+//! gravity = 9.81                        # m/s², along −e_last
+//! speed_of_sound = 48.52                # m/s, ≥ 10 √(2 g H_column)
+//! [discretization]
+//! reference_length = 0.6                # m; dx = reference_length / resolution
+//! resolution = 50                       # reference_length / dx
+//! kernel = "wendland-c2"                # any of the seven kernels
+//! support_over_spacing = 3.0            # h / dx (h = support radius), default 3
+//! [numerics]                            # optional; defaults shown
+//! delta = 0.1                           # δ-SPH coefficient
+//! artificial_viscosity = 0.1            # Monaghan α
+//! cfl = 1.0                             # factor on the time-step limits
+//! max_density_deviation = 0.3           # stop when |ρ/ρ₀ − 1| exceeds it
+//! [output]
+//! end_time = 1.978                      # s
+//! output_interval = 0.0989              # s between snapshots
+//! probe_interval = 0.001                # s between probe samples
+//! moments = true                        # moments diagnostics and flags in snapshots
+//! [scaling]                             # dimensionless columns of probes.csv
+//! length = 0.6                          # L_ref (m): Z = x/L_ref, P = p/(ρ₀ g L_ref)
+//! time_factor = 1.0                     # T = t √(time_factor · g / L_ref)
+//! [[probe]]
+//! name = "P1"
+//! position = [3.2196, 0.12]             # m; clamped into the discretised tank
+//! ```
+
+use crate::error::Error;
+use crate::kernel::KernelKind;
+use crate::solver::adami2012::WallCondition;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The case-file format version this build reads.
+pub const VERSION: u32 = 1;
+
+/// A case file, as written (see the module docs for the keys and units).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseFile {
+    /// Format version, must be 1.
+    pub version: u32,
+    /// Case name (used in outputs).
+    pub name: String,
+    /// Dimension, 2 or 3.
+    pub dimension: usize,
+    /// Tank and fluid column.
+    pub geometry: GeometrySpec,
+    /// Fluid properties.
+    pub fluid: FluidSpec,
+    /// Resolution and kernel.
+    pub discretization: DiscretizationSpec,
+    /// Numerical coefficients.
+    #[serde(default)]
+    pub numerics: NumericsSpec,
+    /// Output times.
+    pub output: OutputSpec,
+    /// Dimensionless scalings.
+    pub scaling: ScalingSpec,
+    /// Pressure probes.
+    #[serde(default)]
+    pub probe: Vec<ProbeSpec>,
+}
+
+/// `[geometry]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeometrySpec {
+    /// Inner tank size (m), one value per axis.
+    pub tank: Vec<f64>,
+    /// Lower corner of the fluid column (m).
+    pub column_min: Vec<f64>,
+    /// Upper corner of the fluid column (m).
+    pub column_max: Vec<f64>,
+    /// Wall velocity condition (`free-slip` or `no-slip`).
+    pub walls: WallCondition,
+}
+
+/// `[fluid]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluidSpec {
+    /// ρ₀ (kg/m^D).
+    pub rest_density: f64,
+    /// |g| (m/s²), acting along the negative last axis.
+    pub gravity: f64,
+    /// c₀ (m/s).
+    pub speed_of_sound: f64,
+}
+
+/// `[discretization]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DiscretizationSpec {
+    /// Reference length (m); dx = reference_length / resolution.
+    pub reference_length: f64,
+    /// reference_length / dx.
+    pub resolution: f64,
+    /// Kernel name.
+    #[serde(default = "default_kernel")]
+    pub kernel: String,
+    /// h/dx with h the support radius (default 3).
+    #[serde(default = "default_support")]
+    pub support_over_spacing: f64,
+}
+
+fn default_kernel() -> String {
+    "wendland-c2".into()
+}
+
+fn default_support() -> f64 {
+    3.0
+}
+
+/// `[numerics]`, with the documented defaults.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NumericsSpec {
+    /// δ-SPH δ (0.1, Antuono et al. 2010).
+    pub delta: f64,
+    /// Monaghan α (0.1, the dam-break value of pysph and DualSPHysics).
+    pub artificial_viscosity: f64,
+    /// Factor on the time-step limits (1).
+    pub cfl: f64,
+    /// Stop when |ρ/ρ₀ − 1| exceeds it (0.3; weakly compressible flow stays near 0.01).
+    pub max_density_deviation: f64,
+}
+
+impl Default for NumericsSpec {
+    fn default() -> Self {
+        Self {
+            delta: 0.1,
+            artificial_viscosity: 0.1,
+            cfl: 1.0,
+            max_density_deviation: 0.3,
+        }
+    }
+}
+
+/// `[output]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// End time (s).
+    pub end_time: f64,
+    /// Time between snapshots (s).
+    pub output_interval: f64,
+    /// Time between probe samples (s).
+    pub probe_interval: f64,
+    /// Moments diagnostics and flags in the snapshots (default true).
+    #[serde(default = "default_true")]
+    pub moments: bool,
+}
+
+fn default_true() -> bool {
+    true
+}
+
+/// `[scaling]`: T = t √(time_factor g / length), Z = x / length, P = p / (ρ₀ g length).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScalingSpec {
+    /// Reference length (m).
+    pub length: f64,
+    /// Factor in the time scale (1 for Buchner's t√(g/H), 2 for Koshizuka–Oka's t√(2g/L)).
+    pub time_factor: f64,
+}
+
+/// `[[probe]]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProbeSpec {
+    /// Name (column `p_NAME` in probes.csv).
+    pub name: String,
+    /// Position (m).
+    pub position: Vec<f64>,
+}
+
+/// A validated case with its source.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Case {
+    /// The file's contents, validated.
+    pub file: CaseFile,
+    /// Where it was read from.
+    pub path: PathBuf,
+}
+
+impl Case {
+    /// Read and validate a case file.
+    pub fn load(path: &Path) -> Result<Self, Error> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        Self::parse(&text, path)
+    }
+
+    /// Parse and validate case text (`path` names it in errors).
+    pub fn parse(text: &str, path: &Path) -> Result<Self, Error> {
+        let config = |message: String| Error::Config {
+            path: path.to_path_buf(),
+            message,
+        };
+        let file: CaseFile =
+            toml::from_str(text).map_err(|e| config(e.to_string().trim_end().to_string()))?;
+        let case = Self {
+            file,
+            path: path.to_path_buf(),
+        };
+        case.validate().map_err(config)?;
+        Ok(case)
+    }
+
+    /// Apply command-line overrides (resolution = reference_length/dx, times in s) and validate.
+    pub fn with_overrides(
+        mut self,
+        resolution: Option<f64>,
+        end_time: Option<f64>,
+        output_interval: Option<f64>,
+    ) -> Result<Self, Error> {
+        if let Some(r) = resolution {
+            self.file.discretization.resolution = r;
+        }
+        if let Some(t) = end_time {
+            self.file.output.end_time = t;
+        }
+        if let Some(t) = output_interval {
+            self.file.output.output_interval = t;
+        }
+        self.validate().map_err(|message| Error::Config {
+            path: self.path.clone(),
+            message,
+        })?;
+        Ok(self)
+    }
+
+    /// The case as TOML text (for checkpoints and summaries).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(&self.file).unwrap_or_default()
+    }
+
+    /// Particle spacing dx (m).
+    pub fn spacing(&self) -> f64 {
+        self.file.discretization.reference_length / self.file.discretization.resolution
+    }
+
+    /// The kernel.
+    pub fn kernel(&self) -> KernelKind {
+        KernelKind::from_name(&self.file.discretization.kernel).unwrap_or(KernelKind::WendlandC2)
+    }
+
+    fn validate(&self) -> Result<(), String> {
+        let f = &self.file;
+        if f.version != VERSION {
+            return Err(format!(
+                "`version` = {} is not supported (this build reads version {VERSION})",
+                f.version
+            ));
+        }
+        if f.dimension != 2 && f.dimension != 3 {
+            return Err(format!("`dimension` must be 2 or 3, got {}", f.dimension));
+        }
+        let d = f.dimension;
+        let g = &f.geometry;
+        for (key, v) in [
+            ("tank", &g.tank),
+            ("column_min", &g.column_min),
+            ("column_max", &g.column_max),
+        ] {
+            if v.len() != d {
+                return Err(format!(
+                    "`geometry.{key}` needs {d} values (dimension = {d}), got {}",
+                    v.len()
+                ));
+            }
+            if v.iter().any(|x| !x.is_finite()) {
+                return Err(format!("`geometry.{key}` must be finite"));
+            }
+        }
+        for k in 0..d {
+            if !(g.tank[k] > 0.0) {
+                return Err(format!(
+                    "`geometry.tank` must be positive, got {:?}",
+                    g.tank
+                ));
+            }
+            if !(0.0 <= g.column_min[k]
+                && g.column_min[k] < g.column_max[k]
+                && g.column_max[k] <= g.tank[k])
+            {
+                return Err(format!(
+                    "`geometry.column_min`/`column_max` must satisfy 0 ≤ min < max ≤ tank on axis {k}"
+                ));
+            }
+        }
+        positive("fluid.rest_density", f.fluid.rest_density)?;
+        positive("fluid.gravity", f.fluid.gravity)?;
+        positive("fluid.speed_of_sound", f.fluid.speed_of_sound)?;
+        let column_height = g.column_max[d - 1] - g.column_min[d - 1];
+        let u_max = (2.0 * f.fluid.gravity * column_height).sqrt();
+        if f.fluid.speed_of_sound < 10.0 * u_max {
+            return Err(format!(
+                "`fluid.speed_of_sound` = {} m/s is below 10·√(2 g H) = {:.3} m/s (weak compressibility needs c₀ ≥ 10 U_max)",
+                f.fluid.speed_of_sound,
+                10.0 * u_max
+            ));
+        }
+        let disc = &f.discretization;
+        positive("discretization.reference_length", disc.reference_length)?;
+        positive("discretization.resolution", disc.resolution)?;
+        KernelKind::from_name(&disc.kernel).map_err(|_| {
+            format!(
+                "`discretization.kernel` = \"{}\" is not one of {}",
+                disc.kernel,
+                KernelKind::names()
+            )
+        })?;
+        if !(disc.support_over_spacing >= 1.0 && disc.support_over_spacing <= 8.0) {
+            return Err(format!(
+                "`discretization.support_over_spacing` must lie in [1, 8], got {}",
+                disc.support_over_spacing
+            ));
+        }
+        let n = &f.numerics;
+        nonneg("numerics.delta", n.delta)?;
+        nonneg("numerics.artificial_viscosity", n.artificial_viscosity)?;
+        positive("numerics.cfl", n.cfl)?;
+        positive("numerics.max_density_deviation", n.max_density_deviation)?;
+        positive("output.end_time", f.output.end_time)?;
+        positive("output.output_interval", f.output.output_interval)?;
+        positive("output.probe_interval", f.output.probe_interval)?;
+        positive("scaling.length", f.scaling.length)?;
+        positive("scaling.time_factor", f.scaling.time_factor)?;
+        for (i, p) in f.probe.iter().enumerate() {
+            if p.position.len() != d || p.position.iter().any(|x| !x.is_finite()) {
+                return Err(format!("`probe[{i}].position` needs {d} finite values"));
+            }
+            if p.name.is_empty()
+                || !p
+                    .name
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_')
+            {
+                return Err(format!(
+                    "`probe[{i}].name` must be letters, digits or _, got \"{}\"",
+                    p.name
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn positive(key: &str, v: f64) -> Result<(), String> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(format!("`{key}` must be positive and finite, got {v}"))
+    }
+}
+
+fn nonneg(key: &str, v: f64) -> Result<(), String> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(format!("`{key}` must be non-negative and finite, got {v}"))
+    }
+}

@@ -1,0 +1,100 @@
+//! `sphmoments run`: a simulation case (dam break, hydrostatic tank).
+
+use crate::case::Case;
+use crate::solver::{self, RunOptions};
+use anyhow::Context;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Arguments of `sphmoments run`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Case file (TOML, see docs/solver.md). Not needed with --resume.
+    case: Option<PathBuf>,
+    /// Output directory (created if missing). Default: out/<case name>, or the --resume directory.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Resolution H/dx (reference length over particle spacing). Default: the case's value.
+    #[arg(long, value_name = "H/dx")]
+    resolution: Option<f64>,
+    /// End time in s. Default: the case's value.
+    #[arg(long, value_name = "SECONDS")]
+    end_time: Option<f64>,
+    /// Time between snapshots in s. Default: the case's value.
+    #[arg(long, value_name = "SECONDS")]
+    output_interval: Option<f64>,
+    /// Continue the run whose output directory (with checkpoint.bin) is DIR; bitwise identical
+    /// to an uninterrupted run. Only --end-time may change.
+    #[arg(long, value_name = "DIR")]
+    resume: Option<PathBuf>,
+    /// Skip the figures at the end.
+    #[arg(long)]
+    no_figures: bool,
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = stop.clone();
+    // A second Ctrl-C during the checkpoint is ignored; the run stops after the current step.
+    let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+    let mut options = RunOptions {
+        progress: true,
+        stop: Some(stop.clone()),
+        figures: !args.no_figures,
+        ..Default::default()
+    };
+    let summary = if let Some(dir) = &args.resume {
+        if args.resolution.is_some() || args.output_interval.is_some() {
+            return Err(super::usage(
+                "--resume continues the stored case: only --end-time may change",
+            ));
+        }
+        options.out = args.out.clone().unwrap_or_else(|| dir.clone());
+        if options.out != *dir {
+            std::fs::create_dir_all(&options.out)
+                .with_context(|| format!("creating {}", options.out.display()))?;
+            for f in ["checkpoint.bin", "probes.csv", "fig_moments.csv"] {
+                if dir.join(f).exists() {
+                    std::fs::copy(dir.join(f), options.out.join(f))
+                        .with_context(|| format!("copying {f}"))?;
+                }
+            }
+        }
+        solver::driver::resume(&options.out, args.end_time, &options)?
+    } else {
+        let path = args
+            .case
+            .as_ref()
+            .ok_or_else(|| super::usage("a case file is required (or --resume DIR)"))?;
+        let case = Case::load(path)?.with_overrides(
+            args.resolution,
+            args.end_time,
+            args.output_interval,
+        )?;
+        options.out = args
+            .out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("out").join(&case.file.name));
+        solver::run_case(&case, &options)?
+    };
+    println!(
+        "{}: {} at t = {:.6} s after {} steps ({} fluid + {} wall particles), {:.1} s wall time, {:.3e} particle-steps/s; output in {}",
+        summary.case,
+        summary.status,
+        summary.time,
+        summary.steps,
+        summary.n_fluid,
+        summary.n_wall,
+        summary.wall_time,
+        summary.particle_steps_per_second,
+        options.out.display()
+    );
+    if summary.status == "interrupted" {
+        println!(
+            "checkpoint written; continue with: sphmoments run --resume {}",
+            options.out.display()
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,113 @@
+//! Wall boundary condition of Adami, Hu & Adams (2012), "A generalized wall boundary condition
+//! for smoothed particle hydrodynamics", J. Comput. Phys. 231:7057–7075.
+//!
+//! Fixed dummy particles fill the wall to the depth of the kernel support. Before every force
+//! evaluation each wall particle w takes, from its fluid neighbours f (r_wf = r_w − r_f):
+//! * pressure (Eq. 27): p_w = [Σ_f p_f W_wf + (g − a_w)·Σ_f ρ_f r_wf W_wf] / Σ_f W_wf,
+//!   the extrapolated fluid pressure plus the hydrostatic (and wall-acceleration) head; the walls
+//!   here are at rest, a_w = 0;
+//! * density from the inverse equation of state (Eq. 28): ρ_w = ρ₀ (p_w/B + 1)^{1/γ};
+//! * extrapolated velocity (Eq. 22): ṽ_w = Σ_f v_f W_wf / Σ_f W_wf, used for no-slip walls as
+//!   the dummy velocity 2 v_wall − ṽ_w = −ṽ_w in the viscous term (Eq. 23).
+//!
+//! Free-slip (the paper's choice for the bursting dam) omits the fluid–wall viscous interaction;
+//! no-penetration comes from the wall pressure.
+
+use super::eos::Tait;
+use super::pair_loop::{PairList, PairLoop};
+use super::particles::Particles;
+
+/// Velocity condition at the walls.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WallCondition {
+    /// No tangential stress: no fluid–wall viscous term (Adami et al. 2012; the paper's choice).
+    FreeSlip,
+    /// Zero wall velocity: viscous term with the dummy velocity −ṽ_w (Adami et al. 2012, Eq. 23).
+    NoSlip,
+}
+
+/// State of one wall particle: pressure (Pa), density (kg/m^D), extrapolated velocity (m/s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallState<const D: usize> {
+    /// p_w (Pa).
+    pub pressure: f64,
+    /// ρ_w (kg/m^D).
+    pub density: f64,
+    /// ṽ_w (m/s).
+    pub velocity: [f64; D],
+}
+
+impl<const D: usize> Default for WallState<D> {
+    fn default() -> Self {
+        Self {
+            pressure: 0.0,
+            density: 0.0,
+            velocity: [0.0; D],
+        }
+    }
+}
+
+/// The wall stage: computes [`WallState`] for wall particles (fluid rows get the default).
+pub struct WallStage<'a, const D: usize> {
+    /// Particles (cell-sorted).
+    pub particles: &'a Particles<D>,
+    /// Gravity (m/s²).
+    pub gravity: [f64; D],
+    /// Equation of state (for ρ_w).
+    pub eos: Tait,
+}
+
+impl<const D: usize> PairLoop<D> for WallStage<'_, D> {
+    type Out = WallState<D>;
+
+    fn particle(&self, pairs: &PairList<D>, w: usize) -> Self::Out {
+        let p = self.particles;
+        if !p.is_wall[w] {
+            return WallState::default();
+        }
+        let (mut sum_w, mut sum_pw) = (0.0, 0.0);
+        let mut sum_rho_r = [0.0; D];
+        let mut sum_v = [0.0; D];
+        for q in pairs.range(w) {
+            let (f, r_wf) = (pairs.index[q] as usize, pairs.r[q]);
+            if p.is_wall[f] {
+                continue;
+            }
+            let wk = pairs.w[q];
+            sum_w += wk;
+            sum_pw += p.pressure[f] * wk;
+            for d in 0..D {
+                sum_rho_r[d] += p.density[f] * r_wf[d] * wk;
+                sum_v[d] += p.velocity[f][d] * wk;
+            }
+        }
+        if sum_w <= 0.0 {
+            return WallState {
+                pressure: 0.0,
+                density: self.eos.rest_density,
+                velocity: [0.0; D],
+            };
+        }
+        let mut head = 0.0;
+        for d in 0..D {
+            head += self.gravity[d] * sum_rho_r[d];
+        }
+        let pressure = (sum_pw + head) / sum_w;
+        WallState {
+            pressure,
+            density: self.eos.density(pressure),
+            velocity: sum_v.map(|v| v / sum_w),
+        }
+    }
+}
+
+/// Copy the wall states into the particle arrays (pressure, density) of the wall particles.
+pub fn apply<const D: usize>(states: &[WallState<D>], particles: &mut Particles<D>) {
+    for (a, s) in states.iter().enumerate() {
+        if particles.is_wall[a] {
+            particles.pressure[a] = s.pressure;
+            particles.density[a] = s.density;
+        }
+    }
+}

@@ -1,0 +1,126 @@
+//! Continuity equation with δ-SPH density diffusion (Antuono et al. 2010, Comput. Phys. Commun.
+//! 181:532; Marrone et al. 2011, CMAME 200:1526).
+//!
+//! dρ_a/dt = ρ_a Σ_b (v_a − v_b)·∇_a W_ab V_b + δ h_s c₀ Σ_{b fluid} ψ_ab·∇_a W_ab V_b,
+//! ψ_ab = 2 (ρ_b − ρ_a) r_ba / |r_ba|² − (⟨∇ρ⟩ᴸ_a + ⟨∇ρ⟩ᴸ_b), r_ba = r_b − r_a,
+//! with the renormalised density gradient ⟨∇ρ⟩ᴸ_a = L_a Σ_b (ρ_b − ρ_a) ∇_a W_ab V_b,
+//! L_a = [Σ_b r_ba ⊗ ∇_a W_ab V_b]⁻¹ (sums over fluid neighbours), V_b = m_b/ρ_b, δ = 0.1.
+//! h_s = h/2 is the smoothing length of the δ-SPH papers (their support is 2h_s; ours is h).
+//! Wall particles enter the velocity-divergence term with their (zero) wall velocity; the
+//! diffusion acts between fluid particles only. Where L_a is near-singular (isolated particles,
+//! det < 0.01), the unrenormalised gradient is used.
+
+use super::pair_loop::{PairList, PairLoop};
+use super::particles::Particles;
+
+/// Below this determinant of L_a⁻¹ the density gradient is not renormalised.
+const MIN_DET: f64 = 1e-2;
+
+/// Stage computing ⟨∇ρ⟩ᴸ_a (kg/m^{D+1}) of fluid particles (zero on walls).
+pub struct DensityGradient<'a, const D: usize> {
+    /// Particles (cell-sorted).
+    pub particles: &'a Particles<D>,
+}
+
+impl<const D: usize> PairLoop<D> for DensityGradient<'_, D> {
+    type Out = [f64; D];
+
+    fn particle(&self, pairs: &PairList<D>, a: usize) -> [f64; D] {
+        let p = self.particles;
+        if p.is_wall[a] {
+            return [0.0; D];
+        }
+        let rho_a = p.density[a];
+        let mut b_mat = [[0.0; D]; D];
+        let mut g = [0.0; D];
+        for q in pairs.range(a) {
+            let (b, r_ab) = (pairs.index[q] as usize, pairs.r[q]);
+            if p.is_wall[b] {
+                continue;
+            }
+            let s = pairs.s[q];
+            let v_b = p.mass[b] / p.density[b];
+            let drho = (p.density[b] - rho_a) * v_b * s;
+            for i in 0..D {
+                g[i] += drho * r_ab[i];
+                for j in 0..D {
+                    // r_ba^i ∂_j W V_b = −r_ab^i s r_ab^j V_b
+                    b_mat[i][j] -= r_ab[i] * r_ab[j] * s * v_b;
+                }
+            }
+        }
+        renormalise(&b_mat, g)
+    }
+}
+
+/// Solve Bᵀ x = g for the renormalised gradient (B symmetric for radial kernels).
+fn renormalise<const D: usize>(b: &[[f64; D]; D], g: [f64; D]) -> [f64; D] {
+    let mut flat = [0.0; 9];
+    for i in 0..D {
+        for j in 0..D {
+            flat[i * D + j] = b[j][i];
+        }
+    }
+    if crate::dim::det(&flat[..D * D], D) < MIN_DET {
+        return g;
+    }
+    match crate::dim::inverse(&flat[..D * D], D) {
+        Some(inv) => {
+            let mut x = [0.0; D];
+            for i in 0..D {
+                for j in 0..D {
+                    x[i] += inv[i * D + j] * g[j];
+                }
+            }
+            x
+        }
+        None => g,
+    }
+}
+
+/// Stage computing dρ_a/dt (kg/(m^D s)) of fluid particles (zero on walls).
+pub struct DensityRate<'a, const D: usize> {
+    /// Particles (cell-sorted).
+    pub particles: &'a Particles<D>,
+    /// ⟨∇ρ⟩ᴸ from [`DensityGradient`].
+    pub gradient: &'a [[f64; D]],
+    /// δ h_s c₀ (m²/s): δ-SPH coefficient times smoothing length times speed of sound.
+    pub diffusion: f64,
+}
+
+impl<const D: usize> PairLoop<D> for DensityRate<'_, D> {
+    type Out = f64;
+
+    fn particle(&self, pairs: &PairList<D>, a: usize) -> f64 {
+        let p = self.particles;
+        if p.is_wall[a] {
+            return 0.0;
+        }
+        let (rho_a, v_a, g_a) = (p.density[a], p.velocity[a], self.gradient[a]);
+        let (mut div, mut diff) = (0.0, 0.0);
+        for q in pairs.range(a) {
+            let (b, r_ab) = (pairs.index[q] as usize, pairs.r[q]);
+            let s = pairs.s[q];
+            let v_b = p.mass[b] / p.density[b];
+            let wall = p.is_wall[b];
+            let mut dv_r = 0.0;
+            for d in 0..D {
+                let vb = if wall { 0.0 } else { p.velocity[b][d] };
+                dv_r += (v_a[d] - vb) * r_ab[d];
+            }
+            div += dv_r * s * v_b;
+            if !wall {
+                // ψ_ab·∇_aW = [−2(ρ_b − ρ_a) r_ab/r² − (g_a + g_b)]·r_ab s
+                let mut psi_r = -2.0 * (p.density[b] - rho_a);
+                let g_b = self.gradient[b];
+                for d in 0..D {
+                    psi_r -= (g_a[d] + g_b[d]) * r_ab[d];
+                }
+                let r2: f64 = r_ab.iter().map(|x| x * x).sum();
+                let psi_r = if r2 > 0.0 { psi_r } else { 0.0 };
+                diff += psi_r * s * v_b;
+            }
+        }
+        rho_a * div + self.diffusion * diff
+    }
+}

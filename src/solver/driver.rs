@@ -1,0 +1,481 @@
+//! Running a case: set-up or resume, the time loop with snapshots, probes and checkpoints,
+//! fault handling, and the run summary.
+//!
+//! Output directory: `snapshot_NNNN.csv` per output time, `probes.csv`, `summary.json`,
+//! `checkpoint.bin` (after every output and on interruption), figures. Every file is written
+//! atomically. A NaN or a density outside the allowed deviation stops the run with the step,
+//! time and particle, after writing the last good state as `snapshot_last_good.csv`.
+
+use super::checkpoint::{self, Checkpoint};
+use super::eos::Tait;
+use super::setup::{self, Geometry};
+use super::{Params, Solver, output, probes};
+use crate::case::Case;
+use crate::error::Error;
+use crate::report::Section;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+/// How to run a case.
+#[derive(Clone, Debug, Default)]
+pub struct RunOptions {
+    /// Output directory (created if missing).
+    pub out: PathBuf,
+    /// Continue from `out/checkpoint.bin` instead of starting at t = 0.
+    pub resume: bool,
+    /// Show a progress bar (only drawn when stderr is a terminal).
+    pub progress: bool,
+    /// Set to true (e.g. by a Ctrl-C handler) to stop after the current step with a checkpoint.
+    pub stop: Option<Arc<AtomicBool>>,
+    /// Write the figures at the end.
+    pub figures: bool,
+}
+
+/// Wall time per phase (s).
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct PhaseTimes {
+    /// Cell list and reordering.
+    pub neighbors: f64,
+    /// EOS, walls, continuity, momentum.
+    pub forces: f64,
+    /// Kicks, drift, time step, checks.
+    pub integration: f64,
+    /// Moments diagnostics and criterion flags at the outputs.
+    pub criterion: f64,
+    /// Snapshots, probes, checkpoints.
+    pub output: f64,
+}
+
+/// What a run did (also written as `summary.json`).
+#[derive(Clone, Debug, Serialize)]
+pub struct RunSummary {
+    /// Case name.
+    pub case: String,
+    /// `completed` or `interrupted`.
+    pub status: String,
+    /// Dimension.
+    pub dimension: usize,
+    /// Particle spacing dx (m).
+    pub spacing: f64,
+    /// Support radius h (m).
+    pub support_radius: f64,
+    /// Kernel name.
+    pub kernel: String,
+    /// Fluid particles.
+    pub n_fluid: usize,
+    /// Wall particles.
+    pub n_wall: usize,
+    /// Steps taken in total.
+    pub steps: u64,
+    /// Steps taken by this invocation.
+    pub steps_this_run: u64,
+    /// Simulated time reached (s).
+    pub time: f64,
+    /// Wall time of this invocation (s).
+    pub wall_time: f64,
+    /// (fluid + wall particles) × steps / wall time of the time loop.
+    pub particle_steps_per_second: f64,
+    /// Wall time per phase (s).
+    pub phases: PhaseTimes,
+    /// Total fluid mass at the start of this invocation and at its end (kg per m^{3−D}).
+    pub fluid_mass: [f64; 2],
+    /// Fluid particles outside the tank's bounding box (walls extended to infinity upward).
+    pub particles_outside: usize,
+    /// Comparison with experiments, when the case has reference data.
+    pub validation: super::figures::Validation,
+}
+
+/// Run a case (dimension chosen by the case file).
+pub fn run_case(case: &Case, options: &RunOptions) -> Result<RunSummary, Error> {
+    match case.file.dimension {
+        2 => run_dim::<2>(case, options),
+        _ => run_dim::<3>(case, options),
+    }
+}
+
+/// Resume from `dir/checkpoint.bin` (the case stored in it, with an optional new end time).
+pub fn resume(
+    dir: &Path,
+    end_time: Option<f64>,
+    options: &RunOptions,
+) -> Result<RunSummary, Error> {
+    let path = checkpoint::path_in(dir);
+    let case_toml = match checkpoint::dimension(&path)? {
+        2 => Checkpoint::<2>::load(&path)?.case_toml,
+        _ => Checkpoint::<3>::load(&path)?.case_toml,
+    };
+    let case = Case::parse(&case_toml, &path)?.with_overrides(None, end_time, None)?;
+    run_case(
+        &case,
+        &RunOptions {
+            resume: true,
+            ..options.clone()
+        },
+    )
+}
+
+/// Solver parameters of a case.
+pub fn params<const D: usize>(case: &Case) -> Params<D> {
+    let f = &case.file;
+    let mut gravity = [0.0; D];
+    gravity[D - 1] = -f.fluid.gravity;
+    let dx = case.spacing();
+    Params {
+        eos: Tait {
+            rest_density: f.fluid.rest_density,
+            speed_of_sound: f.fluid.speed_of_sound,
+        },
+        gravity,
+        kernel: case.kernel(),
+        spacing: dx,
+        support_radius: f.discretization.support_over_spacing * dx,
+        delta: f.numerics.delta,
+        alpha: f.numerics.artificial_viscosity,
+        wall: f.geometry.walls,
+        cfl: f.numerics.cfl,
+        max_density_deviation: f.numerics.max_density_deviation,
+    }
+}
+
+/// Tank geometry of a case.
+pub fn geometry<const D: usize>(case: &Case) -> Geometry<D> {
+    let g = &case.file.geometry;
+    let arr = |v: &[f64]| -> [f64; D] { std::array::from_fn(|k| v[k]) };
+    Geometry {
+        tank: arr(&g.tank),
+        column_min: arr(&g.column_min),
+        column_max: arr(&g.column_max),
+        spacing: case.spacing(),
+        wall_layers: case.file.discretization.support_over_spacing.ceil() as usize,
+    }
+}
+
+/// The run's mutable bookkeeping besides the solver.
+struct Run {
+    next_output: u64,
+    next_probe: u64,
+    probe_rows: Vec<Vec<f64>>,
+    snapshots: Vec<(f64, String)>,
+    phases: PhaseTimes,
+}
+
+fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSummary, Error> {
+    let start = Instant::now();
+    let out = &options.out;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let prm = params::<D>(case);
+    let (mut solver, mut run) = if options.resume {
+        let ck = Checkpoint::<D>::load(&checkpoint::path_in(out))?;
+        let solver = Solver::from_state(prm, ck.particles, ck.acceleration, ck.time, ck.steps)?;
+        let run = Run {
+            next_output: ck.next_output,
+            next_probe: ck.next_probe,
+            probe_rows: ck.probe_rows,
+            snapshots: ck.snapshots,
+            phases: PhaseTimes::default(),
+        };
+        (solver, run)
+    } else {
+        let g = case.file.fluid.gravity;
+        let particles = setup::build(&geometry::<D>(case), &prm.eos, g)?;
+        let solver = Solver::new(prm, particles)?;
+        (
+            solver,
+            Run {
+                next_output: 0,
+                next_probe: 0,
+                probe_rows: Vec::new(),
+                snapshots: Vec::new(),
+                phases: PhaseTimes::default(),
+            },
+        )
+    };
+    let mass0 = solver.particles.fluid_mass();
+    let steps0 = solver.steps;
+    let o = &case.file.output;
+    let end = o.end_time;
+    let bar = progress_bar(options.progress, end, solver.time);
+    let mut last_good = solver.particles.clone();
+    let loop_start = Instant::now();
+    let mut status = "completed";
+    let timings0 = solver.timings;
+    loop {
+        let t = solver.time;
+        if t >= run.next_probe as f64 * o.probe_interval - 1e-9 * o.probe_interval {
+            run.probe_rows.push(probe_row(case, &solver));
+            run.next_probe = (t / o.probe_interval + 1e-9).floor() as u64 + 1;
+        }
+        let t_out = run.next_output as f64 * o.output_interval;
+        if t >= t_out - 1e-9 * o.output_interval {
+            write_output(case, &solver, &mut run, out)?;
+        }
+        if t >= end * (1.0 - 1e-12) {
+            break;
+        }
+        if options
+            .stop
+            .as_ref()
+            .is_some_and(|s| s.load(Ordering::SeqCst))
+        {
+            let t0 = Instant::now();
+            save_checkpoint(case, &solver, &run, out)?;
+            run.phases.output += t0.elapsed().as_secs_f64();
+            status = "interrupted";
+            break;
+        }
+        let target = (run.next_output as f64 * o.output_interval).min(end);
+        let mut dt = solver.stable_dt();
+        let land = t + dt >= target - 1e-9 * dt;
+        if land {
+            dt = target - t;
+        }
+        last_good.clone_from(&solver.particles);
+        if let Err(e) = solver.step(dt) {
+            let stem = out.join("snapshot_last_good");
+            output::write_snapshot(&stem, &output::snapshot_table(&last_good, None))?;
+            bar.finish_and_clear();
+            return Err(Error::Simulation(format!(
+                "{e}; last good state written to {}",
+                stem.with_extension("csv").display()
+            )));
+        }
+        if land {
+            solver.time = target;
+        }
+        let done = solver.steps - steps0;
+        if done % 50 == 0 {
+            let rate = done as f64 / loop_start.elapsed().as_secs_f64().max(1e-9);
+            bar.set_position((solver.time / end * 1000.0) as u64);
+            bar.set_message(format!("t = {:.4} s, {rate:.0} steps/s", solver.time));
+        }
+    }
+    bar.finish_and_clear();
+    let loop_time = loop_start.elapsed().as_secs_f64();
+    write_probes(case, &run.probe_rows, out)?;
+    run.phases.neighbors = solver.timings.neighbors - timings0.neighbors;
+    run.phases.forces = solver.timings.forces - timings0.forces;
+    run.phases.integration = solver.timings.integration - timings0.integration;
+    let validation = if options.figures && status == "completed" {
+        super::figures::write_all::<D>(case, &run.probe_rows, &run.snapshots, out, solver.kernel())?
+    } else {
+        super::figures::Validation::default()
+    };
+    let p = &solver.particles;
+    let n_fluid = p.n_fluid();
+    let steps_this_run = solver.steps - steps0;
+    let tank = geometry::<D>(case).tank_size();
+    let outside = (0..p.len())
+        .filter(|&a| {
+            !p.is_wall[a]
+                && (0..D - 1).any(|k| p.position[a][k] < 0.0 || p.position[a][k] > tank[k])
+                || !p.is_wall[a] && p.position[a][D - 1] < 0.0
+        })
+        .count();
+    let summary = RunSummary {
+        case: case.file.name.clone(),
+        status: status.into(),
+        dimension: D,
+        spacing: prm.spacing,
+        support_radius: prm.support_radius,
+        kernel: prm.kernel.name().into(),
+        n_fluid,
+        n_wall: p.len() - n_fluid,
+        steps: solver.steps,
+        steps_this_run,
+        time: solver.time,
+        wall_time: start.elapsed().as_secs_f64(),
+        particle_steps_per_second: (p.len() as u64 * steps_this_run) as f64 / loop_time.max(1e-12),
+        phases: run.phases,
+        fluid_mass: [mass0, p.fluid_mass()],
+        particles_outside: outside,
+        validation,
+    };
+    let json =
+        serde_json::to_string_pretty(&summary).map_err(|e| Error::Simulation(e.to_string()))?;
+    crate::io::atomic_write(&out.join("summary.json"), |w| {
+        use std::io::Write;
+        w.write_all(json.as_bytes())
+    })?;
+    Ok(summary)
+}
+
+fn progress_bar(show: bool, end: f64, t: f64) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !show || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(1000);
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{bar:40} {msg} ETA {eta}") {
+        bar.set_style(style);
+    }
+    bar.set_position((t / end * 1000.0) as u64);
+    bar
+}
+
+/// One probes.csv row: t, T, front, Z, height, height/L, then p and P per probe.
+fn probe_row<const D: usize>(case: &Case, solver: &Solver<D>) -> Vec<f64> {
+    let f = &case.file;
+    let (g, l, rho0) = (f.fluid.gravity, f.scaling.length, f.fluid.rest_density);
+    let dx = case.spacing();
+    let p = &solver.particles;
+    let t = solver.time;
+    let front = probes::front(p, dx);
+    let height = probes::height_at_left_wall(p, dx);
+    let mut row = vec![
+        t,
+        t * (f.scaling.time_factor * g / l).sqrt(),
+        front,
+        front / l,
+        height,
+        height / l,
+    ];
+    let tank = geometry::<D>(case).tank_size();
+    for probe in &f.probe {
+        let x: [f64; D] = std::array::from_fn(|k| probe.position[k].clamp(0.0, tank[k]));
+        let pr = probes::pressure_at(p, solver.kernel(), x);
+        row.push(pr);
+        row.push(pr / (rho0 * g * l));
+    }
+    row
+}
+
+/// Column names of probes.csv.
+pub fn probe_header(case: &Case) -> Vec<String> {
+    let mut h: Vec<String> = [
+        "t",
+        "T",
+        "front",
+        "front_scaled",
+        "height_left",
+        "height_left_scaled",
+    ]
+    .map(String::from)
+    .to_vec();
+    for p in &case.file.probe {
+        h.push(format!("p_{}", p.name));
+        h.push(format!("P_{}", p.name));
+    }
+    h
+}
+
+fn write_probes(case: &Case, rows: &[Vec<f64>], out: &Path) -> Result<(), Error> {
+    let header = probe_header(case);
+    crate::io::atomic_write(&out.join("probes.csv"), |w| {
+        use std::io::Write;
+        writeln!(
+            w,
+            "# {}: t in s, lengths in m, pressures in Pa; T = t*sqrt({}*g/L), scaled = /L, P = p/(rho0*g*L), L = {} m",
+            case.file.name, case.file.scaling.time_factor, case.file.scaling.length
+        )?;
+        writeln!(w, "{}", header.join(","))?;
+        for r in rows {
+            let cells: Vec<String> = r.iter().map(|x| x.to_string()).collect();
+            writeln!(w, "{}", cells.join(","))?;
+        }
+        Ok(())
+    })
+}
+
+fn write_output<const D: usize>(
+    case: &Case,
+    solver: &Solver<D>,
+    run: &mut Run,
+    out: &Path,
+) -> Result<(), Error> {
+    let t0 = Instant::now();
+    let p = &solver.particles;
+    let moments = if case.file.output.moments {
+        let diag = output::diagnostics(p, solver.kernel())?;
+        let flags = output::criterion_flags(p, &diag);
+        Some((diag, flags))
+    } else {
+        None
+    };
+    let t1 = Instant::now();
+    let table = output::snapshot_table(p, moments.as_ref().map(|(d, f)| (d, f)));
+    let stem = out.join(format!("snapshot_{:04}", run.next_output));
+    let path = output::write_snapshot(&stem, &table)?;
+    let name = path
+        .file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    run.snapshots.push((solver.time, name));
+    if let Some((diag, flags)) = &moments {
+        let o = &case.file.output;
+        if run.next_output == (0.25 * o.end_time / o.output_interval).round() as u64 {
+            write_figure_data(p, diag, flags, &out.join("fig_moments.csv"))?;
+        }
+    }
+    run.next_output += 1;
+    write_probes(case, &run.probe_rows, out)?;
+    save_checkpoint(case, solver, run, out)?;
+    run.phases.criterion += (t1 - t0).as_secs_f64();
+    run.phases.output += t1.elapsed().as_secs_f64();
+    Ok(())
+}
+
+/// Fluid rows x, y (first and last axis), M[1][0], M[0][1], surface, refine for Figs. 5–6.
+fn write_figure_data<const D: usize>(
+    p: &super::Particles<D>,
+    diag: &crate::moments::Diagnostics,
+    flags: &output::Flags,
+    path: &Path,
+) -> Result<(), Error> {
+    crate::io::atomic_write(path, |w| {
+        use std::io::Write;
+        writeln!(w, "x,y,m10,m01,surface,refine")?;
+        for a in (0..p.len()).filter(|&a| !p.is_wall[a]) {
+            let x = p.position[a];
+            writeln!(
+                w,
+                "{},{},{},{},{},{}",
+                x[0],
+                x[D - 1],
+                diag.m(a, 1, 0),
+                diag.m(a, 0, 1),
+                flags.surface[a],
+                flags.refine[a]
+            )?;
+        }
+        Ok(())
+    })
+}
+
+fn save_checkpoint<const D: usize>(
+    case: &Case,
+    solver: &Solver<D>,
+    run: &Run,
+    out: &Path,
+) -> Result<(), Error> {
+    Checkpoint {
+        case_toml: case.to_toml(),
+        time: solver.time,
+        steps: solver.steps,
+        next_output: run.next_output,
+        next_probe: run.next_probe,
+        particles: solver.particles.clone(),
+        acceleration: solver.acceleration().to_vec(),
+        probe_rows: run.probe_rows.clone(),
+        snapshots: run.snapshots.clone(),
+    }
+    .save(&checkpoint::path_in(out))
+}
+
+/// Run a case at a reduced resolution into `out_dir` and describe it for the `reproduce` report.
+pub fn reproduce_section(
+    case_path: &Path,
+    out_dir: &Path,
+    resolution: f64,
+) -> Result<Section, Error> {
+    let case = Case::load(case_path)?.with_overrides(Some(resolution), None, None)?;
+    let options = RunOptions {
+        out: out_dir.to_path_buf(),
+        figures: true,
+        ..Default::default()
+    };
+    let s = run_case(&case, &options)?;
+    super::figures::section(&case, &s, out_dir)
+}

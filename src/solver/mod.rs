@@ -1,0 +1,278 @@
+//! Weakly compressible SPH (WCSPH) solver with Adami et al. (2012) walls.
+//!
+//! Equations (support radius h, smoothing length h_s = h/2 of the cited papers):
+//! * equation of state: Tait, γ = 7 ([`eos`]);
+//! * continuity with δ-SPH density diffusion and the renormalised density gradient
+//!   ([`continuity`], Antuono et al. 2010, Marrone et al. 2011, δ = 0.1);
+//! * momentum: symmetric pressure gradient, Monaghan artificial viscosity, gravity ([`momentum`]);
+//! * walls: dummy particles with extrapolated pressure and inverse-EOS density, free-slip or
+//!   no-slip ([`adami2012`]);
+//! * kick–drift–kick integration ([`integrator`]) with an adaptive time step ([`time_step`]).
+//!
+//! Neighbours: the core [`CellList`] is rebuilt every step, the particle arrays are reordered
+//! by cell (so every loop walks memory nearly in order), and one [`PairList`] with the kernel
+//! values serves the four pair loops of the step (they all see the same positions). Per-particle sums run in the
+//! cell list's fixed neighbour order, so results are bitwise independent of the thread count.
+
+pub mod adami2012;
+pub mod bench;
+pub mod checkpoint;
+pub mod continuity;
+pub mod driver;
+pub mod eos;
+pub mod figures;
+pub mod integrator;
+pub mod momentum;
+pub mod output;
+pub mod pair_loop;
+pub mod particles;
+pub mod probes;
+pub mod setup;
+pub mod time_step;
+
+pub use driver::{RunOptions, RunSummary, reproduce_section, run_case};
+pub use particles::Particles;
+
+use crate::error::Error;
+use crate::kernel::{Kernel, KernelKind};
+use crate::neighbors::CellList;
+use adami2012::{WallCondition, WallStage, WallState};
+use continuity::{DensityGradient, DensityRate};
+use eos::Tait;
+use momentum::Acceleration;
+use pair_loop::PairList;
+use std::time::Instant;
+
+/// Physical and numerical parameters of a run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params<const D: usize> {
+    /// Equation of state (rest density kg/m^D, speed of sound m/s).
+    pub eos: Tait,
+    /// Gravity (m/s²).
+    pub gravity: [f64; D],
+    /// Kernel.
+    pub kernel: KernelKind,
+    /// Particle spacing dx (m).
+    pub spacing: f64,
+    /// Kernel support radius h (m); the default is 3 dx (h_s = 1.5 dx).
+    pub support_radius: f64,
+    /// δ-SPH coefficient δ (dimensionless, 0.1).
+    pub delta: f64,
+    /// Artificial-viscosity coefficient α (dimensionless, 0.1 for the dam break).
+    pub alpha: f64,
+    /// Wall velocity condition.
+    pub wall: WallCondition,
+    /// Factor on the time-step limits (1 = published values).
+    pub cfl: f64,
+    /// A run stops when some |ρ/ρ₀ − 1| exceeds this (dimensionless).
+    pub max_density_deviation: f64,
+}
+
+impl<const D: usize> Params<D> {
+    /// Smoothing length h_s = h/2 (m) of the cited papers.
+    pub fn smoothing_length(&self) -> f64 {
+        0.5 * self.support_radius
+    }
+
+    fn limits(&self) -> time_step::Limits {
+        time_step::Limits {
+            smoothing_length: self.smoothing_length(),
+            speed_of_sound: self.eos.speed_of_sound,
+            alpha: self.alpha,
+            dim: D,
+            cfl: self.cfl,
+        }
+    }
+}
+
+/// Wall-clock time spent per phase (s).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Timings {
+    /// Cell list, reordering and pair list (with kernel values).
+    pub neighbors: f64,
+    /// Equation of state, walls, density gradient, continuity, momentum.
+    pub forces: f64,
+    /// Kicks, drift, time-step limit, checks.
+    pub integration: f64,
+}
+
+/// The solver state: particles, time, the neighbour pairs and the rates of the last evaluation.
+pub struct Solver<const D: usize> {
+    /// Parameters.
+    pub params: Params<D>,
+    /// Particles (cell-sorted).
+    pub particles: Particles<D>,
+    /// Simulated time (s).
+    pub time: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Time per phase.
+    pub timings: Timings,
+    kernel: Kernel<D>,
+    pairs: PairList<D>,
+    acceleration: Vec<[f64; D]>,
+    density_rate: Vec<f64>,
+    gradient: Vec<[f64; D]>,
+    walls: Vec<WallState<D>>,
+}
+
+impl<const D: usize> Solver<D> {
+    /// A solver at t = 0: sorts the particles and evaluates the initial forces.
+    pub fn new(params: Params<D>, particles: Particles<D>) -> Result<Self, Error> {
+        let mut s = Self::from_state(params, particles, Vec::new(), 0.0, 0)?;
+        s.forces()?;
+        Ok(s)
+    }
+
+    /// A solver continuing from a saved state (see [`checkpoint`]): `acceleration` as evaluated
+    /// at the end of the last step, so the continuation is bitwise that of the uninterrupted run.
+    pub fn from_state(
+        params: Params<D>,
+        particles: Particles<D>,
+        acceleration: Vec<[f64; D]>,
+        time: f64,
+        steps: u64,
+    ) -> Result<Self, Error> {
+        let kernel = Kernel::new(params.kernel, params.support_radius)?;
+        let mut s = Self {
+            params,
+            particles,
+            time,
+            steps,
+            timings: Timings::default(),
+            kernel,
+            pairs: PairList::default(),
+            acceleration,
+            density_rate: Vec::new(),
+            gradient: Vec::new(),
+            walls: Vec::new(),
+        };
+        let cells = s.sort_by_cell()?;
+        s.pairs = PairList::build(&cells, &s.kernel);
+        Ok(s)
+    }
+
+    /// The kernel (support radius h).
+    pub fn kernel(&self) -> &Kernel<D> {
+        &self.kernel
+    }
+
+    /// dv/dt (m/s²) of the last evaluation, per particle.
+    pub fn acceleration(&self) -> &[[f64; D]] {
+        &self.acceleration
+    }
+
+    /// The stable time step (s) for the current state ([`time_step`]).
+    pub fn stable_dt(&self) -> f64 {
+        let p = &self.particles;
+        let (v_max, a_max) = time_step::maxima(&p.velocity, &self.acceleration, &p.is_wall);
+        self.params.limits().dt(v_max, a_max)
+    }
+
+    /// One kick–drift–kick step of length `dt` (s), see [`integrator`].
+    pub fn step(&mut self, dt: f64) -> Result<(), Error> {
+        let t0 = Instant::now();
+        integrator::kick(&mut self.particles, &self.acceleration, 0.5 * dt);
+        let t1 = Instant::now();
+        self.density_rate()?;
+        let t2 = Instant::now();
+        integrator::drift(&mut self.particles, &self.density_rate, dt);
+        self.timings.integration += (t1 - t0).as_secs_f64() + t2.elapsed().as_secs_f64();
+        self.timings.forces += (t2 - t1).as_secs_f64();
+        self.forces()?;
+        let t3 = Instant::now();
+        integrator::kick(&mut self.particles, &self.acceleration, 0.5 * dt);
+        self.time += dt;
+        self.steps += 1;
+        let check = self.check();
+        self.timings.integration += t3.elapsed().as_secs_f64();
+        check
+    }
+
+    /// Continuity at the current positions (pairs of the last force evaluation):
+    /// density gradient → dρ/dt.
+    fn density_rate(&mut self) -> Result<(), Error> {
+        let (prm, p, pairs) = (&self.params, &self.particles, &self.pairs);
+        pair_loop::run(&DensityGradient { particles: p }, pairs, &mut self.gradient);
+        let diffusion = prm.delta * prm.smoothing_length() * prm.eos.speed_of_sound;
+        let rate = DensityRate {
+            particles: p,
+            gradient: &self.gradient,
+            diffusion,
+        };
+        pair_loop::run(&rate, pairs, &mut self.density_rate);
+        Ok(())
+    }
+
+    /// Neighbours at the new positions, then EOS → wall state → momentum.
+    fn forces(&mut self) -> Result<(), Error> {
+        let t0 = Instant::now();
+        let cells = self.sort_by_cell()?;
+        self.pairs = PairList::build(&cells, &self.kernel);
+        let t1 = Instant::now();
+        let prm = self.params;
+        let p = &mut self.particles;
+        eos::pressure(&prm.eos, &p.density, &mut p.pressure);
+        let walls = WallStage {
+            particles: p,
+            gravity: prm.gravity,
+            eos: prm.eos,
+        };
+        pair_loop::run(&walls, &self.pairs, &mut self.walls);
+        adami2012::apply(&self.walls, p);
+        let acc = Acceleration {
+            particles: &self.particles,
+            walls: &self.walls,
+            gravity: prm.gravity,
+            viscosity: prm.alpha * prm.eos.speed_of_sound * prm.smoothing_length(),
+            smoothing_length: prm.smoothing_length(),
+            wall: prm.wall,
+        };
+        pair_loop::run(&acc, &self.pairs, &mut self.acceleration);
+        self.timings.neighbors += (t1 - t0).as_secs_f64();
+        self.timings.forces += t1.elapsed().as_secs_f64();
+        Ok(())
+    }
+
+    /// Build the cell list and reorder the particles by cell (stable: ties keep their order), so
+    /// that the cell list's sorted indices are the particle indices.
+    fn sort_by_cell(&mut self) -> Result<CellList<D>, Error> {
+        let cells = CellList::new(&self.particles.position, self.kernel.support_radius())?;
+        if cells
+            .order()
+            .iter()
+            .enumerate()
+            .any(|(s, &i)| s != i as usize)
+        {
+            // After this, array index s is the cell list's sorted index s.
+            self.particles.permute(cells.order());
+        }
+        Ok(cells)
+    }
+
+    /// A NaN or a density deviation beyond the limit stops the run (step, time, particle).
+    fn check(&self) -> Result<(), Error> {
+        let p = &self.particles;
+        let rho0 = self.params.eos.rest_density;
+        let limit = self.params.max_density_deviation;
+        let bad = (0..p.len()).find(|&a| {
+            !p.is_wall[a]
+                && !(p.density[a].is_finite()
+                    && (p.density[a] / rho0 - 1.0).abs() <= limit
+                    && p.position[a].iter().all(|x| x.is_finite())
+                    && p.velocity[a].iter().all(|v| v.is_finite()))
+        });
+        match bad {
+            None => Ok(()),
+            Some(a) => Err(Error::Simulation(format!(
+                "step {}, t = {:.6e} s: particle {} has density {} kg/m^{D} (rest {rho0}, limit ±{:.0} %), position {:?}",
+                self.steps,
+                self.time,
+                p.id[a],
+                p.density[a],
+                100.0 * limit,
+                p.position[a]
+            ))),
+        }
+    }
+}

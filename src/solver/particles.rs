@@ -1,0 +1,75 @@
+//! Particle storage as a structure of arrays: fluid and wall (dummy) particles side by side.
+
+/// Fluid and wall particles, one entry per particle in every array (structure of arrays).
+///
+/// The arrays are kept sorted by neighbour-search cell (see [`Particles::permute`]); `id` is
+/// the particle's index in the initial set-up, so outputs can be matched across time.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Particles<const D: usize> {
+    /// Position (m).
+    pub position: Vec<[f64; D]>,
+    /// Velocity (m/s); zero on walls.
+    pub velocity: Vec<[f64; D]>,
+    /// Density (kg/m^D); walls: from the inverse equation of state (Adami et al. 2012, Eq. 28).
+    pub density: Vec<f64>,
+    /// Pressure (Pa); walls: extrapolated from the fluid (Adami et al. 2012, Eq. 27).
+    pub pressure: Vec<f64>,
+    /// Mass (kg), constant in time.
+    pub mass: Vec<f64>,
+    /// True for wall (dummy) particles, false for fluid.
+    pub is_wall: Vec<bool>,
+    /// Index of the particle in the initial set-up.
+    pub id: Vec<u32>,
+}
+
+impl<const D: usize> Particles<D> {
+    /// Number of particles (fluid and wall).
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+
+    /// True when there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+
+    /// Number of fluid particles.
+    pub fn n_fluid(&self) -> usize {
+        self.is_wall.iter().filter(|w| !**w).count()
+    }
+
+    /// Append one particle.
+    pub fn push(&mut self, position: [f64; D], density: f64, mass: f64, is_wall: bool) {
+        self.id.push(self.position.len() as u32);
+        self.position.push(position);
+        self.velocity.push([0.0; D]);
+        self.density.push(density);
+        self.pressure.push(0.0);
+        self.mass.push(mass);
+        self.is_wall.push(is_wall);
+    }
+
+    /// Reorder every array so that new entry s is old entry `order[s]`.
+    pub fn permute(&mut self, order: &[u32]) {
+        fn apply<T: Copy>(v: &mut Vec<T>, order: &[u32]) {
+            *v = order.iter().map(|&i| v[i as usize]).collect();
+        }
+        apply(&mut self.position, order);
+        apply(&mut self.velocity, order);
+        apply(&mut self.density, order);
+        apply(&mut self.pressure, order);
+        apply(&mut self.mass, order);
+        apply(&mut self.is_wall, order);
+        apply(&mut self.id, order);
+    }
+
+    /// Total fluid mass (kg), summed in id order so the value does not depend on the sorting.
+    pub fn fluid_mass(&self) -> f64 {
+        let mut by_id: Vec<(u32, f64)> = (0..self.len())
+            .filter(|&a| !self.is_wall[a])
+            .map(|a| (self.id[a], self.mass[a]))
+            .collect();
+        by_id.sort_unstable_by_key(|e| e.0);
+        by_id.iter().map(|e| e.1).sum()
+    }
+}

@@ -1,0 +1,54 @@
+//! Observables sampled during a run: surge front, water height at the left wall, pressure at
+//! probe points.
+//!
+//! * front: x_front = max_fluid x + dx/2 (the edge of the outermost particle's cell, so the
+//!   undisturbed column gives exactly its width);
+//! * height at the left wall: max y + dx/2 over the fluid particles of the first lattice column
+//!   (x < dx);
+//! * pressure at a point x: Shepard interpolation over fluid particles,
+//!   p(x) = Σ_b p_b V_b W(x − x_b) / Σ_b V_b W(x − x_b) (0 when no fluid particle is within h),
+//!   as the probes of pysph's `db_2d_buchner.py` (the wall half of the support is left out).
+
+use super::particles::Particles;
+use crate::kernel::Kernel;
+
+/// Surge-front position (m) along the first axis.
+pub fn front<const D: usize>(p: &Particles<D>, dx: f64) -> f64 {
+    let x = (0..p.len())
+        .filter(|&a| !p.is_wall[a])
+        .map(|a| p.position[a][0])
+        .fold(f64::NEG_INFINITY, f64::max);
+    x + 0.5 * dx
+}
+
+/// Water height (m) at the left wall: top of the first particle column (x < dx).
+pub fn height_at_left_wall<const D: usize>(p: &Particles<D>, dx: f64) -> f64 {
+    let y = (0..p.len())
+        .filter(|&a| !p.is_wall[a] && p.position[a][0] < dx)
+        .map(|a| p.position[a][D - 1])
+        .fold(f64::NEG_INFINITY, f64::max);
+    if y.is_finite() { y + 0.5 * dx } else { 0.0 }
+}
+
+/// Shepard-interpolated fluid pressure (Pa) at `x` (m).
+pub fn pressure_at<const D: usize>(p: &Particles<D>, kernel: &Kernel<D>, x: [f64; D]) -> f64 {
+    let h2 = kernel.support_radius().powi(2);
+    let (mut num, mut den) = (0.0, 0.0);
+    for a in 0..p.len() {
+        if p.is_wall[a] {
+            continue;
+        }
+        let mut r = [0.0; D];
+        let mut r2 = 0.0;
+        for d in 0..D {
+            r[d] = x[d] - p.position[a][d];
+            r2 += r[d] * r[d];
+        }
+        if r2 < h2 {
+            let w = kernel.value(r2.sqrt()) * p.mass[a] / p.density[a];
+            num += p.pressure[a] * w;
+            den += w;
+        }
+    }
+    if den > 0.0 { num / den } else { 0.0 }
+}

@@ -1,0 +1,114 @@
+//! Initial particles: a fluid block at hydrostatic density in a tank of dummy wall particles.
+//!
+//! Everything lies on one lattice of spacing dx with particles at cell centres ((i + ½) dx),
+//! so fluid and walls match without gaps. The tank is [0, L_0] × … × [0, L_{D−1}], open at the
+//! top (the last axis is vertical, gravity along −e_{D−1}); its sizes are rounded to whole
+//! multiples of dx. The walls are `wall_layers` particles thick (enough to fill the support:
+//! ⌈h/dx⌉). Fluid densities start hydrostatic, ρ = ρ₀ (ρ₀|g|(H − y)/B + 1)^{1/7}, masses are
+//! ρ dx^D, so every particle starts with the volume dx^D.
+
+use super::eos::Tait;
+use super::particles::Particles;
+use crate::error::Error;
+
+/// Tank and column geometry (lengths in m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Geometry<const D: usize> {
+    /// Inner tank size (m), before rounding to multiples of the spacing.
+    pub tank: [f64; D],
+    /// Lower corner of the fluid column (m).
+    pub column_min: [f64; D],
+    /// Upper corner of the fluid column (m).
+    pub column_max: [f64; D],
+    /// Particle spacing dx (m).
+    pub spacing: f64,
+    /// Number of wall layers.
+    pub wall_layers: usize,
+}
+
+impl<const D: usize> Geometry<D> {
+    /// Number of lattice cells of the tank along each axis.
+    pub fn tank_cells(&self) -> [usize; D] {
+        self.tank
+            .map(|l| (l / self.spacing).round().max(1.0) as usize)
+    }
+
+    /// Tank size after rounding to whole cells (m).
+    pub fn tank_size(&self) -> [f64; D] {
+        self.tank_cells().map(|n| n as f64 * self.spacing)
+    }
+}
+
+/// Visit every multi-index of the box `lo..hi` (per axis), first axis fastest.
+fn for_each_index<const D: usize>(lo: [i64; D], hi: [i64; D], mut f: impl FnMut([i64; D])) {
+    if (0..D).any(|k| hi[k] <= lo[k]) {
+        return;
+    }
+    let mut idx = lo;
+    loop {
+        f(idx);
+        let mut k = 0;
+        loop {
+            idx[k] += 1;
+            if idx[k] < hi[k] {
+                break;
+            }
+            idx[k] = lo[k];
+            k += 1;
+            if k == D {
+                return;
+            }
+        }
+    }
+}
+
+/// Build the fluid block and the tank walls. `gravity_magnitude` in m/s².
+pub fn build<const D: usize>(
+    geometry: &Geometry<D>,
+    eos: &Tait,
+    gravity_magnitude: f64,
+) -> Result<Particles<D>, Error> {
+    let dx = geometry.spacing;
+    if !(dx.is_finite() && dx > 0.0) {
+        return Err(Error::InvalidInput(format!(
+            "particle spacing must be positive, got {dx}"
+        )));
+    }
+    let vol = dx.powi(D as i32);
+    let mut particles = Particles::default();
+    let mut lo = [0i64; D];
+    let mut hi = [0i64; D];
+    for k in 0..D {
+        lo[k] = (geometry.column_min[k] / dx).round() as i64;
+        hi[k] = (geometry.column_max[k] / dx).round() as i64;
+    }
+    let top = hi[D - 1] as f64 * dx;
+    for_each_index(lo, hi, |i| {
+        let x = i.map(|c| (c as f64 + 0.5) * dx);
+        let p = eos.rest_density * gravity_magnitude * (top - x[D - 1]);
+        let rho = eos.density(p);
+        particles.push(x, rho, rho * vol, false);
+    });
+    if particles.is_empty() {
+        return Err(Error::InvalidInput(
+            "the fluid column holds no particle".into(),
+        ));
+    }
+    let cells = geometry.tank_cells();
+    let n_w = geometry.wall_layers as i64;
+    let mut wlo = [-n_w; D];
+    let mut whi = [0i64; D];
+    for k in 0..D {
+        whi[k] = cells[k] as i64 + n_w;
+    }
+    wlo[D - 1] = -n_w;
+    whi[D - 1] = cells[D - 1] as i64;
+    for_each_index(wlo, whi, |i| {
+        let inside = (0..D).all(|k| i[k] >= 0 && i[k] < cells[k] as i64);
+        if !inside {
+            let x = i.map(|c| (c as f64 + 0.5) * dx);
+            particles.push(x, eos.rest_density, eos.rest_density * vol, true);
+        }
+    });
+    Ok(particles)
+}
