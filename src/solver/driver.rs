@@ -464,13 +464,14 @@ fn save_checkpoint<const D: usize>(
     .save(&checkpoint::path_in(out))
 }
 
-/// Run a case at a reduced resolution into `out_dir` and describe it for the `reproduce` report.
-pub fn reproduce_section(
-    case_path: &Path,
-    out_dir: &Path,
-    resolution: f64,
-) -> Result<Section, Error> {
-    let case = Case::load(case_path)?.with_overrides(Some(resolution), None, None)?;
+/// Run the Colagrossi dam break (the paper's Sec. III-D case, compiled in) at H/dx =
+/// `resolution` into `out_dir`, with figures, and describe it for the `reproduce` report.
+pub fn reproduce_section(out_dir: &Path, resolution: f64) -> Result<Section, Error> {
+    let case = Case::parse(
+        super::bench::COLAGROSSI,
+        Path::new("cases/dambreak_colagrossi_2d.toml"),
+    )?
+    .with_overrides(Some(resolution), None, None)?;
     let options = RunOptions {
         out: out_dir.to_path_buf(),
         figures: true,

@@ -148,7 +148,7 @@ impl<const D: usize> Solver<D> {
             walls: Vec::new(),
         };
         let cells = s.sort_by_cell()?;
-        s.pairs = PairList::build(&cells, &s.kernel);
+        s.pairs = PairList::build(&cells, &s.kernel, &s.particles.is_wall);
         Ok(s)
     }
 
@@ -208,7 +208,7 @@ impl<const D: usize> Solver<D> {
     fn forces(&mut self) -> Result<(), Error> {
         let t0 = Instant::now();
         let cells = self.sort_by_cell()?;
-        self.pairs = PairList::build(&cells, &self.kernel);
+        self.pairs = PairList::build(&cells, &self.kernel, &self.particles.is_wall);
         let t1 = Instant::now();
         let prm = self.params;
         let p = &mut self.particles;

@@ -2,7 +2,7 @@
 //!
 //! [`PairList`] is built once per step from the cell list (the positions do not change between
 //! the four loops that use it: walls, momentum, density gradient, continuity); it stores, per
-//! directed pair (a, b), r_ab = r_a − r_b, W_ab and the factor s_ab with ∇_a W_ab = s_ab r_ab.
+//! directed pair (a, b) except wall–wall pairs, r_ab = r_a − r_b, W_ab and the factor s_ab with ∇_a W_ab = s_ab r_ab.
 //! Each stage implements [`PairLoop`]: `particle(pairs, a)` computes the whole result of
 //! particle `a` from its pairs in the list's fixed order, so every result is bitwise
 //! independent of the thread count.
@@ -46,27 +46,33 @@ impl<const D: usize> PairList<D> {
         self.offsets[a]..self.offsets[a + 1]
     }
 
-    /// All pairs of the cell list's particles (indices = cell-sorted positions).
-    pub fn build(cells: &CellList<D>, kernel: &Kernel<D>) -> Self {
-        kernel.dispatch(Builder { cells })
+    /// The pairs of the cell list's particles (indices = cell-sorted positions), leaving out
+    /// pairs of two wall particles (no stage uses them; `is_wall` in cell-sorted order).
+    pub fn build(cells: &CellList<D>, kernel: &Kernel<D>, is_wall: &[bool]) -> Self {
+        kernel.dispatch(Builder { cells, is_wall })
     }
 }
 
 struct Builder<'a, const D: usize> {
     cells: &'a CellList<D>,
+    is_wall: &'a [bool],
 }
 
 impl<const D: usize> KernelVisitor<D> for Builder<'_, D> {
     type Output = PairList<D>;
     fn visit<S: Shape>(self, k: TypedKernel<D, S>) -> PairList<D> {
-        let cells = self.cells;
+        let (cells, is_wall) = (self.cells, self.is_wall);
         let n = cells.len();
         let chunks: Vec<PairList<D>> = (0..n.div_ceil(CHUNK))
             .into_par_iter()
             .map(|c| {
                 let mut part = PairList::default();
                 for a in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                    let wall = is_wall[a];
                     cells.for_each_neighbor(a, |b, r_ab, r2| {
+                        if wall && is_wall[b] {
+                            return;
+                        }
                         let (w, s) = k.value_and_gradient_factor(r2);
                         part.index.push(b as u32);
                         part.r.push(r_ab);

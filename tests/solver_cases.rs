@@ -1,0 +1,69 @@
+//! Case files: every shipped case parses; every fixture in tests/cases_bad/ is rejected with the
+//! message given on its `#^` line, by the library and by the CLI (exit code 2).
+
+use sphmoments::case::Case;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn files(dir: &str) -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join(dir);
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn shipped_cases_parse() {
+    let cases = files("cases");
+    assert!(cases.len() >= 4);
+    for path in cases {
+        let case = Case::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert_eq!(case.file.version, 1);
+        assert!(case.spacing() > 0.0);
+    }
+}
+
+#[test]
+fn bad_cases_are_rejected_with_the_expected_message() {
+    let bad = files("tests/cases_bad");
+    assert!(bad.len() >= 8);
+    for path in bad {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let expected = text
+            .lines()
+            .find_map(|l| l.strip_prefix("#^ "))
+            .unwrap_or_else(|| panic!("{} has no #^ line", path.display()));
+        let err = Case::load(&path)
+            .expect_err(&format!("{} was accepted", path.display()))
+            .to_string();
+        assert!(
+            err.contains(expected),
+            "{}: got `{err}`, expected it to contain `{expected}`",
+            path.display()
+        );
+        assert!(
+            err.contains(path.file_name().unwrap().to_str().unwrap()),
+            "error must name the file: {err}"
+        );
+    }
+}
+
+#[test]
+fn cli_rejects_a_bad_case_with_exit_code_2() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cases_bad/unknown_key.toml");
+    let dir = tempfile::tempdir().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_sphmoments"))
+        .arg("run")
+        .arg(&path)
+        .arg("--out")
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("unknown field `viscosity`"), "{stderr}");
+}

@@ -1,0 +1,170 @@
+//! `sphmoments run` end to end: outputs, bitwise-identical resume, Ctrl-C checkpoint, and a
+//! diverging run stopped with step, time and particle after writing the last good state.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_sphmoments"))
+}
+
+fn case_path() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/hydrostatic_tank_2d.toml")
+}
+
+fn run(args: &[&str], out: &Path) -> Output {
+    let o = bin()
+        .arg("run")
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "run {args:?} failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
+fn bytes(p: PathBuf) -> Vec<u8> {
+    std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+#[test]
+fn resume_is_bitwise_identical_to_an_uninterrupted_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    let case = case_path();
+    let c = case.to_str().unwrap();
+    let common = [
+        "--resolution",
+        "10",
+        "--output-interval",
+        "0.05",
+        "--no-figures",
+    ];
+    run(&[&[c, "--end-time", "0.2"], &common[..]].concat(), &a);
+    run(&[&[c, "--end-time", "0.1"], &common[..]].concat(), &b);
+    let o = bin()
+        .args(["run", "--no-figures", "--end-time", "0.2", "--resume"])
+        .arg(&b)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in [
+        "checkpoint.bin",
+        "snapshot_0004.csv",
+        "snapshot_0003.csv",
+        "probes.csv",
+    ] {
+        assert!(
+            bytes(a.join(f)) == bytes(b.join(f)),
+            "{f} differs between the resumed and the uninterrupted run"
+        );
+    }
+    let header = String::from_utf8(bytes(a.join("snapshot_0004.csv"))).unwrap();
+    let first = header.lines().next().unwrap();
+    for col in [
+        "id",
+        "x",
+        "y",
+        "vx",
+        "vy",
+        "pressure",
+        "density",
+        "wall",
+        "n_h",
+        "det_err",
+        "lambda_min",
+        "m00",
+        "m22",
+        "surface",
+        "refine",
+    ] {
+        assert!(
+            first.split(',').any(|c| c == col),
+            "snapshot lacks column {col}: {first}"
+        );
+    }
+    let summary: serde_json::Value =
+        serde_json::from_slice(&bytes(a.join("summary.json"))).unwrap();
+    assert_eq!(summary["status"], "completed");
+    let mass = summary["fluid_mass"].as_array().unwrap();
+    assert_eq!(mass[0], mass[1], "fluid mass must be conserved exactly");
+}
+
+#[test]
+fn ctrl_c_writes_a_checkpoint_and_exits_cleanly() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let mut child = bin()
+        .arg("run")
+        .arg(case_path())
+        .args([
+            "--resolution",
+            "20",
+            "--end-time",
+            "50",
+            "--no-figures",
+            "--out",
+        ])
+        .arg(&out)
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(2500));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let o = child.wait_with_output().unwrap();
+    assert!(
+        o.status.success(),
+        "interrupted run must exit cleanly, got {:?}",
+        o.status
+    );
+    let summary: serde_json::Value =
+        serde_json::from_slice(&bytes(out.join("summary.json"))).unwrap();
+    assert_eq!(summary["status"], "interrupted");
+    let t = summary["time"].as_f64().unwrap();
+    assert!(t > 0.0 && t < 50.0);
+    let end = format!("{}", t + 0.01);
+    let o = bin()
+        .args(["run", "--no-figures", "--end-time", &end, "--resume"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_slice(&bytes(out.join("summary.json"))).unwrap();
+    assert_eq!(summary["status"], "completed");
+    assert!((summary["time"].as_f64().unwrap() - (t + 0.01)).abs() < 1e-12);
+}
+
+#[test]
+fn diverging_run_stops_naming_step_time_and_particle() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(case_path())
+        .unwrap()
+        .replace("[output]", "[numerics]\ncfl = 8.0\n\n[output]");
+    let case = dir.path().join("unstable.toml");
+    std::fs::write(&case, text).unwrap();
+    let out = dir.path().join("run");
+    let o = bin()
+        .arg("run")
+        .arg(&case)
+        .args(["--resolution", "10", "--no-figures", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    for word in ["step ", "t = ", "particle ", "last good state"] {
+        assert!(stderr.contains(word), "message lacks `{word}`: {stderr}");
+    }
+    assert!(out.join("snapshot_last_good.csv").exists());
+    assert!(out.join("snapshot_0000.csv").exists());
+}
