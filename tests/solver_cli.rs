@@ -99,7 +99,7 @@ fn resume_is_bitwise_identical_to_an_uninterrupted_run() {
 fn ctrl_c_writes_a_checkpoint_and_exits_cleanly() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    let mut child = bin()
+    let child = bin()
         .arg("run")
         .arg(case_path())
         .args([

@@ -289,7 +289,7 @@ impl Case {
             }
         }
         for k in 0..d {
-            if !(g.tank[k] > 0.0) {
+            if g.tank[k] <= 0.0 {
                 return Err(format!(
                     "`geometry.tank` must be positive, got {:?}",
                     g.tank

@@ -267,12 +267,10 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
     let n_fluid = p.n_fluid();
     let steps_this_run = solver.steps - steps0;
     let tank = geometry::<D>(case).tank_size();
+    let outside_tank =
+        |x: &[f64; D]| (0..D - 1).any(|k| x[k] < 0.0 || x[k] > tank[k]) || x[D - 1] < 0.0;
     let outside = (0..p.len())
-        .filter(|&a| {
-            !p.is_wall[a]
-                && (0..D - 1).any(|k| p.position[a][k] < 0.0 || p.position[a][k] > tank[k])
-                || !p.is_wall[a] && p.position[a][D - 1] < 0.0
-        })
+        .filter(|&a| !p.is_wall[a] && outside_tank(&p.position[a]))
         .count();
     let summary = RunSummary {
         case: case.file.name.clone(),

@@ -255,13 +255,13 @@ impl<const D: usize> Solver<D> {
         let p = &self.particles;
         let rho0 = self.params.eos.rest_density;
         let limit = self.params.max_density_deviation;
-        let bad = (0..p.len()).find(|&a| {
-            !p.is_wall[a]
-                && !(p.density[a].is_finite()
-                    && (p.density[a] / rho0 - 1.0).abs() <= limit
-                    && p.position[a].iter().all(|x| x.is_finite())
-                    && p.velocity[a].iter().all(|v| v.is_finite()))
-        });
+        let healthy = |a: usize| {
+            p.density[a].is_finite()
+                && (p.density[a] / rho0 - 1.0).abs() <= limit
+                && p.position[a].iter().all(|x| x.is_finite())
+                && p.velocity[a].iter().all(|v| v.is_finite())
+        };
+        let bad = (0..p.len()).find(|&a| !p.is_wall[a] && !healthy(a));
         match bad {
             None => Ok(()),
             Some(a) => Err(Error::Simulation(format!(
