@@ -21,6 +21,7 @@
 pub mod bench;
 pub mod case;
 pub mod cli;
+pub mod criterion;
 pub mod dim;
 pub mod error;
 pub mod generators;
