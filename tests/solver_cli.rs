@@ -55,21 +55,19 @@ fn resume_is_bitwise_identical_to_an_uninterrupted_run() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     for f in [
         "checkpoint.bin",
-        "snapshot_0004.csv",
-        "snapshot_0003.csv",
+        "snapshot_0004.vtu",
+        "snapshot_0003.vtu",
         "probes.csv",
+        "snapshots.pvd",
     ] {
         assert!(
             bytes(a.join(f)) == bytes(b.join(f)),
             "{f} differs between the resumed and the uninterrupted run"
         );
     }
-    let header = String::from_utf8(bytes(a.join("snapshot_0004.csv"))).unwrap();
-    let first = header.lines().next().unwrap();
+    let vtu = String::from_utf8_lossy(&bytes(a.join("snapshot_0004.vtu"))).into_owned();
     for col in [
         "id",
-        "x",
-        "y",
         "vx",
         "vy",
         "pressure",
@@ -84,10 +82,12 @@ fn resume_is_bitwise_identical_to_an_uninterrupted_run() {
         "refine",
     ] {
         assert!(
-            first.split(',').any(|c| c == col),
-            "snapshot lacks column {col}: {first}"
+            vtu.contains(&format!("Name=\"{col}\"")),
+            "snapshot lacks array {col}"
         );
     }
+    let pvd = String::from_utf8(bytes(a.join("snapshots.pvd"))).unwrap();
+    assert_eq!(pvd.matches("<DataSet").count(), 5, "{pvd}");
     let summary: serde_json::Value =
         serde_json::from_slice(&bytes(a.join("summary.json"))).unwrap();
     assert_eq!(summary["status"], "completed");
@@ -165,6 +165,6 @@ fn diverging_run_stops_naming_step_time_and_particle() {
     for word in ["step ", "t = ", "particle ", "last good state"] {
         assert!(stderr.contains(word), "message lacks `{word}`: {stderr}");
     }
-    assert!(out.join("snapshot_last_good.csv").exists());
-    assert!(out.join("snapshot_0000.csv").exists());
+    assert!(out.join("snapshot_last_good.vtu").exists());
+    assert!(out.join("snapshot_0000.vtu").exists());
 }

@@ -56,7 +56,12 @@ fn run_dim<const D: usize>(args: &Args) -> anyhow::Result<()> {
         ..Params::default()
     };
     let diag = moments::compute(&input.positions, &input.volumes, &input.kernel, false)?;
-    let c = criterion::classify(&input.positions, &diag, args.input.h, &params)?;
+    let c = criterion::classify(
+        &input.positions,
+        &diag,
+        input.kernel.support_radius(),
+        &params,
+    )?;
     let mut table = diag.to_table(&input.positions);
     c.append_to(&mut table);
     write_output(&args.output, table, input.extra)?;

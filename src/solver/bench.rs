@@ -83,7 +83,8 @@ pub fn solver_benchmark(resolution: f64, steps: u64) -> Result<SolverBench, Erro
     let tm = solver.timings;
     let c0 = Instant::now();
     let diag = output::diagnostics(&solver.particles, solver.kernel())?;
-    let flags = output::criterion_flags(&solver.particles, &diag);
+    let flags =
+        output::criterion_flags(&solver.particles, &diag, solver.kernel().support_radius())?;
     let t_criterion = c0.elapsed().as_secs_f64();
     std::hint::black_box(&flags);
     let cells = CellList::new(&solver.particles.position, solver.kernel().support_radius())?;

@@ -1,10 +1,10 @@
 //! Running a case: set-up or resume, the time loop with snapshots, probes and checkpoints,
 //! fault handling, and the run summary.
 //!
-//! Output directory: `snapshot_NNNN.csv` per output time, `probes.csv`, `summary.json`,
+//! Output directory: `snapshot_NNNN.vtu` per output time with `snapshots.pvd`, `probes.csv`, `summary.json`,
 //! `checkpoint.bin` (after every output and on interruption), figures. Every file is written
 //! atomically. A NaN or a density outside the allowed deviation stops the run with the step,
-//! time and particle, after writing the last good state as `snapshot_last_good.csv`.
+//! time and particle, after writing the last good state as `snapshot_last_good.vtu`.
 
 use super::checkpoint::{self, Checkpoint};
 use super::eos::Tait;
@@ -235,11 +235,15 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
         last_good.clone_from(&solver.particles);
         if let Err(e) = solver.step(dt) {
             let stem = out.join("snapshot_last_good");
-            output::write_snapshot(&stem, &output::snapshot_table(&last_good, None))?;
+            output::write_snapshot(
+                &stem,
+                &last_good.position,
+                &output::snapshot_table(&last_good, None),
+            )?;
             bar.finish_and_clear();
             return Err(Error::Simulation(format!(
                 "{e}; last good state written to {}",
-                stem.with_extension("csv").display()
+                stem.with_extension("vtu").display()
             )));
         }
         if land {
@@ -387,7 +391,7 @@ fn write_output<const D: usize>(
     let p = &solver.particles;
     let moments = if case.file.output.moments {
         let diag = output::diagnostics(p, solver.kernel())?;
-        let flags = output::criterion_flags(p, &diag);
+        let flags = output::criterion_flags(p, &diag, solver.kernel().support_radius())?;
         Some((diag, flags))
     } else {
         None
@@ -395,7 +399,7 @@ fn write_output<const D: usize>(
     let t1 = Instant::now();
     let table = output::snapshot_table(p, moments.as_ref().map(|(d, f)| (d, f)));
     let stem = out.join(format!("snapshot_{:04}", run.next_output));
-    let path = output::write_snapshot(&stem, &table)?;
+    let path = output::write_snapshot(&stem, &p.position, &table)?;
     let name = path
         .file_name()
         .map(|s| s.to_string_lossy().into_owned())
@@ -408,6 +412,12 @@ fn write_output<const D: usize>(
         }
     }
     run.next_output += 1;
+    let series: Vec<(f64, PathBuf)> = run
+        .snapshots
+        .iter()
+        .map(|(t, f)| (*t, out.join(f)))
+        .collect();
+    crate::io::vtu::write_pvd(&out.join("snapshots.pvd"), &series)?;
     write_probes(case, &run.probe_rows, out)?;
     save_checkpoint(case, solver, run, out)?;
     run.phases.criterion += (t1 - t0).as_secs_f64();

@@ -3,7 +3,7 @@
 //!
 //! The moments are computed over fluid and wall particles together (walls complete the kernel
 //! support, so only the free surface truncates it); wall rows carry NaN diagnostics and zero
-//! flags. Snapshots are written by [`write_snapshot`], the one place that picks the format.
+//! flags. Snapshots are written by [`write_snapshot`] (VTU), the one place that picks the format.
 
 use super::particles::Particles;
 use crate::error::Error;
@@ -11,15 +11,6 @@ use crate::io::{Column, Table};
 use crate::kernel::Kernel;
 use crate::moments::{self, Diagnostics};
 use std::path::{Path, PathBuf};
-
-/// λ_min below which a particle counts as a free-surface particle (Marrone et al. 2010,
-/// candidate threshold).
-pub const SURFACE_LAMBDA: f64 = 0.75;
-
-/// Deviation, in robust standard deviations (1.4826 · median absolute deviation), from the
-/// median over interior particles beyond which M[0][0] or ‖Σ r_ab‖ marks a particle for
-/// refinement.
-pub const REFINE_SIGMAS: f64 = 3.0;
 
 /// Per-particle flags of the run-time criterion (fluid rows; walls 0).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -39,46 +30,39 @@ pub fn diagnostics<const D: usize>(
     moments::compute(&p.position, &volumes, kernel, false)
 }
 
-/// The run-time criterion, after the paper's Sec. III-D: edge particles are found from the
-/// distance block of M_a (λ_min < [`SURFACE_LAMBDA`]) and left out; the others are compared
-/// with the average: a particle whose M[0][0] or ‖Σ r_ab‖ deviates from the interior median by
-/// more than [`REFINE_SIGMAS`] robust standard deviations is marked for refinement.
-pub fn criterion_flags<const D: usize>(p: &Particles<D>, diag: &Diagnostics) -> Flags {
-    let n = p.len();
-    let fluid = |a: usize| !p.is_wall[a];
-    let surface: Vec<u32> = (0..n)
-        .map(|a| u32::from(fluid(a) && diag.lambda_min[a] < SURFACE_LAMBDA))
-        .collect();
-    let interior = |a: usize| fluid(a) && surface[a] == 0;
-    let m00: Vec<f64> = (0..n).map(|a| diag.m(a, 0, 0)).collect();
-    let (m_med, m_sig) = robust(&m00, interior);
-    let (r_med, r_sig) = robust(&diag.sum_r, interior);
-    let refine = (0..n)
-        .map(|a| {
-            u32::from(
-                interior(a)
-                    && ((m00[a] - m_med).abs() > REFINE_SIGMAS * m_sig
-                        || diag.sum_r[a] - r_med > REFINE_SIGMAS * r_sig),
-            )
-        })
-        .collect();
-    Flags { surface, refine }
-}
-
-/// Median and robust standard deviation (1.4826 MAD, at least 1e-12) over the selected rows.
-fn robust(values: &[f64], select: impl Fn(usize) -> bool) -> (f64, f64) {
-    let mut v: Vec<f64> = (0..values.len())
-        .filter(|&a| select(a))
-        .map(|a| values[a])
-        .collect();
-    if v.is_empty() {
-        return (0.0, 1e-12);
+/// The run-time criterion: [`crate::criterion::classify`] with its default parameters (the
+/// paper's Sec. III-D), applied to the fluid rows of `diag` (computed over fluid and walls, so
+/// the walls complete the support); `h` is the support radius (m).
+pub fn criterion_flags<const D: usize>(
+    p: &Particles<D>,
+    diag: &Diagnostics,
+    h: f64,
+) -> Result<Flags, Error> {
+    let fluid: Vec<usize> = (0..p.len()).filter(|&a| !p.is_wall[a]).collect();
+    let side = (D + 1) * (D + 1);
+    let sub = Diagnostics {
+        dim: D,
+        m: fluid
+            .iter()
+            .flat_map(|&a| diag.m[a * side..(a + 1) * side].iter().copied())
+            .collect(),
+        det_err: fluid.iter().map(|&a| diag.det_err[a]).collect(),
+        sum_r: fluid.iter().map(|&a| diag.sum_r[a]).collect(),
+        n_h: fluid.iter().map(|&a| diag.n_h[a]).collect(),
+        lambda_min: fluid.iter().map(|&a| diag.lambda_min[a]).collect(),
+        det_err_con: None,
+    };
+    let positions: Vec<[f64; D]> = fluid.iter().map(|&a| p.position[a]).collect();
+    let c = crate::criterion::classify(&positions, &sub, h, &crate::criterion::Params::default())?;
+    let mut flags = Flags {
+        surface: vec![0; p.len()],
+        refine: vec![0; p.len()],
+    };
+    for (k, &a) in fluid.iter().enumerate() {
+        flags.surface[a] = u32::from(c.free_surface[k]);
+        flags.refine[a] = u32::from(c.refine[k]);
     }
-    v.sort_by(f64::total_cmp);
-    let med = v[v.len() / 2];
-    let mut dev: Vec<f64> = v.iter().map(|x| (x - med).abs()).collect();
-    dev.sort_by(f64::total_cmp);
-    (med, (1.4826 * dev[dev.len() / 2]).max(1e-12))
+    Ok(flags)
 }
 
 /// The snapshot table: id, position, velocity, pressure, density, wall, then (if given) the
@@ -138,10 +122,14 @@ pub fn snapshot_table<const D: usize>(
     t
 }
 
-/// Write one snapshot as `stem` + extension; returns the file's path. The format is chosen
-/// here only.
-pub fn write_snapshot(stem: &Path, table: &Table) -> Result<PathBuf, Error> {
-    let path = stem.with_extension("csv");
-    crate::io::csv::write_table(&path, table)?;
+/// Write one snapshot of `positions` (m) with the point data `table` as `stem.vtu` (VTK XML,
+/// ParaView); returns the file's path. The format is chosen here only.
+pub fn write_snapshot<const D: usize>(
+    stem: &Path,
+    positions: &[[f64; D]],
+    table: &Table,
+) -> Result<PathBuf, Error> {
+    let path = stem.with_extension("vtu");
+    crate::io::vtu::write_vtu::<D>(&path, positions, table)?;
     Ok(path)
 }
