@@ -69,12 +69,13 @@ impl<const D: usize> PairLoop<D> for WallStage<'_, D> {
         let (mut sum_w, mut sum_pw) = (0.0, 0.0);
         let mut sum_rho_r = [0.0; D];
         let mut sum_v = [0.0; D];
-        for q in pairs.range(w) {
-            let (f, r_wf) = (pairs.index[q] as usize, pairs.r[q]);
+        let (part, range) = pairs.row(w);
+        for q in range {
+            let (f, r_wf) = (part.pairs[q].b as usize, part.pairs[q].r);
             if p.is_wall[f] {
                 continue;
             }
-            let wk = pairs.w[q];
+            let wk = part.pairs[q].w;
             sum_w += wk;
             sum_pw += p.pressure[f] * wk;
             for d in 0..D {

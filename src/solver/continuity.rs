@@ -33,12 +33,13 @@ impl<const D: usize> PairLoop<D> for DensityGradient<'_, D> {
         let rho_a = p.density[a];
         let mut b_mat = [[0.0; D]; D];
         let mut g = [0.0; D];
-        for q in pairs.range(a) {
-            let (b, r_ab) = (pairs.index[q] as usize, pairs.r[q]);
+        let (part, range) = pairs.row(a);
+        for q in range {
+            let (b, r_ab) = (part.pairs[q].b as usize, part.pairs[q].r);
             if p.is_wall[b] {
                 continue;
             }
-            let s = pairs.s[q];
+            let s = part.pairs[q].s;
             let v_b = p.mass[b] / p.density[b];
             let drho = (p.density[b] - rho_a) * v_b * s;
             for i in 0..D {
@@ -98,9 +99,10 @@ impl<const D: usize> PairLoop<D> for DensityRate<'_, D> {
         }
         let (rho_a, v_a, g_a) = (p.density[a], p.velocity[a], self.gradient[a]);
         let (mut div, mut diff) = (0.0, 0.0);
-        for q in pairs.range(a) {
-            let (b, r_ab) = (pairs.index[q] as usize, pairs.r[q]);
-            let s = pairs.s[q];
+        let (part, range) = pairs.row(a);
+        for q in range {
+            let (b, r_ab) = (part.pairs[q].b as usize, part.pairs[q].r);
+            let s = part.pairs[q].s;
             let v_b = p.mass[b] / p.density[b];
             let wall = p.is_wall[b];
             let mut dv_r = 0.0;

@@ -110,6 +110,7 @@ pub struct Solver<const D: usize> {
     pub timings: Timings,
     kernel: Kernel<D>,
     pairs: PairList<D>,
+    scratch: Particles<D>,
     acceleration: Vec<[f64; D]>,
     density_rate: Vec<f64>,
     gradient: Vec<[f64; D]>,
@@ -142,13 +143,14 @@ impl<const D: usize> Solver<D> {
             timings: Timings::default(),
             kernel,
             pairs: PairList::default(),
+            scratch: Particles::default(),
             acceleration,
             density_rate: Vec::new(),
             gradient: Vec::new(),
             walls: Vec::new(),
         };
         let cells = s.sort_by_cell()?;
-        s.pairs = PairList::build(&cells, &s.kernel, &s.particles.is_wall);
+        s.pairs.rebuild(&cells, &s.kernel, &s.particles.is_wall);
         Ok(s)
     }
 
@@ -208,7 +210,8 @@ impl<const D: usize> Solver<D> {
     fn forces(&mut self) -> Result<(), Error> {
         let t0 = Instant::now();
         let cells = self.sort_by_cell()?;
-        self.pairs = PairList::build(&cells, &self.kernel, &self.particles.is_wall);
+        self.pairs
+            .rebuild(&cells, &self.kernel, &self.particles.is_wall);
         let t1 = Instant::now();
         let prm = self.params;
         let p = &mut self.particles;
@@ -245,7 +248,7 @@ impl<const D: usize> Solver<D> {
             .any(|(s, &i)| s != i as usize)
         {
             // After this, array index s is the cell list's sorted index s.
-            self.particles.permute(cells.order());
+            self.particles.permute(cells.order(), &mut self.scratch);
         }
         Ok(cells)
     }

@@ -41,10 +41,11 @@ impl<const D: usize> PairLoop<D> for Acceleration<'_, D> {
         let eta2 = 0.01 * self.smoothing_length * self.smoothing_length;
         let no_slip = self.wall == WallCondition::NoSlip;
         let mut acc = [0.0; D];
-        for q in pairs.range(a) {
-            let (b, r_ab) = (pairs.index[q] as usize, pairs.r[q]);
+        let (part, range) = pairs.row(a);
+        for q in range {
+            let (b, r_ab) = (part.pairs[q].b as usize, part.pairs[q].r);
             let r2: f64 = r_ab.iter().map(|x| x * x).sum();
-            let s = pairs.s[q];
+            let s = part.pairs[q].s;
             let rho_b = p.density[b];
             let mut coef = p_a + p.pressure[b] / (rho_b * rho_b);
             let wall = p.is_wall[b];

@@ -1,6 +1,6 @@
 //! Neighbour pairs with their kernel values, and the parallel per-particle loop over them.
 //!
-//! [`PairList`] is built once per step from the cell list (the positions do not change between
+//! [`PairList`] is rebuilt once per step from the cell list (the positions do not change between
 //! the four loops that use it: walls, momentum, density gradient, continuity); it stores, per
 //! directed pair (a, b) except wall–wall pairs, r_ab = r_a − r_b, W_ab and the factor s_ab with ∇_a W_ab = s_ab r_ab.
 //! Each stage implements [`PairLoop`]: `particle(pairs, a)` computes the whole result of
@@ -11,62 +11,101 @@ use crate::kernel::{Kernel, KernelVisitor, Shape, TypedKernel};
 use crate::neighbors::CellList;
 use rayon::prelude::*;
 
-/// Particles per rayon task.
+/// Particles per rayon task and per pair-list chunk.
 const CHUNK: usize = 256;
 
-/// Directed neighbour pairs (b ≠ a, |r_ab| < h) in compressed-row form.
+/// One directed pair (a, b): the neighbour index and the kernel values.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pair<const D: usize> {
+    /// r_ab = r_a − r_b (m).
+    pub r: [f64; D],
+    /// W_ab (1/m^D).
+    pub w: f64,
+    /// s_ab with ∇_a W_ab = s_ab r_ab (1/m^{D+2}).
+    pub s: f64,
+    /// Neighbour index b.
+    pub b: u32,
+}
+
+/// The pairs of CHUNK consecutive particles in compressed-row form.
+#[derive(Clone, Debug, Default)]
+pub struct Chunk<const D: usize> {
+    /// Row offsets into `pairs`, one more than the chunk's particles.
+    pub offsets: Vec<usize>,
+    /// The pairs, row after row.
+    pub pairs: Vec<Pair<D>>,
+}
+
+impl<const D: usize> Chunk<D> {
+    fn clear(&mut self) {
+        self.offsets.clear();
+        self.offsets.push(0);
+        self.pairs.clear();
+    }
+}
+
+/// Directed neighbour pairs (b ≠ a, |r_ab| < h), stored per chunk of particles so that every
+/// rebuild reuses the previous allocation and needs no concatenation.
 #[derive(Clone, Debug, Default)]
 pub struct PairList<const D: usize> {
-    /// Row offsets, length N + 1.
-    pub offsets: Vec<usize>,
-    /// Neighbour index b.
-    pub index: Vec<u32>,
-    /// r_ab = r_a − r_b (m).
-    pub r: Vec<[f64; D]>,
-    /// W_ab (1/m^D).
-    pub w: Vec<f64>,
-    /// s_ab with ∇_a W_ab = s_ab r_ab (1/m^{D+2}).
-    pub s: Vec<f64>,
+    chunks: Vec<Chunk<D>>,
+    n: usize,
 }
 
 impl<const D: usize> PairList<D> {
     /// Number of particles.
     pub fn len(&self) -> usize {
-        self.offsets.len().saturating_sub(1)
+        self.n
     }
 
     /// True when empty.
     pub fn is_empty(&self) -> bool {
-        self.len() == 0
+        self.n == 0
     }
 
-    /// The index range of particle a's pairs.
+    /// Particle a's chunk and the index range of its pairs in it.
     #[inline]
-    pub fn range(&self, a: usize) -> std::ops::Range<usize> {
-        self.offsets[a]..self.offsets[a + 1]
+    pub fn row(&self, a: usize) -> (&Chunk<D>, std::ops::Range<usize>) {
+        let c = &self.chunks[a / CHUNK];
+        let i = a % CHUNK;
+        (c, c.offsets[i]..c.offsets[i + 1])
     }
 
-    /// The pairs of the cell list's particles (indices = cell-sorted positions), leaving out
+    /// Total number of stored pairs.
+    pub fn n_pairs(&self) -> usize {
+        self.chunks.iter().map(|c| c.pairs.len()).sum()
+    }
+
+    /// Rebuild for the cell list's particles (indices = cell-sorted positions), leaving out
     /// pairs of two wall particles (no stage uses them; `is_wall` in cell-sorted order).
-    pub fn build(cells: &CellList<D>, kernel: &Kernel<D>, is_wall: &[bool]) -> Self {
-        kernel.dispatch(Builder { cells, is_wall })
+    pub fn rebuild(&mut self, cells: &CellList<D>, kernel: &Kernel<D>, is_wall: &[bool]) {
+        self.n = cells.len();
+        self.chunks
+            .resize_with(self.n.div_ceil(CHUNK), Chunk::default);
+        kernel.dispatch(Builder {
+            cells,
+            is_wall,
+            chunks: &mut self.chunks,
+        });
     }
 }
 
 struct Builder<'a, const D: usize> {
     cells: &'a CellList<D>,
     is_wall: &'a [bool],
+    chunks: &'a mut Vec<Chunk<D>>,
 }
 
 impl<const D: usize> KernelVisitor<D> for Builder<'_, D> {
-    type Output = PairList<D>;
-    fn visit<S: Shape>(self, k: TypedKernel<D, S>) -> PairList<D> {
+    type Output = ();
+    fn visit<S: Shape>(self, k: TypedKernel<D, S>) {
         let (cells, is_wall) = (self.cells, self.is_wall);
         let n = cells.len();
-        let chunks: Vec<PairList<D>> = (0..n.div_ceil(CHUNK))
-            .into_par_iter()
-            .map(|c| {
-                let mut part = PairList::default();
+        self.chunks
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(c, part)| {
+                part.clear();
                 for a in c * CHUNK..((c + 1) * CHUNK).min(n) {
                     let wall = is_wall[a];
                     cells.for_each_neighbor(a, |b, r_ab, r2| {
@@ -74,34 +113,16 @@ impl<const D: usize> KernelVisitor<D> for Builder<'_, D> {
                             return;
                         }
                         let (w, s) = k.value_and_gradient_factor(r2);
-                        part.index.push(b as u32);
-                        part.r.push(r_ab);
-                        part.w.push(w);
-                        part.s.push(s);
+                        part.pairs.push(Pair {
+                            r: r_ab,
+                            w,
+                            s,
+                            b: b as u32,
+                        });
                     });
-                    part.offsets.push(part.index.len());
+                    part.offsets.push(part.pairs.len());
                 }
-                part
-            })
-            .collect();
-        let total: usize = chunks.iter().map(|c| c.index.len()).sum();
-        let mut list = PairList {
-            offsets: Vec::with_capacity(n + 1),
-            index: Vec::with_capacity(total),
-            r: Vec::with_capacity(total),
-            w: Vec::with_capacity(total),
-            s: Vec::with_capacity(total),
-        };
-        list.offsets.push(0);
-        for c in chunks {
-            let base = list.index.len();
-            list.offsets.extend(c.offsets.iter().map(|o| o + base));
-            list.index.extend_from_slice(&c.index);
-            list.r.extend_from_slice(&c.r);
-            list.w.extend_from_slice(&c.w);
-            list.s.extend_from_slice(&c.s);
-        }
-        list
+            });
     }
 }
 

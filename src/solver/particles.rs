@@ -49,18 +49,21 @@ impl<const D: usize> Particles<D> {
         self.is_wall.push(is_wall);
     }
 
-    /// Reorder every array so that new entry s is old entry `order[s]`.
-    pub fn permute(&mut self, order: &[u32]) {
-        fn apply<T: Copy>(v: &mut Vec<T>, order: &[u32]) {
-            *v = order.iter().map(|&i| v[i as usize]).collect();
+    /// Reorder every array so that new entry s is old entry `order[s]`; `scratch` holds the
+    /// previous arrays afterwards (its allocations are reused, none is made per step).
+    pub fn permute(&mut self, order: &[u32], scratch: &mut Self) {
+        fn apply<T: Copy>(v: &mut Vec<T>, order: &[u32], buf: &mut Vec<T>) {
+            buf.clear();
+            buf.extend(order.iter().map(|&i| v[i as usize]));
+            std::mem::swap(v, buf);
         }
-        apply(&mut self.position, order);
-        apply(&mut self.velocity, order);
-        apply(&mut self.density, order);
-        apply(&mut self.pressure, order);
-        apply(&mut self.mass, order);
-        apply(&mut self.is_wall, order);
-        apply(&mut self.id, order);
+        apply(&mut self.position, order, &mut scratch.position);
+        apply(&mut self.velocity, order, &mut scratch.velocity);
+        apply(&mut self.density, order, &mut scratch.density);
+        apply(&mut self.pressure, order, &mut scratch.pressure);
+        apply(&mut self.mass, order, &mut scratch.mass);
+        apply(&mut self.is_wall, order, &mut scratch.is_wall);
+        apply(&mut self.id, order, &mut scratch.id);
     }
 
     /// Total fluid mass (kg), summed in id order so the value does not depend on the sorting.
