@@ -35,7 +35,7 @@ pub struct SolverBench {
     pub t_criterion: f64,
     /// Steps between two outputs of the case at this resolution (from the first step's dt).
     pub steps_per_output: f64,
-    /// One neighbour traversal of the same particles (s), the baseline.
+    /// One neighbour traversal of the same particles (s, best of 5), the baseline.
     pub t_baseline: f64,
 }
 
@@ -88,9 +88,13 @@ pub fn solver_benchmark(resolution: f64, steps: u64) -> Result<SolverBench, Erro
     let t_criterion = c0.elapsed().as_secs_f64();
     std::hint::black_box(&flags);
     let cells = CellList::new(&solver.particles.position, solver.kernel().support_radius())?;
-    let b0 = Instant::now();
-    std::hint::black_box(moments::traversal_baseline(&cells));
-    let t_baseline = b0.elapsed().as_secs_f64();
+    let t_baseline = (0..5)
+        .map(|_| {
+            let b0 = Instant::now();
+            std::hint::black_box(moments::traversal_baseline(&cells));
+            b0.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min);
     Ok(SolverBench {
         resolution,
         particles: solver.particles.len(),
