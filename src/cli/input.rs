@@ -20,7 +20,12 @@ pub struct InputArgs {
     pub kernel: KernelKind,
     /// Kernel support radius h (length unit of the positions; W = 0 for r ≥ h). Give either
     /// --h or --smoothing-length with --support-factor.
-    #[arg(long, value_name = "H", required_unless_present = "smoothing_length")]
+    #[arg(
+        long,
+        value_name = "H",
+        required_unless_present = "smoothing_length",
+        allow_hyphen_values = true
+    )]
     pub h: Option<f64>,
     /// Smoothing length h_s of a code whose kernel support is F·h_s (length); the support
     /// radius used is h = F·h_s. See docs/io.md for F of common codes.
@@ -38,7 +43,7 @@ pub struct InputArgs {
     pub support_factor: Option<f64>,
     /// Particle volume V = m/ρ (length^dim) for every particle; required when the file has no
     /// volume (or mass and density) data, ignored otherwise.
-    #[arg(long, value_name = "V")]
+    #[arg(long, value_name = "V", allow_hyphen_values = true)]
     pub volume: Option<f64>,
     /// Name of the input column/array holding the particle volume (default: recognised names
     /// volume, vol, VolumetricMeasure, any case).

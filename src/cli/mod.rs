@@ -4,11 +4,13 @@
 
 mod bench;
 mod classify;
+mod generate;
 mod input;
 mod kernels;
 mod moments;
 mod reproduce;
 mod run;
+mod study;
 
 use clap::{Parser, Subcommand};
 use std::ffi::OsString;
@@ -30,6 +32,8 @@ struct Cli {
 enum Command {
     /// Print the kernel table (name, α_d, μ̂₂, c_K) and optionally write W and dW/dr curves.
     Kernels(kernels::Args),
+    /// Generate a particle arrangement (lattice, jittered, Poisson-disk; with modifiers).
+    Generate(generate::Args),
     /// Compute the moments matrix and diagnostics of every particle of a file.
     Moments(moments::Args),
     /// Classify every particle: free surface, low resolution, non-uniform, refine.
@@ -38,6 +42,8 @@ enum Command {
     Bench(bench::Args),
     /// Run a simulation case (TOML): snapshots, probes, summary, figures.
     Run(run::Args),
+    /// The paper's analysis on built-in particle sets: Figs. 1–4, tables, sweeps, report.md.
+    Study(study::Args),
     /// Run everything the project reproduces and write a report (default into out/).
     Reproduce(reproduce::Args),
 }
@@ -54,11 +60,13 @@ pub fn run(args: impl IntoIterator<Item = impl Into<OsString> + Clone>) -> ExitC
     };
     let result = match cli.command {
         Command::Kernels(a) => kernels::run(a),
+        Command::Generate(a) => generate::run(a),
         Command::Moments(a) => moments::run(a),
         Command::Classify(a) => classify::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Reproduce(a) => reproduce::run(a),
         Command::Run(a) => run::run(a),
+        Command::Study(a) => study::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

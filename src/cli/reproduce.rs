@@ -45,6 +45,20 @@ fn steps() -> Vec<Step> {
             title: "Moments of built-in grids",
             run: grids_section,
         },
+        Step {
+            title: "Study: the moments matrix on generated sets (Figs. 1-4)",
+            run: |out| {
+                Ok(crate::study::run_into(
+                    out,
+                    "study",
+                    &crate::study::StudyOptions::default(),
+                )?)
+            },
+        },
+        Step {
+            title: "Adaptivity criterion: evaluation on generated sets",
+            run: |out| Ok(crate::criterion::evaluation::run(out)?),
+        },
     ]
 }
 

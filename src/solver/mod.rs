@@ -14,6 +14,9 @@
 //! values serves the four pair loops of the step (they all see the same positions). Per-particle sums run in the
 //! cell list's fixed neighbour order, so results are bitwise independent of the thread count.
 
+// Index loops over the dimension (`for d in 0..D`) mirror the formulas; keep them.
+#![allow(clippy::needless_range_loop)]
+
 pub mod adami2012;
 pub mod bench;
 pub mod checkpoint;
