@@ -17,6 +17,7 @@
 #![warn(missing_docs)]
 
 pub mod bench;
+pub mod case;
 pub mod cli;
 pub mod criterion;
 pub mod dim;
@@ -28,6 +29,7 @@ pub mod moments;
 pub mod neighbors;
 pub mod plot;
 pub mod report;
+pub mod solver;
 pub mod study;
 
 pub use error::{Error, Result};

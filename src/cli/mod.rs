@@ -9,6 +9,7 @@ mod input;
 mod kernels;
 mod moments;
 mod reproduce;
+mod run;
 mod study;
 
 use clap::{Parser, Subcommand};
@@ -39,6 +40,8 @@ enum Command {
     Classify(classify::Args),
     /// Throughput benchmarks.
     Bench(bench::Args),
+    /// Run a simulation case (TOML): snapshots, probes, summary, figures.
+    Run(run::Args),
     /// The paper's analysis on built-in particle sets: Figs. 1–4, tables, sweeps, report.md.
     Study(study::Args),
     /// Run everything the project reproduces and write a report (default into out/).
@@ -62,6 +65,7 @@ pub fn run(args: impl IntoIterator<Item = impl Into<OsString> + Clone>) -> ExitC
         Command::Classify(a) => classify::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Reproduce(a) => reproduce::run(a),
+        Command::Run(a) => run::run(a),
         Command::Study(a) => study::run(a),
     };
     match result {

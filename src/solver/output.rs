@@ -1,0 +1,135 @@
+//! Snapshots: one table per output time with position, velocity, pressure, density, the wall
+//! flag and, on fluid particles, every moments diagnostic and the criterion flags.
+//!
+//! The moments are computed over fluid and wall particles together (walls complete the kernel
+//! support, so only the free surface truncates it); wall rows carry NaN diagnostics and zero
+//! flags. Snapshots are written by [`write_snapshot`] (VTU), the one place that picks the format.
+
+use super::particles::Particles;
+use crate::error::Error;
+use crate::io::{Column, Table};
+use crate::kernel::Kernel;
+use crate::moments::{self, Diagnostics};
+use std::path::{Path, PathBuf};
+
+/// Per-particle flags of the run-time criterion (fluid rows; walls 0).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Flags {
+    /// 1 for free-surface (edge) particles.
+    pub surface: Vec<u32>,
+    /// 1 for particles marked for refinement.
+    pub refine: Vec<u32>,
+}
+
+/// Moments diagnostics of all particles (volumes m/ρ) with the kernel of the run.
+pub fn diagnostics<const D: usize>(
+    p: &Particles<D>,
+    kernel: &Kernel<D>,
+) -> Result<Diagnostics, Error> {
+    let volumes: Vec<f64> = (0..p.len()).map(|a| p.mass[a] / p.density[a]).collect();
+    moments::compute(&p.position, &volumes, kernel, false)
+}
+
+/// The run-time criterion: [`crate::criterion::classify`] with its default parameters (the
+/// paper's Sec. III-D), applied to the fluid rows of `diag` (computed over fluid and walls, so
+/// the walls complete the support); `h` is the support radius (m).
+pub fn criterion_flags<const D: usize>(
+    p: &Particles<D>,
+    diag: &Diagnostics,
+    h: f64,
+) -> Result<Flags, Error> {
+    let fluid: Vec<usize> = (0..p.len()).filter(|&a| !p.is_wall[a]).collect();
+    let side = (D + 1) * (D + 1);
+    let sub = Diagnostics {
+        dim: D,
+        m: fluid
+            .iter()
+            .flat_map(|&a| diag.m[a * side..(a + 1) * side].iter().copied())
+            .collect(),
+        det_err: fluid.iter().map(|&a| diag.det_err[a]).collect(),
+        sum_r: fluid.iter().map(|&a| diag.sum_r[a]).collect(),
+        n_h: fluid.iter().map(|&a| diag.n_h[a]).collect(),
+        lambda_min: fluid.iter().map(|&a| diag.lambda_min[a]).collect(),
+        det_err_con: None,
+    };
+    let positions: Vec<[f64; D]> = fluid.iter().map(|&a| p.position[a]).collect();
+    let c = crate::criterion::classify(&positions, &sub, h, &crate::criterion::Params::default())?;
+    let mut flags = Flags {
+        surface: vec![0; p.len()],
+        refine: vec![0; p.len()],
+    };
+    for (k, &a) in fluid.iter().enumerate() {
+        flags.surface[a] = u32::from(c.free_surface[k]);
+        flags.refine[a] = u32::from(c.refine[k]);
+    }
+    Ok(flags)
+}
+
+/// The snapshot table: id, position, velocity, pressure, density, wall, then (if given) the
+/// moments columns of fluid rows and the flags.
+pub fn snapshot_table<const D: usize>(
+    p: &Particles<D>,
+    moments: Option<(&Diagnostics, &Flags)>,
+) -> Table {
+    let axes = ["x", "y", "z"];
+    let mut t = Table::default();
+    t.push("id", Column::U32(p.id.clone()));
+    for d in 0..D {
+        t.push(
+            axes[d],
+            Column::F64(p.position.iter().map(|x| x[d]).collect()),
+        );
+    }
+    for d in 0..D {
+        t.push(
+            format!("v{}", axes[d]),
+            Column::F64(p.velocity.iter().map(|v| v[d]).collect()),
+        );
+    }
+    t.push("pressure", Column::F64(p.pressure.clone()));
+    t.push("density", Column::F64(p.density.clone()));
+    t.push(
+        "wall",
+        Column::U32(p.is_wall.iter().map(|&w| u32::from(w)).collect()),
+    );
+    if let Some((diag, flags)) = moments {
+        let fluid_f64 = |v: &dyn Fn(usize) -> f64| -> Column {
+            Column::F64(
+                (0..p.len())
+                    .map(|a| if p.is_wall[a] { f64::NAN } else { v(a) })
+                    .collect(),
+            )
+        };
+        t.push(
+            "n_h",
+            Column::U32(
+                (0..p.len())
+                    .map(|a| if p.is_wall[a] { 0 } else { diag.n_h[a] })
+                    .collect(),
+            ),
+        );
+        t.push("sum_r", fluid_f64(&|a| diag.sum_r[a]));
+        t.push("det_err", fluid_f64(&|a| diag.det_err[a]));
+        t.push("lambda_min", fluid_f64(&|a| diag.lambda_min[a]));
+        for i in 0..=D {
+            for j in 0..=D {
+                t.push(format!("m{i}{j}"), fluid_f64(&|a| diag.m(a, i, j)));
+            }
+        }
+        t.push("surface", Column::U32(flags.surface.clone()));
+        t.push("refine", Column::U32(flags.refine.clone()));
+    }
+    t
+}
+
+/// Write one snapshot of `positions` (m) with the point data `table` as `stem.vtu` (VTK XML,
+/// ParaView); returns the file's path. The format is chosen here only.
+pub fn write_snapshot<const D: usize>(
+    stem: &Path,
+    positions: &[[f64; D]],
+    table: &Table,
+) -> Result<PathBuf, Error> {
+    let path = stem.with_extension("vtu");
+    crate::io::vtu::write_vtu::<D>(&path, positions, table)?;
+    Ok(path)
+}
