@@ -59,8 +59,34 @@ fn steps() -> Vec<Step> {
             title: "Adaptivity criterion: evaluation on generated sets",
             run: |out| Ok(crate::criterion::evaluation::run(out)?),
         },
+        Step {
+            title: "Bursting dam (Colagrossi & Landrini 2003) with the criterion at run time",
+            run: |out| {
+                Ok(crate::solver::reproduce_section(
+                    &out.join("dambreak"),
+                    DAMBREAK_RESOLUTION,
+                )?)
+            },
+        },
+        Step {
+            title: "Dam-break surge front against Koshizuka & Oka (1996)",
+            run: |out| {
+                Ok(crate::solver::reproduce_case_section(
+                    crate::solver::bench::KOSHIZUKA,
+                    Path::new("cases/dambreak_koshizuka_2d.toml"),
+                    &out.join("koshizuka"),
+                    KOSHIZUKA_RESOLUTION,
+                )?)
+            },
+        },
     ]
 }
+
+/// H/dx of the dam break in the report: finishes in a few minutes on two cores.
+const DAMBREAK_RESOLUTION: f64 = 40.0;
+
+/// H/dx of the Koshizuka & Oka front in the report (the case's own default).
+const KOSHIZUKA_RESOLUTION: f64 = 50.0;
 
 pub fn run(args: Args) -> anyhow::Result<()> {
     let start = Instant::now();
@@ -71,7 +97,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     for (k, step) in steps.iter().enumerate() {
         let t = Instant::now();
         eprintln!("[{}/{}] {} …", k + 1, steps.len(), step.title);
-        let section = (step.run)(&args.out).with_context(|| format!("step `{}`", step.title))?;
+        let mut section =
+            (step.run)(&args.out).with_context(|| format!("step `{}`", step.title))?;
+        // figure paths relative to the report directory, however the step named them
+        for (path, _) in &mut section.figures {
+            if let Ok(rel) = path.strip_prefix(&args.out) {
+                *path = rel.to_path_buf();
+            }
+        }
         eprintln!(
             "[{}/{}] {} done in {:.1} s",
             k + 1,

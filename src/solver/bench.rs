@@ -13,6 +13,8 @@ use std::time::Instant;
 
 /// The Colagrossi & Landrini (2003) case, compiled in.
 pub const COLAGROSSI: &str = include_str!("../../cases/dambreak_colagrossi_2d.toml");
+/// The Koshizuka & Oka (1996) case file, compiled in for `reproduce`.
+pub const KOSHIZUKA: &str = include_str!("../../cases/dambreak_koshizuka_2d.toml");
 
 /// Result of [`solver_benchmark`].
 #[derive(Clone, Debug)]

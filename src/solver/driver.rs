@@ -475,11 +475,23 @@ fn save_checkpoint<const D: usize>(
 /// Run the Colagrossi dam break (the paper's Sec. III-D case, compiled in) at H/dx =
 /// `resolution` into `out_dir`, with figures, and describe it for the `reproduce` report.
 pub fn reproduce_section(out_dir: &Path, resolution: f64) -> Result<Section, Error> {
-    let case = Case::parse(
+    reproduce_case_section(
         super::bench::COLAGROSSI,
         Path::new("cases/dambreak_colagrossi_2d.toml"),
-    )?
-    .with_overrides(Some(resolution), None, None)?;
+        out_dir,
+        resolution,
+    )
+}
+
+/// Run a case given as TOML text (`path` only names it in messages) at `resolution` (H/dx)
+/// into `out_dir`, with figures, and return its report section.
+pub fn reproduce_case_section(
+    toml: &str,
+    path: &Path,
+    out_dir: &Path,
+    resolution: f64,
+) -> Result<Section, Error> {
+    let case = Case::parse(toml, path)?.with_overrides(Some(resolution), None, None)?;
     let options = RunOptions {
         out: out_dir.to_path_buf(),
         figures: true,

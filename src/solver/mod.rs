@@ -33,7 +33,7 @@ pub mod probes;
 pub mod setup;
 pub mod time_step;
 
-pub use driver::{RunOptions, RunSummary, reproduce_section, run_case};
+pub use driver::{RunOptions, RunSummary, reproduce_case_section, reproduce_section, run_case};
 pub use particles::Particles;
 
 use crate::error::Error;
