@@ -13,6 +13,10 @@ pub struct Args {
     /// Skip the sweeps over h/dx, jitter amplitude and removed fraction.
     #[arg(long)]
     no_sweeps: bool,
+    /// Skip the evaluation of the adaptivity criterion (recall / false positives of the
+    /// free-surface, low-resolution and non-uniformity flags, about 10 s).
+    #[arg(long)]
+    no_criterion: bool,
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -21,11 +25,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         progress: true,
         sweeps: !args.no_sweeps,
     };
-    let section = run_study(&args.out, &options)?;
+    let mut sections = vec![run_study(&args.out, &options)?];
+    if !args.no_criterion {
+        eprintln!("criterion evaluation …");
+        let mut c = crate::criterion::evaluation::run(&args.out)?;
+        for (path, _) in &mut c.figures {
+            if let Ok(rel) = path.strip_prefix(&args.out) {
+                *path = rel.to_path_buf();
+            }
+        }
+        sections.push(c);
+    }
+    let (md, html) = crate::report::write(&args.out, "sphmoments study", &sections)?;
+    let n_fig: usize = sections.iter().map(|s| s.figures.len()).sum();
     println!(
-        "wrote {} figures and {} ({:.1} s)",
-        section.figures.len(),
-        args.out.join("report.md").display(),
+        "wrote {n_fig} figures, {} and {} ({:.1} s)",
+        md.display(),
+        html.display(),
         start.elapsed().as_secs_f64()
     );
     Ok(())
