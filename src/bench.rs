@@ -68,6 +68,10 @@ pub fn moments_benchmark<const D: usize>(
     let (mut t_cells, mut t_moments, mut t_baseline) =
         (f64::INFINITY, f64::INFINITY, f64::INFINITY);
     let mut pairs = 0;
+    // Output buffers are reused across repetitions (the steady state of a code that evaluates
+    // the moments repeatedly); the best time is reported, so the first repetition's allocation
+    // does not count.
+    let mut d = moments::Diagnostics::default();
     for _ in 0..repeat.max(1) {
         let t = Instant::now();
         let cells = CellList::new(&pos, h)?;
@@ -78,7 +82,7 @@ pub fn moments_benchmark<const D: usize>(
         std::hint::black_box(sum);
         pairs = count;
         let t = Instant::now();
-        let d = moments::compute_with(&cells, &vol, &kernel, false)?;
+        moments::compute_into(&cells, &vol, &kernel, false, &mut d)?;
         t_moments = t_moments.min(t.elapsed().as_secs_f64());
         std::hint::black_box(&d);
     }

@@ -387,3 +387,17 @@ fn coincident_particles_give_finite_values() {
         );
     }
 }
+
+/// Reusing the buffers of an earlier, larger result (with the cheap matrix) gives exactly the
+/// result of a fresh computation.
+#[test]
+fn compute_into_reuses_buffers_without_changing_results() {
+    let k = Kernel::<2>::new(KernelKind::WendlandC2, 0.3).unwrap();
+    let big = jittered::<2>(20, 0.1, 0.3, 1);
+    let small = jittered::<2>(12, 0.1, 0.3, 2);
+    let mut reused = moments::compute(&big, &vec![0.01; big.len()], &k, true).unwrap();
+    let cells = sphmoments::neighbors::CellList::new(&small, 0.3).unwrap();
+    moments::compute_into(&cells, &vec![0.01; small.len()], &k, false, &mut reused).unwrap();
+    let fresh = moments::compute(&small, &vec![0.01; small.len()], &k, false).unwrap();
+    assert_eq!(reused, fresh);
+}

@@ -45,7 +45,7 @@ use crate::neighbors::CellList;
 use rayon::prelude::*;
 
 /// Per-particle diagnostics of a particle set, in input order (DESIGN.md §2).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Diagnostics {
     /// Spatial dimension d.
     pub dim: usize,
@@ -129,6 +129,21 @@ pub fn compute_with<const D: usize>(
     kernel: &Kernel<D>,
     cheap: bool,
 ) -> Result<Diagnostics, Error> {
+    let mut out = Diagnostics::default();
+    compute_into(cells, volumes, kernel, cheap, &mut out)?;
+    Ok(out)
+}
+
+/// As [`compute_with`], writing into `out` and reusing its buffers (no allocation when `out`
+/// already holds diagnostics of as many particles, as in a simulation that evaluates the
+/// moments at every output). Every entry of `out` is overwritten.
+pub fn compute_into<const D: usize>(
+    cells: &CellList<D>,
+    volumes: &[f64],
+    kernel: &Kernel<D>,
+    cheap: bool,
+    out: &mut Diagnostics,
+) -> Result<(), Error> {
     let n = cells.len();
     if volumes.len() != n {
         return Err(Error::InvalidInput(format!(
@@ -143,24 +158,29 @@ pub fn compute_with<const D: usize>(
         )));
     }
     let order = cells.order();
-    let mut rank = vec![0u32; n];
-    for (s, &a) in order.iter().enumerate() {
-        rank[a as usize] = s as u32;
-    }
     let vol_sorted: Vec<f64> = order.par_iter().map(|&a| volumes[a as usize]).collect();
+    let nn = (D + 1) * (D + 1);
+    out.dim = D;
+    out.m.resize(n * nn, 0.0);
+    out.det_err.resize(n, 0.0);
+    out.sum_r.resize(n, 0.0);
+    out.n_h.resize(n, 0);
+    out.lambda_min.resize(n, 0.0);
+    match (&mut out.det_err_con, cheap) {
+        (Some(c), true) => c.resize(n, 0.0),
+        (slot, true) => *slot = Some(vec![0.0; n]),
+        (slot, false) => *slot = None,
+    }
     let job = Job {
         cells,
         vol: &vol_sorted,
-        rank: &rank,
+        rank: cells.rank(),
         c: kernel.consistency_factor(),
         w0: kernel.value(0.0),
-        cheap,
+        out,
     };
-    let mut out = kernel.dispatch(job);
-    if !cheap {
-        out.det_err_con = None;
-    }
-    Ok(out)
+    kernel.dispatch(job);
+    Ok(())
 }
 
 /// The parallel per-particle loop, monomorphised per kernel shape.
@@ -170,32 +190,24 @@ struct Job<'a, const D: usize> {
     rank: &'a [u32],
     c: f64,
     w0: f64,
-    cheap: bool,
+    out: &'a mut Diagnostics,
 }
 
 impl<const D: usize> KernelVisitor<D> for Job<'_, D> {
-    type Output = Diagnostics;
+    type Output = ();
 
-    fn visit<S: Shape>(self, kernel: TypedKernel<D, S>) -> Diagnostics {
+    fn visit<S: Shape>(self, kernel: TypedKernel<D, S>) {
         let n = self.rank.len();
         let side = D + 1;
         let nn = side * side;
-        let mut out = Diagnostics {
-            dim: D,
-            m: vec![0.0; n * nn],
-            det_err: vec![0.0; n],
-            sum_r: vec![0.0; n],
-            n_h: vec![0; n],
-            lambda_min: vec![0.0; n],
-            det_err_con: None,
-        };
-        let mut con = vec![0.0; if self.cheap { n } else { 0 }];
+        let out = self.out;
+        let cheap = out.det_err_con.is_some();
         const CHUNK: usize = 1024;
-        let con_chunks: Vec<&mut [f64]> = if self.cheap {
-            con.chunks_mut(CHUNK).collect()
-        } else {
-            (0..n.div_ceil(CHUNK)).map(|_| &mut [][..]).collect()
+        let con_chunks: Vec<&mut [f64]> = match &mut out.det_err_con {
+            Some(con) => con.chunks_mut(CHUNK).collect(),
+            None => (0..n.div_ceil(CHUNK)).map(|_| &mut [][..]).collect(),
         };
+        let (cells, vol, rank, w0, c) = (self.cells, self.vol, self.rank, self.w0, self.c);
         out.m
             .par_chunks_mut(nn * CHUNK)
             .zip(out.det_err.par_chunks_mut(CHUNK))
@@ -207,8 +219,8 @@ impl<const D: usize> KernelVisitor<D> for Job<'_, D> {
             .for_each(
                 |(chunk, (((((m, det_err), sum_r), n_h), lambda_min), con))| {
                     for k in 0..det_err.len() {
-                        let s = self.rank[chunk * CHUNK + k] as usize;
-                        let acc = accumulate(self.cells, self.vol, &kernel, s, self.w0, self.cheap);
+                        let s = rank[chunk * CHUNK + k] as usize;
+                        let acc = accumulate(cells, vol, &kernel, s, w0, cheap);
                         let mm = &mut m[k * nn..(k + 1) * nn];
                         mm.copy_from_slice(&acc.m[..nn]);
                         det_err[k] = (dim::det(mm, side) - 1.0).abs();
@@ -221,16 +233,12 @@ impl<const D: usize> KernelVisitor<D> for Job<'_, D> {
                             }
                         }
                         lambda_min[k] = dim::sym_eigenvalues(&block, D)[0];
-                        if self.cheap {
-                            con[k] = (dim::det(&cheap_matrix::<D>(&acc, self.c), side) - 1.0).abs();
+                        if cheap {
+                            con[k] = (dim::det(&cheap_matrix::<D>(&acc, c), side) - 1.0).abs();
                         }
                     }
                 },
             );
-        if self.cheap {
-            out.det_err_con = Some(con);
-        }
-        out
     }
 }
 

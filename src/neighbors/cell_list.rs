@@ -23,6 +23,7 @@ pub struct CellList<const D: usize> {
     dims: [usize; D],
     cell_start: Vec<u32>,
     order: Vec<u32>,
+    rank: Vec<u32>,
     sorted: Vec<[f64; D]>,
     cell_of_sorted: Vec<u32>,
 }
@@ -102,6 +103,10 @@ impl<const D: usize> CellList<D> {
         }
         let sorted: Vec<[f64; D]> = order.par_iter().map(|&i| positions[i as usize]).collect();
         let cell_of_sorted: Vec<u32> = order.par_iter().map(|&i| cells[i as usize]).collect();
+        let mut rank = vec![0u32; n];
+        for (s, &a) in order.iter().enumerate() {
+            rank[a as usize] = s as u32;
+        }
         Ok(Self {
             h2: h * h,
             origin: lo,
@@ -109,6 +114,7 @@ impl<const D: usize> CellList<D> {
             dims,
             cell_start,
             order,
+            rank,
             sorted,
             cell_of_sorted,
         })
@@ -127,6 +133,11 @@ impl<const D: usize> CellList<D> {
     /// Original index of the particle at sorted position `s`.
     pub fn order(&self) -> &[u32] {
         &self.order
+    }
+
+    /// Sorted position of each original particle (the inverse of [`CellList::order`]).
+    pub fn rank(&self) -> &[u32] {
+        &self.rank
     }
 
     /// Positions in cell-sorted order.
