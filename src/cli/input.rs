@@ -135,7 +135,6 @@ pub fn write_output_view<'a, const D: usize>(
 
 /// Append the carried-through columns and write `table` to `path` (format by extension); the
 /// positions for .vtu are taken from the table's x, y[, z] columns.
-#[allow(dead_code)] // kept for subcommands that build an owned Table
 pub fn write_output(path: &Path, table: Table, extra: Table) -> anyhow::Result<()> {
     let axis = |name: &str| match table.get(name) {
         Some(Column::F64(v)) => Some(v.as_slice()),
