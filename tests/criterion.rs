@@ -240,7 +240,9 @@ fn generated_sets_have_the_stated_spacing() {
         assert!((n / 1728.0 - 1.0).abs() < 0.15, "{arrangement:?}: {n}");
     }
     // Poisson-disk: no two points closer than the minimum distance 0.85
-    let p = cases::poisson_disk::<2>([20.0, 20.0], 0.85, 9);
+    let p = sphmoments::generators::poisson_disk::<2>([0.0; 2], [20.0, 20.0], 0.85, 9)
+        .unwrap()
+        .positions;
     let nl = sphmoments::neighbors::brute_force(&p, 0.85);
     assert_eq!(nl.n_pairs(), 0);
     // nearly maximal: almost no point of the box is farther than r from every sample

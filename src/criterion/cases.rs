@@ -9,8 +9,6 @@
 
 use crate::error::Error;
 use crate::generators;
-use rand::{RngExt, SeedableRng};
-use rand_pcg::Pcg64;
 
 /// How particles are placed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -217,7 +215,7 @@ fn fill<const D: usize>(
         Arrangement::Hexagonal => Ok((fcc(extent), 1.0)),
         Arrangement::PoissonDisk => {
             let r = if D == 2 { 0.85 } else { 0.8 };
-            let pos = poisson_disk(extent, r, seed);
+            let pos = generators::poisson_disk([0.0; D], extent, r, seed)?.positions;
             let volume: f64 = extent.iter().product();
             let dx = (volume / pos.len().max(1) as f64).powf(1.0 / D as f64);
             Ok((pos, dx))
@@ -277,112 +275,6 @@ fn fcc<const D: usize>(extent: [f64; D]) -> Vec<[f64; D]> {
         }
     }
     out
-}
-
-/// Bridson's maximal Poisson-disk sampling of the box with minimum distance `r`, seeded.
-pub fn poisson_disk<const D: usize>(extent: [f64; D], r: f64, seed: u64) -> Vec<[f64; D]> {
-    let mut rng = Pcg64::seed_from_u64(seed);
-    let cell = r / (D as f64).sqrt();
-    let dims: Vec<usize> = extent
-        .iter()
-        .map(|e| (e / cell).ceil().max(1.0) as usize)
-        .collect();
-    let mut grid = vec![u32::MAX; dims.iter().product()];
-    let index = |p: &[f64; D]| -> Vec<usize> {
-        (0..D)
-            .map(|k| ((p[k] / cell) as usize).min(dims[k] - 1))
-            .collect()
-    };
-    let lin = |c: &[usize]| -> usize {
-        let mut s = 0;
-        for k in (0..D).rev() {
-            s = s * dims[k] + c[k];
-        }
-        s
-    };
-    let mut pts: Vec<[f64; D]> = Vec::new();
-    let mut active: Vec<usize> = Vec::new();
-    let mut first = [0.0; D];
-    for k in 0..D {
-        first[k] = rng.random::<f64>() * extent[k];
-    }
-    grid[lin(&index(&first))] = 0;
-    pts.push(first);
-    active.push(0);
-    let reach = 2i64;
-    while !active.is_empty() {
-        let slot = (rng.random::<f64>() * active.len() as f64) as usize % active.len();
-        let base = pts[active[slot]];
-        let mut placed = false;
-        for _ in 0..30 {
-            let cand = annulus_point(&mut rng, &base, r);
-            if (0..D).any(|k| !(0.0..extent[k]).contains(&cand[k])) {
-                continue;
-            }
-            let c = index(&cand);
-            let mut ok = true;
-            let mut off = [-reach; D];
-            'scan: loop {
-                let mut nb = [0usize; D];
-                let mut inside = true;
-                for k in 0..D {
-                    let v = c[k] as i64 + off[k];
-                    if v < 0 || v >= dims[k] as i64 {
-                        inside = false;
-                    }
-                    nb[k] = v.max(0) as usize;
-                }
-                if inside {
-                    let q = grid[lin(&nb)];
-                    if q != u32::MAX && crate::neighbors::dist2(&pts[q as usize], &cand) < r * r {
-                        ok = false;
-                        break 'scan;
-                    }
-                }
-                let mut k = 0;
-                loop {
-                    if k == D {
-                        break 'scan;
-                    }
-                    off[k] += 1;
-                    if off[k] <= reach {
-                        break;
-                    }
-                    off[k] = -reach;
-                    k += 1;
-                }
-            }
-            if ok {
-                grid[lin(&c)] = pts.len() as u32;
-                active.push(pts.len());
-                pts.push(cand);
-                placed = true;
-                break;
-            }
-        }
-        if !placed {
-            active.swap_remove(slot);
-        }
-    }
-    pts
-}
-
-/// A uniformly random point in the shell r ≤ |x − base| < 2r (rejection from the cube).
-fn annulus_point<const D: usize>(rng: &mut Pcg64, base: &[f64; D], r: f64) -> [f64; D] {
-    loop {
-        let mut v = [0.0; D];
-        for x in v.iter_mut() {
-            *x = (2.0 * rng.random::<f64>() - 1.0) * 2.0 * r;
-        }
-        let len2: f64 = v.iter().map(|x| x * x).sum();
-        if len2 >= r * r && len2 < 4.0 * r * r {
-            let mut p = *base;
-            for k in 0..D {
-                p[k] += v[k];
-            }
-            return p;
-        }
-    }
 }
 
 /// A block whose left half (x < L/2) has spacing 1 and right half spacing 2, with consistent
