@@ -21,31 +21,35 @@ pub struct SlopeRow {
     pub h: f64,
 }
 
-/// Fits of M[1][0] against M[0][1] (x-parts, paper Fig. 3) for each (dimension, kernel).
-pub fn slope_rows(runs: &[CaseRun]) -> Vec<SlopeRow> {
-    let mut rows = Vec::new();
-    for dim in [2, 3] {
-        for kernel in KernelKind::ALL {
+/// The runs grouped by (dimension, kernel), in table order; empty groups are skipped.
+fn groups(runs: &[CaseRun]) -> impl Iterator<Item = (usize, KernelKind, Vec<&CaseRun>)> {
+    [2, 3].into_iter().flat_map(move |dim| {
+        KernelKind::ALL.into_iter().filter_map(move |kernel| {
             let sel: Vec<&CaseRun> = runs
                 .iter()
                 .filter(|r| r.dim == dim && r.kernel == kernel)
                 .collect();
-            if sel.is_empty() {
-                continue;
-            }
-            let per_case = sel
-                .iter()
-                .map(|r| (r.case.clone(), line_fit(&r.gradient_pairs(0))))
-                .collect();
-            let all: Vec<(f64, f64)> = sel.iter().flat_map(|r| r.gradient_pairs(0)).collect();
-            rows.push(SlopeRow {
-                dim,
-                kernel,
-                per_case,
-                pooled: line_fit(&all),
-                h: sel[0].h,
-            });
-        }
+            (!sel.is_empty()).then_some((dim, kernel, sel))
+        })
+    })
+}
+
+/// Fits of M[1][0] against M[0][1] (x-parts, paper Fig. 3) for each (dimension, kernel).
+pub fn slope_rows(runs: &[CaseRun]) -> Vec<SlopeRow> {
+    let mut rows = Vec::new();
+    for (dim, kernel, sel) in groups(runs) {
+        let per_case = sel
+            .iter()
+            .map(|r| (r.case.clone(), line_fit(&r.gradient_pairs(0))))
+            .collect();
+        let all: Vec<(f64, f64)> = sel.iter().flat_map(|r| r.gradient_pairs(0)).collect();
+        rows.push(SlopeRow {
+            dim,
+            kernel,
+            per_case,
+            pooled: line_fit(&all),
+            h: sel[0].h,
+        });
     }
     rows
 }
@@ -103,34 +107,25 @@ pub fn det_table(runs: &[CaseRun]) -> String {
          interior mean det_err | interior mean det_err_con | Pearson r |\n\
          |---|---|---|---|---|---|---|---|---|\n",
     );
-    for dim in [2, 3] {
-        for kernel in KernelKind::ALL {
-            let sel: Vec<&CaseRun> = runs
-                .iter()
-                .filter(|r| r.dim == dim && r.kernel == kernel)
-                .collect();
-            if sel.is_empty() {
-                continue;
-            }
-            let pairs: Vec<(f64, f64)> = sel.iter().flat_map(|r| det_pairs(r, false)).collect();
-            let inner: Vec<(f64, f64)> = sel.iter().flat_map(|r| det_pairs(r, true)).collect();
-            let mean = |v: &[(f64, f64)], f: fn(&(f64, f64)) -> f64| {
-                v.iter().map(f).sum::<f64>() / v.len().max(1) as f64
-            };
-            let max = |f: fn(&(f64, f64)) -> f64| pairs.iter().map(f).fold(0.0, f64::max);
-            let _ = writeln!(
-                s,
-                "| {dim} | {} | {:.3e} | {:.3e} | {:.3} | {:.3} | {:.3e} | {:.3e} | {:.4} |",
-                kernel.name(),
-                mean(&pairs, |p| p.0),
-                mean(&pairs, |p| p.1),
-                max(|p| p.0),
-                max(|p| p.1),
-                mean(&inner, |p| p.0),
-                mean(&inner, |p| p.1),
-                line_fit(&pairs).r2.max(0.0).sqrt()
-            );
-        }
+    for (dim, kernel, sel) in groups(runs) {
+        let pairs: Vec<(f64, f64)> = sel.iter().flat_map(|r| det_pairs(r, false)).collect();
+        let inner: Vec<(f64, f64)> = sel.iter().flat_map(|r| det_pairs(r, true)).collect();
+        let mean = |v: &[(f64, f64)], f: fn(&(f64, f64)) -> f64| {
+            v.iter().map(f).sum::<f64>() / v.len().max(1) as f64
+        };
+        let max = |f: fn(&(f64, f64)) -> f64| pairs.iter().map(f).fold(0.0, f64::max);
+        let _ = writeln!(
+            s,
+            "| {dim} | {} | {:.3e} | {:.3e} | {:.3} | {:.3} | {:.3e} | {:.3e} | {:.4} |",
+            kernel.name(),
+            mean(&pairs, |p| p.0),
+            mean(&pairs, |p| p.1),
+            max(|p| p.0),
+            max(|p| p.1),
+            mean(&inner, |p| p.0),
+            mean(&inner, |p| p.1),
+            line_fit(&pairs).r2.max(0.0).sqrt()
+        );
     }
     s
 }
