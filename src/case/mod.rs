@@ -39,11 +39,24 @@
 //! position = [3.2196, 0.12]             # m; clamped into the discretised tank
 //! ```
 
+mod adaptivity;
+
+pub use adaptivity::{AdaptivitySpec, Trigger};
+
 use crate::error::Error;
 use crate::kernel::KernelKind;
-use crate::solver::adami2012::WallCondition;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+
+/// Velocity condition at the walls.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WallCondition {
+    /// No tangential stress: no fluid–wall viscous term (Adami et al. 2012; the paper's choice).
+    FreeSlip,
+    /// Zero wall velocity: viscous term with the dummy velocity −ṽ_w (Adami et al. 2012, Eq. 23).
+    NoSlip,
+}
 
 /// The case-file format version this build reads.
 pub const VERSION: u32 = 1;
@@ -74,6 +87,9 @@ pub struct CaseFile {
     /// Pressure probes.
     #[serde(default)]
     pub probe: Vec<ProbeSpec>,
+    /// Variable resolution (splitting, merging, shifting); absent for uniform runs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adaptivity: Option<AdaptivitySpec>,
 }
 
 /// `[geometry]`.
@@ -342,6 +358,9 @@ impl Case {
         positive("output.probe_interval", f.output.probe_interval)?;
         positive("scaling.length", f.scaling.length)?;
         positive("scaling.time_factor", f.scaling.time_factor)?;
+        if let Some(a) = &f.adaptivity {
+            a.validate(d)?;
+        }
         for (i, p) in f.probe.iter().enumerate() {
             if p.position.len() != d || p.position.iter().any(|x| !x.is_finite()) {
                 return Err(format!("`probe[{i}].position` needs {d} finite values"));

@@ -256,7 +256,8 @@ impl<const D: usize> Kernel<D> {
     /// The same kernel with its shape fixed at compile time, for hot loops:
     /// `visitor.visit(TypedKernel<D, StaticShape<K>>)` is monomorphised per kernel.
     pub fn dispatch<V: KernelVisitor<D>>(&self, visitor: V) -> V::Output {
-        let t = |k: usize| (self.norm, self.norm_grad * self.inv_h, self.inv_h, k);
+        let alpha = self.kind.alpha(D);
+        let t = |_: usize| (self.norm, self.norm_grad * self.inv_h, self.inv_h, alpha);
         match self.kind {
             KernelKind::WendlandC2 => visitor.visit(TypedKernel::new(t(0), StaticShape::<0>)),
             KernelKind::WendlandC4 => visitor.visit(TypedKernel::new(t(1), StaticShape::<1>)),
@@ -280,16 +281,34 @@ pub struct TypedKernel<const D: usize, S: Shape> {
     norm: f64,
     norm_grad_over_r: f64,
     inv_h: f64,
+    alpha: f64,
     shape: S,
 }
 
 impl<const D: usize, S: Shape> TypedKernel<D, S> {
-    fn new((norm, norm_grad_over_r, inv_h, _): (f64, f64, f64, usize), shape: S) -> Self {
+    fn new((norm, norm_grad_over_r, inv_h, alpha): (f64, f64, f64, f64), shape: S) -> Self {
         Self {
             norm,
             norm_grad_over_r,
             inv_h,
+            alpha,
             shape,
+        }
+    }
+
+    /// The same shape with support radius `h` (length, positive): the constants are formed
+    /// exactly as [`Kernel::new`] forms them, so `k.with_support(k_h)` equals `k` bit for bit.
+    /// Used for the symmetric pair support h_ab = (h_a + h_b)/2 of variable resolution.
+    #[inline(always)]
+    pub fn with_support(&self, h: f64) -> Self {
+        let inv_h = 1.0 / h;
+        let norm = self.alpha * inv_h.powi(D as i32);
+        Self {
+            norm,
+            norm_grad_over_r: norm * inv_h * inv_h,
+            inv_h,
+            alpha: self.alpha,
+            shape: self.shape,
         }
     }
 

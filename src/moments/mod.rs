@@ -144,6 +144,19 @@ pub fn compute_into<const D: usize>(
     cheap: bool,
     out: &mut Diagnostics,
 ) -> Result<(), Error> {
+    compute_impl(cells, volumes, None, kernel, cheap, out)
+}
+
+/// [`compute_into`] with an optional support radius per particle (input order; the cell list
+/// and `kernel` then have the largest of them).
+fn compute_impl<const D: usize>(
+    cells: &CellList<D>,
+    volumes: &[f64],
+    support: Option<&[f64]>,
+    kernel: &Kernel<D>,
+    cheap: bool,
+    out: &mut Diagnostics,
+) -> Result<(), Error> {
     let n = cells.len();
     if volumes.len() != n {
         return Err(Error::InvalidInput(format!(
@@ -159,6 +172,8 @@ pub fn compute_into<const D: usize>(
     }
     let order = cells.order();
     let vol_sorted: Vec<f64> = order.par_iter().map(|&a| volumes[a as usize]).collect();
+    let support_sorted: Option<Vec<f64>> =
+        support.map(|h| order.par_iter().map(|&a| h[a as usize]).collect());
     let nn = (D + 1) * (D + 1);
     out.dim = D;
     out.m.resize(n * nn, 0.0);
@@ -175,6 +190,9 @@ pub fn compute_into<const D: usize>(
         cells,
         vol: &vol_sorted,
         rank: cells.rank(),
+        support: support_sorted.as_deref(),
+        h0: kernel.support_radius(),
+        c_k: kernel.kind().c_k(D),
         c: kernel.consistency_factor(),
         w0: kernel.value(0.0),
         out,
@@ -183,63 +201,196 @@ pub fn compute_into<const D: usize>(
     Ok(())
 }
 
+/// Diagnostics with a support radius per particle (variable resolution, or another code's
+/// per-particle smoothing lengths): pair terms use the symmetric h_ab = (h_a + h_b)/2, so a
+/// pair counts when |r_ab| < h_ab; the self term is V_a W(0, h_a) and the cheap matrix uses
+/// c = c_K/h_a². With every h_a equal this is [`compute`] bit for bit.
+///
+/// `support` (length), one per particle, positive and finite.
+pub fn compute_variable<const D: usize>(
+    positions: &[[f64; D]],
+    volumes: &[f64],
+    support: &[f64],
+    kind: crate::kernel::KernelKind,
+    cheap: bool,
+) -> Result<Diagnostics, Error> {
+    if support.len() != positions.len() {
+        return Err(Error::InvalidInput(format!(
+            "{} support radii for {} particles",
+            support.len(),
+            positions.len()
+        )));
+    }
+    if let Some(a) = support.iter().position(|h| !(h.is_finite() && *h > 0.0)) {
+        return Err(Error::InvalidInput(format!(
+            "particle {a} has an invalid support radius {}",
+            support[a]
+        )));
+    }
+    let h_max = support.iter().copied().fold(0.0, f64::max);
+    let kernel = Kernel::new(kind, if support.is_empty() { 1.0 } else { h_max })?;
+    let cells = CellList::new(positions, kernel.support_radius())?;
+    let uniform = support.iter().all(|&h| h == h_max);
+    let mut out = Diagnostics::default();
+    compute_impl(
+        &cells,
+        volumes,
+        (!uniform).then_some(support),
+        &kernel,
+        cheap,
+        &mut out,
+    )?;
+    Ok(out)
+}
+
 /// The parallel per-particle loop, monomorphised per kernel shape.
 struct Job<'a, const D: usize> {
     cells: &'a CellList<D>,
     vol: &'a [f64],
     rank: &'a [u32],
+    support: Option<&'a [f64]>,
+    h0: f64,
+    c_k: f64,
     c: f64,
     w0: f64,
     out: &'a mut Diagnostics,
+}
+
+/// Kernel values of the pairs of one particle set: one h, or h_ab = (h_a + h_b)/2.
+trait PairKernel: Sync {
+    /// (W, s) with ∇_a W = s r_ab for the pair (s, t) of sorted indices, `None` when
+    /// |r_ab| ≥ h_ab.
+    fn pair(&self, s: usize, t: usize, r2: f64) -> Option<(f64, f64)>;
+    /// W(0, h_s).
+    fn w0(&self, s: usize) -> f64;
+    /// c = c_K/h_s² of the cheap matrix.
+    fn c(&self, s: usize) -> f64;
+}
+
+struct Uniform<const D: usize, S: Shape> {
+    k: TypedKernel<D, S>,
+    w0: f64,
+    c: f64,
+}
+
+impl<const D: usize, S: Shape> PairKernel for Uniform<D, S> {
+    #[inline(always)]
+    fn pair(&self, _: usize, _: usize, r2: f64) -> Option<(f64, f64)> {
+        Some(self.k.value_and_gradient_factor(r2))
+    }
+    fn w0(&self, _: usize) -> f64 {
+        self.w0
+    }
+    fn c(&self, _: usize) -> f64 {
+        self.c
+    }
+}
+
+struct Variable<'a, const D: usize, S: Shape> {
+    k: TypedKernel<D, S>,
+    h: &'a [f64],
+    h0: f64,
+    c_k: f64,
+}
+
+impl<const D: usize, S: Shape> PairKernel for Variable<'_, D, S> {
+    #[inline(always)]
+    fn pair(&self, s: usize, t: usize, r2: f64) -> Option<(f64, f64)> {
+        let h_ab = 0.5 * (self.h[s] + self.h[t]);
+        if r2 >= h_ab * h_ab {
+            return None;
+        }
+        Some(if h_ab == self.h0 {
+            self.k.value_and_gradient_factor(r2)
+        } else {
+            self.k.with_support(h_ab).value_and_gradient_factor(r2)
+        })
+    }
+    fn w0(&self, s: usize) -> f64 {
+        self.k
+            .with_support(self.h[s])
+            .value_and_gradient_factor(0.0)
+            .0
+    }
+    fn c(&self, s: usize) -> f64 {
+        self.c_k / (self.h[s] * self.h[s])
+    }
 }
 
 impl<const D: usize> KernelVisitor<D> for Job<'_, D> {
     type Output = ();
 
     fn visit<S: Shape>(self, kernel: TypedKernel<D, S>) {
-        let n = self.rank.len();
-        let side = D + 1;
-        let nn = side * side;
-        let out = self.out;
-        let cheap = out.det_err_con.is_some();
-        const CHUNK: usize = 1024;
-        let con_chunks: Vec<&mut [f64]> = match &mut out.det_err_con {
-            Some(con) => con.chunks_mut(CHUNK).collect(),
-            None => (0..n.div_ceil(CHUNK)).map(|_| &mut [][..]).collect(),
-        };
-        let (cells, vol, rank, w0, c) = (self.cells, self.vol, self.rank, self.w0, self.c);
-        out.m
-            .par_chunks_mut(nn * CHUNK)
-            .zip(out.det_err.par_chunks_mut(CHUNK))
-            .zip(out.sum_r.par_chunks_mut(CHUNK))
-            .zip(out.n_h.par_chunks_mut(CHUNK))
-            .zip(out.lambda_min.par_chunks_mut(CHUNK))
-            .zip(con_chunks)
-            .enumerate()
-            .for_each(
-                |(chunk, (((((m, det_err), sum_r), n_h), lambda_min), con))| {
-                    for k in 0..det_err.len() {
-                        let s = rank[chunk * CHUNK + k] as usize;
-                        let acc = accumulate(cells, vol, &kernel, s, w0, cheap);
-                        let mm = &mut m[k * nn..(k + 1) * nn];
-                        mm.copy_from_slice(&acc.m[..nn]);
-                        det_err[k] = (dim::det(mm, side) - 1.0).abs();
-                        sum_r[k] = acc.sum_r.iter().map(|x| x * x).sum::<f64>().sqrt();
-                        n_h[k] = acc.n_h;
-                        let mut block = [0.0; 9];
-                        for i in 0..D {
-                            for j in 0..D {
-                                block[i * D + j] = mm[(1 + i) * side + 1 + j];
-                            }
-                        }
-                        lambda_min[k] = dim::sym_eigenvalues(&block, D)[0];
-                        if cheap {
-                            con[k] = (dim::det(&cheap_matrix::<D>(&acc, c), side) - 1.0).abs();
+        match self.support {
+            None => {
+                let k = Uniform {
+                    k: kernel,
+                    w0: self.w0,
+                    c: self.c,
+                };
+                run_job(self.cells, self.vol, self.rank, &k, self.out);
+            }
+            Some(h) => {
+                let k = Variable {
+                    k: kernel,
+                    h,
+                    h0: self.h0,
+                    c_k: self.c_k,
+                };
+                run_job(self.cells, self.vol, self.rank, &k, self.out);
+            }
+        }
+    }
+}
+
+fn run_job<const D: usize, K: PairKernel>(
+    cells: &CellList<D>,
+    vol: &[f64],
+    rank: &[u32],
+    kernel: &K,
+    out: &mut Diagnostics,
+) {
+    let n = rank.len();
+    let side = D + 1;
+    let nn = side * side;
+    let cheap = out.det_err_con.is_some();
+    const CHUNK: usize = 1024;
+    let con_chunks: Vec<&mut [f64]> = match &mut out.det_err_con {
+        Some(con) => con.chunks_mut(CHUNK).collect(),
+        None => (0..n.div_ceil(CHUNK)).map(|_| &mut [][..]).collect(),
+    };
+    out.m
+        .par_chunks_mut(nn * CHUNK)
+        .zip(out.det_err.par_chunks_mut(CHUNK))
+        .zip(out.sum_r.par_chunks_mut(CHUNK))
+        .zip(out.n_h.par_chunks_mut(CHUNK))
+        .zip(out.lambda_min.par_chunks_mut(CHUNK))
+        .zip(con_chunks)
+        .enumerate()
+        .for_each(
+            |(chunk, (((((m, det_err), sum_r), n_h), lambda_min), con))| {
+                for k in 0..det_err.len() {
+                    let s = rank[chunk * CHUNK + k] as usize;
+                    let acc = accumulate(cells, vol, kernel, s, cheap);
+                    let mm = &mut m[k * nn..(k + 1) * nn];
+                    mm.copy_from_slice(&acc.m[..nn]);
+                    det_err[k] = (dim::det(mm, side) - 1.0).abs();
+                    sum_r[k] = acc.sum_r.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    n_h[k] = acc.n_h;
+                    let mut block = [0.0; 9];
+                    for i in 0..D {
+                        for j in 0..D {
+                            block[i * D + j] = mm[(1 + i) * side + 1 + j];
                         }
                     }
-                },
-            );
-    }
+                    lambda_min[k] = dim::sym_eigenvalues(&block, D)[0];
+                    if cheap {
+                        con[k] =
+                            (dim::det(&cheap_matrix::<D>(&acc, kernel.c(s)), side) - 1.0).abs();
+                    }
+                }
+            },
+        );
 }
 
 /// M_con from the accumulated zeroth, first and second W-moments (row-major, (D+1)²).
@@ -259,16 +410,15 @@ fn cheap_matrix<const D: usize>(acc: &Acc<D>, c: f64) -> [f64; 16] {
 }
 
 #[inline(always)]
-fn accumulate<const D: usize, S: Shape>(
+fn accumulate<const D: usize, K: PairKernel>(
     cells: &CellList<D>,
     vol: &[f64],
-    kernel: &TypedKernel<D, S>,
+    kernel: &K,
     s: usize,
-    w0: f64,
     cheap: bool,
 ) -> Acc<D> {
     // Scalar locals (not the output array) so that the sums stay in registers.
-    let mut m00 = vol[s] * w0; // self term V_a W(0)
+    let mut m00 = vol[s] * kernel.w0(s); // self term V_a W(0)
     let mut first = [0.0; D]; // −Σ V r^j W
     let mut grad = [0.0; D]; // Σ V ∂_i W
     let mut block = [[0.0; D]; D]; // −Σ V r^j ∂_i W
@@ -276,7 +426,9 @@ fn accumulate<const D: usize, S: Shape>(
     let mut sum_r = [0.0; D];
     let mut n_h = 0u32;
     cells.for_each_neighbor(s, |t, r, r2| {
-        let (w, gs) = kernel.value_and_gradient_factor(r2);
+        let Some((w, gs)) = kernel.pair(s, t, r2) else {
+            return;
+        };
         let vb = vol[t];
         let vw = vb * w;
         let g = vb * gs; // V_b ∇_a W_ab = g · r_ab

@@ -17,15 +17,7 @@ use super::eos::Tait;
 use super::pair_loop::{PairList, PairLoop};
 use super::particles::Particles;
 
-/// Velocity condition at the walls.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum WallCondition {
-    /// No tangential stress: no fluid–wall viscous term (Adami et al. 2012; the paper's choice).
-    FreeSlip,
-    /// Zero wall velocity: viscous term with the dummy velocity −ṽ_w (Adami et al. 2012, Eq. 23).
-    NoSlip,
-}
+pub use crate::case::WallCondition;
 
 /// State of one wall particle: pressure (Pa), density (kg/m^D), extrapolated velocity (m/s).
 #[derive(Clone, Copy, Debug, PartialEq)]

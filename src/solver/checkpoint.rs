@@ -2,16 +2,18 @@
 //!
 //! Layout: magic `SPHMCKP1`, then length-prefixed records (u64 counts, f64/u32/u8 values): the
 //! case TOML, the scalars (time, steps, next output and probe indices), every particle array in
-//! its current (cell-sorted) order, the accelerations of the last evaluation, the probe history and the
-//! snapshot list. Restoring all of it makes a resumed run bitwise identical to an uninterrupted
+//! its current (cell-sorted) order (with h_a and the refinement bookkeeping), the accelerations of
+//! the last evaluation, the probe history, the snapshot list, the adaptivity state (counters,
+//! next id, lineage) and the run totals (particle-steps, fluid counts, start mass and momentum).
+//! Version 2 (`SPHMCKP2`); older checkpoints are refused with a message. Restoring all of it makes a resumed run bitwise identical to an uninterrupted
 //! one.
 
-use super::particles::Particles;
+use super::particles::{Particles, Refinement};
 use crate::error::Error;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-const MAGIC: &[u8; 8] = b"SPHMCKP1";
+const MAGIC: &[u8; 8] = b"SPHMCKP2";
 
 /// Everything needed to continue a run.
 #[derive(Clone, Debug, PartialEq)]
@@ -34,6 +36,27 @@ pub struct Checkpoint<const D: usize> {
     pub probe_rows: Vec<Vec<f64>>,
     /// Snapshots written so far: (time in s, file name).
     pub snapshots: Vec<(f64, String)>,
+    /// Adaptivity state.
+    pub adaptivity: super::adaptivity::State,
+    /// Run totals since t = 0.
+    pub totals: Totals,
+}
+
+/// Totals of a run since t = 0, kept across `--resume`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Totals {
+    /// Σ over steps of the particles (fluid and wall) in the step.
+    pub particle_steps: u64,
+    /// Σ over steps of the fluid particles in the step.
+    pub fluid_particle_steps: u64,
+    /// Fluid particles at t = 0.
+    pub fluid_start: u64,
+    /// Largest fluid particle count seen.
+    pub fluid_max: u64,
+    /// Fluid mass at t = 0 (kg per m^{3−D}).
+    pub mass_start: f64,
+    /// Fluid linear momentum at t = 0 (kg m/s per m^{3−D}), D values.
+    pub momentum_start: Vec<f64>,
 }
 
 fn put_f64s(w: &mut impl Write, v: impl Iterator<Item = f64> + Clone) -> std::io::Result<()> {
@@ -86,6 +109,39 @@ impl<const D: usize> Checkpoint<D> {
                 put_f64s(w, [*t].into_iter())?;
                 put_bytes(w, name.as_bytes())?;
             }
+            put_f64s(w, p.support_radius.iter().copied())?;
+            let mut tags = Vec::with_capacity(p.len() * 17);
+            for r in &p.refinement {
+                tags.push(r.level);
+                tags.extend(r.family.to_le_bytes());
+                tags.extend(r.born.to_le_bytes());
+                tags.extend(r.calm.to_le_bytes());
+            }
+            put_bytes(w, &tags)?;
+            let a = &self.adaptivity;
+            for x in [
+                a.splits,
+                a.merges,
+                u64::from(a.next_id),
+                a.lineage.len() as u64,
+            ] {
+                w.write_all(&x.to_le_bytes())?;
+            }
+            for (k, v) in &a.lineage {
+                w.write_all(&k.to_le_bytes())?;
+                w.write_all(&v.to_le_bytes())?;
+            }
+            let t = &self.totals;
+            for x in [
+                t.particle_steps,
+                t.fluid_particle_steps,
+                t.fluid_start,
+                t.fluid_max,
+            ] {
+                w.write_all(&x.to_le_bytes())?;
+            }
+            put_f64s(w, [t.mass_start].into_iter())?;
+            put_f64s(w, t.momentum_start.iter().copied())?;
             Ok(())
         })
     }
@@ -100,7 +156,13 @@ impl<const D: usize> Checkpoint<D> {
             message: format!("not a valid checkpoint ({what})"),
         };
         let mut r = Reader { b: &bytes, at: 0 };
-        if r.take(8).ok_or_else(|| bad("magic"))? != MAGIC {
+        let magic = r.take(8).ok_or_else(|| bad("magic"))?;
+        if magic == b"SPHMCKP1" {
+            return Err(bad(
+                "written by an earlier version without variable resolution; rerun the case",
+            ));
+        }
+        if magic != MAGIC {
             return Err(bad("magic"));
         }
         let case_toml = String::from_utf8(r.bytes().ok_or_else(|| bad("case"))?.to_vec())
@@ -173,6 +235,47 @@ impl<const D: usize> Checkpoint<D> {
                 .map_err(|_| bad("snapshots"))?;
             snapshots.push((t, name));
         }
+        p.support_radius = r.f64s().ok_or_else(|| bad("support radii"))?;
+        let tags = r.bytes().ok_or_else(|| bad("refinement"))?;
+        if p.support_radius.len() != n || tags.len() != 17 * n {
+            return Err(bad("array lengths"));
+        }
+        p.refinement = tags
+            .chunks_exact(17)
+            .map(|c| Refinement {
+                level: c[0],
+                family: u32::from_le_bytes([c[1], c[2], c[3], c[4]]),
+                born: u64::from_le_bytes(c[5..13].try_into().unwrap_or([0; 8])),
+                calm: u32::from_le_bytes([c[13], c[14], c[15], c[16]]),
+            })
+            .collect();
+        let mut adaptivity = super::adaptivity::State {
+            splits: r.u64().ok_or_else(|| bad("adaptivity"))?,
+            merges: r.u64().ok_or_else(|| bad("adaptivity"))?,
+            next_id: u32::try_from(r.u64().ok_or_else(|| bad("adaptivity"))?)
+                .map_err(|_| bad("adaptivity"))?,
+            ..Default::default()
+        };
+        let n_lineage = r.u64().ok_or_else(|| bad("lineage"))?;
+        for _ in 0..n_lineage {
+            let kv = r.take(8).ok_or_else(|| bad("lineage"))?;
+            adaptivity.lineage.insert(
+                u32::from_le_bytes([kv[0], kv[1], kv[2], kv[3]]),
+                u32::from_le_bytes([kv[4], kv[5], kv[6], kv[7]]),
+            );
+        }
+        let mut totals = Totals {
+            particle_steps: r.u64().ok_or_else(|| bad("totals"))?,
+            fluid_particle_steps: r.u64().ok_or_else(|| bad("totals"))?,
+            fluid_start: r.u64().ok_or_else(|| bad("totals"))?,
+            fluid_max: r.u64().ok_or_else(|| bad("totals"))?,
+            ..Default::default()
+        };
+        totals.mass_start = r
+            .f64s()
+            .and_then(|v| v.first().copied())
+            .ok_or_else(|| bad("totals"))?;
+        totals.momentum_start = r.f64s().ok_or_else(|| bad("totals"))?;
         Ok(Self {
             case_toml,
             time,
@@ -183,6 +286,8 @@ impl<const D: usize> Checkpoint<D> {
             acceleration,
             probe_rows,
             snapshots,
+            adaptivity,
+            totals,
         })
     }
 }
@@ -196,7 +301,7 @@ pub fn path_in(dir: &Path) -> PathBuf {
 pub fn dimension(path: &Path) -> Result<usize, Error> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     let mut r = Reader { b: &bytes, at: 0 };
-    let ok = r.take(8) == Some(MAGIC.as_slice());
+    let ok = matches!(r.take(8), Some(m) if m == MAGIC.as_slice() || m == b"SPHMCKP1".as_slice());
     let dim = if ok {
         r.bytes();
         r.f64s();

@@ -9,8 +9,11 @@
 //! Wall particles enter the velocity-divergence term with their (zero) wall velocity; the
 //! diffusion acts between fluid particles only. Where L_a is near-singular (isolated particles,
 //! det < 0.01), the unrenormalised gradient is used.
+//!
+//! Mixed resolution: every kernel value is W(r_ab, h_ab) with h_ab = (h_a + h_b)/2 (symmetric,
+//! see [`super::pair_loop`]), and the diffusion of a pair uses h_s,ab = h_ab/2.
 
-use super::pair_loop::{PairList, PairLoop};
+use super::pair_loop::{PairList, PairLoop, support_ratio};
 use super::particles::Particles;
 
 /// Below this determinant of L_a⁻¹ the density gradient is not renormalised.
@@ -85,8 +88,11 @@ pub struct DensityRate<'a, const D: usize> {
     pub particles: &'a Particles<D>,
     /// ⟨∇ρ⟩ᴸ from [`DensityGradient`].
     pub gradient: &'a [[f64; D]],
-    /// δ h_s c₀ (m²/s): δ-SPH coefficient times smoothing length times speed of sound.
+    /// δ h_s c₀ (m²/s): δ-SPH coefficient times the base smoothing length h_s = h₀/2 times the
+    /// speed of sound; a pair of mixed resolution uses h_ab = (h_a + h_b)/2 instead of h₀.
     pub diffusion: f64,
+    /// Base support radius h₀ (m).
+    pub base_support: f64,
 }
 
 impl<const D: usize> PairLoop<D> for DensityRate<'_, D> {
@@ -120,7 +126,8 @@ impl<const D: usize> PairLoop<D> for DensityRate<'_, D> {
                 }
                 let r2: f64 = r_ab.iter().map(|x| x * x).sum();
                 let psi_r = if r2 > 0.0 { psi_r } else { 0.0 };
-                diff += psi_r * s * v_b;
+                let ratio = support_ratio(&p.support_radius, a, b, self.base_support);
+                diff += psi_r * s * v_b * ratio;
             }
         }
         rho_a * div + self.diffusion * diff

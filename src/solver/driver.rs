@@ -6,7 +6,8 @@
 //! atomically. A NaN or a density outside the allowed deviation stops the run with the step,
 //! time and particle, after writing the last good state as `snapshot_last_good.vtu`.
 
-use super::checkpoint::{self, Checkpoint};
+use super::adaptivity;
+use super::checkpoint::{self, Checkpoint, Totals};
 use super::eos::Tait;
 use super::setup::{self, Geometry};
 use super::{Params, Solver, output, probes};
@@ -47,6 +48,8 @@ pub struct PhaseTimes {
     pub criterion: f64,
     /// Snapshots, probes, checkpoints.
     pub output: f64,
+    /// Adaptation (criterion, split, merge, shifting, pair-list refresh).
+    pub adaptivity: f64,
 }
 
 /// What a run did (also written as `summary.json`).
@@ -82,10 +85,35 @@ pub struct RunSummary {
     pub phases: PhaseTimes,
     /// Total fluid mass at the start of this invocation and at its end (kg per m^{3−D}).
     pub fluid_mass: [f64; 2],
+    /// Particles split since t = 0.
+    pub splits: u64,
+    /// Merge events (families or pairs coalescing) since t = 0.
+    pub merges: u64,
+    /// Fluid particles at t = 0, at the end and the largest count seen.
+    pub fluid_count: FluidCount,
+    /// Σ over steps since t = 0 of the particles (fluid and wall) in the step.
+    pub particle_steps: u64,
+    /// Σ over steps since t = 0 of the fluid particles in the step.
+    pub fluid_particle_steps: u64,
+    /// Fluid mass at t = 0 and at the end (kg per m^{3−D}).
+    pub mass: [f64; 2],
+    /// Fluid linear momentum at t = 0 and at the end (kg m/s per m^{3−D}).
+    pub momentum: [Vec<f64>; 2],
     /// Fluid particles outside the tank's bounding box (walls extended to infinity upward).
     pub particles_outside: usize,
     /// Comparison with experiments, when the case has reference data.
     pub validation: super::figures::Validation,
+}
+
+/// Fluid particle counts of a run.
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct FluidCount {
+    /// At t = 0.
+    pub start: u64,
+    /// At the end.
+    pub end: u64,
+    /// Largest count seen.
+    pub max: u64,
 }
 
 /// Run a case (dimension chosen by the case file).
@@ -150,7 +178,21 @@ pub fn geometry<const D: usize>(case: &Case) -> Geometry<D> {
         column_max: arr(&g.column_max),
         spacing: case.spacing(),
         wall_layers: case.file.discretization.support_over_spacing.ceil() as usize,
+        support_radius: case.file.discretization.support_over_spacing * case.spacing(),
     }
+}
+
+/// Adaptivity parameters of a case (`None` for a uniform run).
+pub fn adaptivity_params<const D: usize>(case: &Case) -> Option<adaptivity::Params<D>> {
+    let f = &case.file;
+    f.adaptivity.as_ref().map(|spec| {
+        adaptivity::Params::from_spec(
+            spec,
+            case.spacing(),
+            f.fluid.rest_density,
+            f.discretization.support_over_spacing * case.spacing(),
+        )
+    })
 }
 
 /// The run's mutable bookkeeping besides the solver.
@@ -160,6 +202,8 @@ struct Run {
     probe_rows: Vec<Vec<f64>>,
     snapshots: Vec<(f64, String)>,
     phases: PhaseTimes,
+    adaptivity: adaptivity::State,
+    totals: Totals,
 }
 
 fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSummary, Error> {
@@ -176,12 +220,24 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
             probe_rows: ck.probe_rows,
             snapshots: ck.snapshots,
             phases: PhaseTimes::default(),
+            adaptivity: ck.adaptivity,
+            totals: ck.totals,
         };
         (solver, run)
     } else {
         let g = case.file.fluid.gravity;
         let particles = setup::build(&geometry::<D>(case), &prm.eos, g)?;
         let solver = Solver::new(prm, particles)?;
+        let p = &solver.particles;
+        let n_fluid = p.n_fluid() as u64;
+        let totals = Totals {
+            fluid_start: n_fluid,
+            fluid_max: n_fluid,
+            mass_start: p.fluid_mass(),
+            momentum_start: p.fluid_momentum().to_vec(),
+            ..Default::default()
+        };
+        let max_id = p.id.iter().copied().max().unwrap_or(0);
         (
             solver,
             Run {
@@ -190,9 +246,12 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
                 probe_rows: Vec::new(),
                 snapshots: Vec::new(),
                 phases: PhaseTimes::default(),
+                adaptivity: adaptivity::State::new(max_id),
+                totals,
             },
         )
     };
+    let adapt = adaptivity_params::<D>(case);
     let mass0 = solver.particles.fluid_mass();
     let steps0 = solver.steps;
     let o = &case.file.output;
@@ -233,6 +292,10 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
             dt = target - t;
         }
         last_good.clone_from(&solver.particles);
+        let (n_all, n_fluid) = (
+            solver.particles.len() as u64,
+            solver.particles.n_fluid() as u64,
+        );
         if let Err(e) = solver.step(dt) {
             let stem = out.join("snapshot_last_good");
             output::write_snapshot(
@@ -248,6 +311,17 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
         }
         if land {
             solver.time = target;
+        }
+        run.totals.particle_steps += n_all;
+        run.totals.fluid_particle_steps += n_fluid;
+        if let Some(ap) = &adapt {
+            if solver.steps % ap.every == 0 {
+                let t0 = Instant::now();
+                adaptivity::adapt(&mut solver, ap, &mut run.adaptivity)?;
+                run.phases.adaptivity += t0.elapsed().as_secs_f64();
+                let nf = solver.particles.n_fluid() as u64;
+                run.totals.fluid_max = run.totals.fluid_max.max(nf);
+            }
         }
         let done = solver.steps - steps0;
         if done % 50 == 0 {
@@ -292,6 +366,20 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
         particle_steps_per_second: (p.len() as u64 * steps_this_run) as f64 / loop_time.max(1e-12),
         phases: run.phases,
         fluid_mass: [mass0, p.fluid_mass()],
+        splits: run.adaptivity.splits,
+        merges: run.adaptivity.merges,
+        fluid_count: FluidCount {
+            start: run.totals.fluid_start,
+            end: n_fluid as u64,
+            max: run.totals.fluid_max.max(n_fluid as u64),
+        },
+        particle_steps: run.totals.particle_steps,
+        fluid_particle_steps: run.totals.fluid_particle_steps,
+        mass: [run.totals.mass_start, p.fluid_mass()],
+        momentum: [
+            run.totals.momentum_start.clone(),
+            p.fluid_momentum().to_vec(),
+        ],
         particles_outside: outside,
         validation,
     };
@@ -468,6 +556,8 @@ fn save_checkpoint<const D: usize>(
         acceleration: solver.acceleration().to_vec(),
         probe_rows: run.probe_rows.clone(),
         snapshots: run.snapshots.clone(),
+        adaptivity: run.adaptivity.clone(),
+        totals: run.totals.clone(),
     }
     .save(&checkpoint::path_in(out))
 }

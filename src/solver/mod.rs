@@ -18,6 +18,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod adami2012;
+pub mod adaptivity;
 pub mod bench;
 pub mod checkpoint;
 pub mod continuity;
@@ -77,9 +78,10 @@ impl<const D: usize> Params<D> {
         0.5 * self.support_radius
     }
 
-    fn limits(&self) -> time_step::Limits {
+    /// Time-step limits for the smallest support radius `h_min` (m) of the set.
+    fn limits(&self, h_min: f64) -> time_step::Limits {
         time_step::Limits {
-            smoothing_length: self.smoothing_length(),
+            smoothing_length: 0.5 * h_min,
             speed_of_sound: self.eos.speed_of_sound,
             alpha: self.alpha,
             dim: D,
@@ -118,6 +120,8 @@ pub struct Solver<const D: usize> {
     density_rate: Vec<f64>,
     gradient: Vec<[f64; D]>,
     walls: Vec<WallState<D>>,
+    /// Smallest and largest support radius of the particles (m).
+    h_range: (f64, f64),
 }
 
 impl<const D: usize> Solver<D> {
@@ -151,10 +155,50 @@ impl<const D: usize> Solver<D> {
             density_rate: Vec::new(),
             gradient: Vec::new(),
             walls: Vec::new(),
+            h_range: (0.0, 0.0),
         };
-        let cells = s.sort_by_cell()?;
-        s.pairs.rebuild(&cells, &s.kernel, &s.particles.is_wall);
+        s.refresh()?;
         Ok(s)
+    }
+
+    /// After particles were added, removed or moved outside [`Solver::step`] (adaptivity):
+    /// the resolution range, the cell order (the accelerations travel with their particles)
+    /// and the pair list.
+    pub fn refresh(&mut self) -> Result<(), Error> {
+        let n = self.particles.len();
+        if self.acceleration.len() != n && !self.acceleration.is_empty() {
+            return Err(Error::Simulation(format!(
+                "{} accelerations for {n} particles",
+                self.acceleration.len()
+            )));
+        }
+        self.h_range = self.particles.support_range();
+        if n == 0 || !(self.h_range.0 > 0.0 && self.h_range.1.is_finite()) {
+            self.h_range = (self.params.support_radius, self.params.support_radius);
+        }
+        let cells = self.sort_by_cell(true)?;
+        self.rebuild_pairs(&cells);
+        Ok(())
+    }
+
+    /// True when some particle's support radius differs from the base h.
+    pub fn is_mixed(&self) -> bool {
+        let h0 = self.params.support_radius;
+        self.h_range.0 != h0 || self.h_range.1 != h0
+    }
+
+    /// Particles and the accelerations of the last evaluation, for adaptivity to edit
+    /// together; call [`Solver::refresh`] afterwards.
+    pub fn state_mut(&mut self) -> (&mut Particles<D>, &mut Vec<[f64; D]>) {
+        (&mut self.particles, &mut self.acceleration)
+    }
+
+    fn rebuild_pairs(&mut self, cells: &CellList<D>) {
+        let support = self
+            .is_mixed()
+            .then_some(self.particles.support_radius.as_slice());
+        self.pairs
+            .rebuild(cells, &self.kernel, &self.particles.is_wall, support);
     }
 
     /// The kernel (support radius h).
@@ -171,7 +215,7 @@ impl<const D: usize> Solver<D> {
     pub fn stable_dt(&self) -> f64 {
         let p = &self.particles;
         let (v_max, a_max) = time_step::maxima(&p.velocity, &self.acceleration, &p.is_wall);
-        self.params.limits().dt(v_max, a_max)
+        self.params.limits(self.h_range.0).dt(v_max, a_max)
     }
 
     /// One kick–drift–kick step of length `dt` (s), see [`integrator`].
@@ -204,6 +248,7 @@ impl<const D: usize> Solver<D> {
             particles: p,
             gradient: &self.gradient,
             diffusion,
+            base_support: prm.support_radius,
         };
         pair_loop::run(&rate, pairs, &mut self.density_rate);
         Ok(())
@@ -212,9 +257,8 @@ impl<const D: usize> Solver<D> {
     /// Neighbours at the new positions, then EOS → wall state → momentum.
     fn forces(&mut self) -> Result<(), Error> {
         let t0 = Instant::now();
-        let cells = self.sort_by_cell()?;
-        self.pairs
-            .rebuild(&cells, &self.kernel, &self.particles.is_wall);
+        let cells = self.sort_by_cell(false)?;
+        self.rebuild_pairs(&cells);
         let t1 = Instant::now();
         let prm = self.params;
         let p = &mut self.particles;
@@ -232,6 +276,7 @@ impl<const D: usize> Solver<D> {
             gravity: prm.gravity,
             viscosity: prm.alpha * prm.eos.speed_of_sound * prm.smoothing_length(),
             smoothing_length: prm.smoothing_length(),
+            base_support: prm.support_radius,
             wall: prm.wall,
         };
         pair_loop::run(&acc, &self.pairs, &mut self.acceleration);
@@ -240,10 +285,12 @@ impl<const D: usize> Solver<D> {
         Ok(())
     }
 
-    /// Build the cell list and reorder the particles by cell (stable: ties keep their order), so
-    /// that the cell list's sorted indices are the particle indices.
-    fn sort_by_cell(&mut self) -> Result<CellList<D>, Error> {
-        let cells = CellList::new(&self.particles.position, self.kernel.support_radius())?;
+    /// Build the cell list (cell size from the largest support radius) and reorder the
+    /// particles by cell (stable: ties keep their order), so that the cell list's sorted
+    /// indices are the particle indices. With `carry_acceleration` the accelerations of the last
+    /// evaluation move with their particles (otherwise they are about to be recomputed).
+    fn sort_by_cell(&mut self, carry_acceleration: bool) -> Result<CellList<D>, Error> {
+        let cells = CellList::new(&self.particles.position, self.h_range.1)?;
         if cells
             .order()
             .iter()
@@ -252,6 +299,14 @@ impl<const D: usize> Solver<D> {
         {
             // After this, array index s is the cell list's sorted index s.
             self.particles.permute(cells.order(), &mut self.scratch);
+            if carry_acceleration && self.acceleration.len() == cells.len() {
+                let acc: Vec<[f64; D]> = cells
+                    .order()
+                    .iter()
+                    .map(|&i| self.acceleration[i as usize])
+                    .collect();
+                self.acceleration = acc;
+            }
         }
         Ok(cells)
     }

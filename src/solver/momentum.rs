@@ -7,9 +7,13 @@
 //! sound speed c̄_ab is taken as c₀ (density variations are ~1 %).
 //! Walls (Adami et al. 2012) take part with their extrapolated p_w and ρ_w in the pressure term;
 //! in the viscous term only for no-slip walls, with the dummy velocity −ṽ_w (Eq. 23).
+//!
+//! Mixed resolution: W and ∇W use h_ab = (h_a + h_b)/2, and μ_ab, η and the viscous coefficient
+//! use h_s,ab = h_ab/2. The pair force m_a m_b (…)∇_a W_ab is then antisymmetric in a and b,
+//! so linear momentum is conserved exactly (up to rounding) with any mix of masses and h.
 
 use super::adami2012::{WallCondition, WallState};
-use super::pair_loop::{PairList, PairLoop};
+use super::pair_loop::{PairList, PairLoop, support_ratio};
 use super::particles::Particles;
 
 /// Stage computing dv_a/dt (m/s²) of fluid particles (zero on walls).
@@ -22,8 +26,11 @@ pub struct Acceleration<'a, const D: usize> {
     pub gravity: [f64; D],
     /// α c₀ h_s (m²/s): artificial-viscosity coefficient α times c₀ times h_s.
     pub viscosity: f64,
-    /// Smoothing length h_s = h/2 (m), for μ_ab.
+    /// Smoothing length h_s = h₀/2 (m) of the base resolution, for μ_ab.
     pub smoothing_length: f64,
+    /// Base support radius h₀ (m); a pair of mixed resolution scales `viscosity` and
+    /// `smoothing_length` by h_ab/h₀.
+    pub base_support: f64,
     /// Wall velocity condition.
     pub wall: WallCondition,
 }
@@ -60,7 +67,9 @@ impl<const D: usize> PairLoop<D> for Acceleration<'_, D> {
                     vr += (v_a[d] - v_b[d]) * r_ab[d];
                 }
                 if vr < 0.0 {
-                    coef += -self.viscosity * vr / ((r2 + eta2) * 0.5 * (rho_a + rho_b));
+                    let k = support_ratio(&p.support_radius, a, b, self.base_support);
+                    coef +=
+                        -(self.viscosity * k) * vr / ((r2 + eta2 * k * k) * 0.5 * (rho_a + rho_b));
                 }
             }
             let f = -p.mass[b] * coef * s;

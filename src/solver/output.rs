@@ -1,5 +1,5 @@
 //! Snapshots: one table per output time with position, velocity, pressure, density, the wall
-//! flag and, on fluid particles, every moments diagnostic and the criterion flags.
+//! flag, mass, support radius h_a and refinement level and, on fluid particles, every moments diagnostic and the criterion flags.
 //!
 //! The moments are computed over fluid and wall particles together (walls complete the kernel
 //! support, so only the free surface truncates it); wall rows carry NaN diagnostics and zero
@@ -21,13 +21,25 @@ pub struct Flags {
     pub refine: Vec<u32>,
 }
 
-/// Moments diagnostics of all particles (volumes m/ρ) with the kernel of the run.
+/// Moments diagnostics of all particles (volumes m/ρ) with the kernel of the run; with mixed
+/// resolution each pair uses h_ab = (h_a + h_b)/2 ([`moments::compute_variable`]).
 pub fn diagnostics<const D: usize>(
     p: &Particles<D>,
     kernel: &Kernel<D>,
 ) -> Result<Diagnostics, Error> {
     let volumes: Vec<f64> = (0..p.len()).map(|a| p.mass[a] / p.density[a]).collect();
-    moments::compute(&p.position, &volumes, kernel, false)
+    let h0 = kernel.support_radius();
+    if p.support_radius.iter().all(|&h| h == h0) {
+        moments::compute(&p.position, &volumes, kernel, false)
+    } else {
+        moments::compute_variable(
+            &p.position,
+            &volumes,
+            &p.support_radius,
+            kernel.kind(),
+            false,
+        )
+    }
 }
 
 /// The run-time criterion: [`crate::criterion::classify`] with its default parameters (the
@@ -91,6 +103,12 @@ pub fn snapshot_table<const D: usize>(
     t.push(
         "wall",
         Column::U32(p.is_wall.iter().map(|&w| u32::from(w)).collect()),
+    );
+    t.push("mass", Column::F64(p.mass.clone()));
+    t.push("support_radius", Column::F64(p.support_radius.clone()));
+    t.push(
+        "level",
+        Column::U32(p.refinement.iter().map(|r| u32::from(r.level)).collect()),
     );
     if let Some((diag, flags)) = moments {
         let fluid_f64 = |v: &dyn Fn(usize) -> f64| -> Column {

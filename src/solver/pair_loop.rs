@@ -78,13 +78,27 @@ impl<const D: usize> PairList<D> {
 
     /// Rebuild for the cell list's particles (indices = cell-sorted positions), leaving out
     /// pairs of two wall particles (no stage uses them; `is_wall` in cell-sorted order).
-    pub fn rebuild(&mut self, cells: &CellList<D>, kernel: &Kernel<D>, is_wall: &[bool]) {
+    ///
+    /// `support` holds h_a per particle (m, cell-sorted) when the resolution is mixed, `None`
+    /// when every particle has the kernel's support radius. With mixed h a pair (a, b) is kept
+    /// when |r_ab| < h_ab = (h_a + h_b)/2 and its kernel values use h_ab (the cell list must
+    /// then be built with the largest h); where h_ab equals the kernel's h the values are the
+    /// kernel's own, bit for bit.
+    pub fn rebuild(
+        &mut self,
+        cells: &CellList<D>,
+        kernel: &Kernel<D>,
+        is_wall: &[bool],
+        support: Option<&[f64]>,
+    ) {
         self.n = cells.len();
         self.chunks
             .resize_with(self.n.div_ceil(CHUNK), Chunk::default);
         kernel.dispatch(Builder {
             cells,
             is_wall,
+            support,
+            h0: kernel.support_radius(),
             chunks: &mut self.chunks,
         });
     }
@@ -93,13 +107,15 @@ impl<const D: usize> PairList<D> {
 struct Builder<'a, const D: usize> {
     cells: &'a CellList<D>,
     is_wall: &'a [bool],
+    support: Option<&'a [f64]>,
+    h0: f64,
     chunks: &'a mut Vec<Chunk<D>>,
 }
 
 impl<const D: usize> KernelVisitor<D> for Builder<'_, D> {
     type Output = ();
     fn visit<S: Shape>(self, k: TypedKernel<D, S>) {
-        let (cells, is_wall) = (self.cells, self.is_wall);
+        let (cells, is_wall, support, h0) = (self.cells, self.is_wall, self.support, self.h0);
         let n = cells.len();
         self.chunks
             .par_iter_mut()
@@ -108,21 +124,52 @@ impl<const D: usize> KernelVisitor<D> for Builder<'_, D> {
                 part.clear();
                 for a in c * CHUNK..((c + 1) * CHUNK).min(n) {
                     let wall = is_wall[a];
-                    cells.for_each_neighbor(a, |b, r_ab, r2| {
-                        if wall && is_wall[b] {
-                            return;
-                        }
-                        let (w, s) = k.value_and_gradient_factor(r2);
-                        part.pairs.push(Pair {
-                            r: r_ab,
-                            w,
-                            s,
-                            b: b as u32,
-                        });
-                    });
+                    match support {
+                        None => cells.for_each_neighbor(a, |b, r_ab, r2| {
+                            if wall && is_wall[b] {
+                                return;
+                            }
+                            let (w, s) = k.value_and_gradient_factor(r2);
+                            part.pairs.push(Pair {
+                                r: r_ab,
+                                w,
+                                s,
+                                b: b as u32,
+                            });
+                        }),
+                        Some(h) => cells.for_each_neighbor(a, |b, r_ab, r2| {
+                            let h_ab = 0.5 * (h[a] + h[b]);
+                            if (wall && is_wall[b]) || r2 >= h_ab * h_ab {
+                                return;
+                            }
+                            let (w, s) = if h_ab == h0 {
+                                k.value_and_gradient_factor(r2)
+                            } else {
+                                k.with_support(h_ab).value_and_gradient_factor(r2)
+                            };
+                            part.pairs.push(Pair {
+                                r: r_ab,
+                                w,
+                                s,
+                                b: b as u32,
+                            });
+                        }),
+                    }
                     part.offsets.push(part.pairs.len());
                 }
             });
+    }
+}
+
+/// h_ab / h₀ of the pair (a, b), h_ab = (h_a + h_b)/2 with h_a from `support` (m): exactly 1
+/// when both particles have the base support radius `h0`, so that uniform runs multiply by 1.
+#[inline(always)]
+pub fn support_ratio(support: &[f64], a: usize, b: usize, h0: f64) -> f64 {
+    let (ha, hb) = (support[a], support[b]);
+    if ha == h0 && hb == h0 {
+        1.0
+    } else {
+        0.5 * (ha + hb) / h0
     }
 }
 

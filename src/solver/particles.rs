@@ -18,8 +18,40 @@ pub struct Particles<const D: usize> {
     pub mass: Vec<f64>,
     /// True for wall (dummy) particles, false for fluid.
     pub is_wall: Vec<bool>,
-    /// Index of the particle in the initial set-up.
+    /// Particle id: the index in the initial set-up; particles created by splitting or
+    /// merging take fresh ids above every earlier one (see [`crate::solver::adaptivity`]).
     pub id: Vec<u32>,
+    /// Kernel support radius h_a (m); walls keep the base value.
+    pub support_radius: Vec<f64>,
+    /// Refinement bookkeeping (level, family, age, calm count).
+    pub refinement: Vec<Refinement>,
+}
+
+/// Refinement bookkeeping of one particle (no effect on the physics).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Refinement {
+    /// Split generations: 0 at the base resolution, parent + 1 for a daughter.
+    pub level: u8,
+    /// Id of the particle this one was split from ([`NO_FAMILY`] for none).
+    pub family: u32,
+    /// Step at which the particle was created by a split or a merge (0 for the set-up).
+    pub born: u64,
+    /// Consecutive adaptations at which the particle was not marked for refinement.
+    pub calm: u32,
+}
+
+/// `family` of particles that were not split from another.
+pub const NO_FAMILY: u32 = u32::MAX;
+
+impl Default for Refinement {
+    fn default() -> Self {
+        Self {
+            level: 0,
+            family: NO_FAMILY,
+            born: 0,
+            calm: 0,
+        }
+    }
 }
 
 impl<const D: usize> Particles<D> {
@@ -38,9 +70,11 @@ impl<const D: usize> Particles<D> {
         self.is_wall.iter().filter(|w| !**w).count()
     }
 
-    /// Append one particle.
-    pub fn push(&mut self, position: [f64; D], density: f64, mass: f64, is_wall: bool) {
+    /// Append one particle at rest with support radius `h` (m).
+    pub fn push(&mut self, position: [f64; D], density: f64, mass: f64, h: f64, is_wall: bool) {
         self.id.push(self.position.len() as u32);
+        self.support_radius.push(h);
+        self.refinement.push(Refinement::default());
         self.position.push(position);
         self.velocity.push([0.0; D]);
         self.density.push(density);
@@ -64,6 +98,51 @@ impl<const D: usize> Particles<D> {
         apply(&mut self.mass, order, &mut scratch.mass);
         apply(&mut self.is_wall, order, &mut scratch.is_wall);
         apply(&mut self.id, order, &mut scratch.id);
+        apply(&mut self.support_radius, order, &mut scratch.support_radius);
+        apply(&mut self.refinement, order, &mut scratch.refinement);
+    }
+
+    /// Remove the particles whose `keep` entry is false, keeping the order of the others.
+    pub fn retain(&mut self, keep: &[bool]) {
+        fn apply<T: Copy>(v: &mut Vec<T>, keep: &[bool]) {
+            let mut k = 0;
+            v.retain(|_| {
+                k += 1;
+                keep[k - 1]
+            });
+        }
+        apply(&mut self.position, keep);
+        apply(&mut self.velocity, keep);
+        apply(&mut self.density, keep);
+        apply(&mut self.pressure, keep);
+        apply(&mut self.mass, keep);
+        apply(&mut self.is_wall, keep);
+        apply(&mut self.id, keep);
+        apply(&mut self.support_radius, keep);
+        apply(&mut self.refinement, keep);
+    }
+
+    /// Smallest and largest support radius (m) over all particles.
+    pub fn support_range(&self) -> (f64, f64) {
+        self.support_radius
+            .iter()
+            .fold((f64::INFINITY, 0.0), |(lo, hi), &h| (lo.min(h), hi.max(h)))
+    }
+
+    /// Total fluid linear momentum (kg m/s per m^{3−D}), summed in id order.
+    pub fn fluid_momentum(&self) -> [f64; D] {
+        let mut by_id: Vec<(u32, usize)> = (0..self.len())
+            .filter(|&a| !self.is_wall[a])
+            .map(|a| (self.id[a], a))
+            .collect();
+        by_id.sort_unstable_by_key(|e| e.0);
+        let mut p = [0.0; D];
+        for (_, a) in by_id {
+            for d in 0..D {
+                p[d] += self.mass[a] * self.velocity[a][d];
+            }
+        }
+        p
     }
 
     /// Total fluid mass (kg), summed in id order so the value does not depend on the sorting.

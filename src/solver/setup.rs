@@ -24,6 +24,8 @@ pub struct Geometry<const D: usize> {
     pub spacing: f64,
     /// Number of wall layers.
     pub wall_layers: usize,
+    /// Kernel support radius h (m) of every particle at the start.
+    pub support_radius: f64,
 }
 
 impl<const D: usize> Geometry<D> {
@@ -87,7 +89,7 @@ pub fn build<const D: usize>(
         let x = i.map(|c| (c as f64 + 0.5) * dx);
         let p = eos.rest_density * gravity_magnitude * (top - x[D - 1]);
         let rho = eos.density(p);
-        particles.push(x, rho, rho * vol, false);
+        particles.push(x, rho, rho * vol, geometry.support_radius, false);
     });
     if particles.is_empty() {
         return Err(Error::InvalidInput(
@@ -107,7 +109,13 @@ pub fn build<const D: usize>(
         let inside = (0..D).all(|k| i[k] >= 0 && i[k] < cells[k] as i64);
         if !inside {
             let x = i.map(|c| (c as f64 + 0.5) * dx);
-            particles.push(x, eos.rest_density, eos.rest_density * vol, true);
+            particles.push(
+                x,
+                eos.rest_density,
+                eos.rest_density * vol,
+                geometry.support_radius,
+                true,
+            );
         }
     });
     Ok(particles)

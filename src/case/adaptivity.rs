@@ -1,0 +1,221 @@
+//! The `[adaptivity]` section of a case file (variable resolution: splitting, merging,
+//! shifting). Plain parameters; the solver's [`crate::solver::adaptivity`] reads them.
+//!
+//! ```toml
+//! [adaptivity]
+//! version = 1                 # format of this section
+//! trigger = "region"          # "region", "criterion", "region-or-criterion", "region-and-criterion"
+//! every = 10                  # adapt every K steps
+//! region_min = [0.0, 0.0]     # m: refinement box (needed by the region triggers)
+//! region_max = [0.6, 0.3]     # m
+//! finest_mass = 0.1           # smallest daughter mass / base mass m₀ = ρ₀ dx^D
+//! coarsest_mass = 1.0         # largest merged mass / m₀
+//! min_age = 20                # steps before a created particle may be split or merged
+//! merge_after = 3             # adaptations a particle must be untriggered before it merges
+//! merge_margin = 1.0          # region hysteresis: merge only outside the box grown by this × h₀
+//! shifting = false            # particle shifting (Sun et al. 2017) at every adaptation
+//! shifting_coefficient = 0.02 # β in δr = −β h² Σ (1 + R (W/W(Δx))⁴) ∇W V (dimensionless)
+//! shifting_iterations = 1
+//! max_shift = 0.1             # |δr| ≤ max_shift · Δx_a per iteration
+//! ```
+
+use serde::{Deserialize, Serialize};
+
+/// What marks a fluid particle for splitting.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Trigger {
+    /// Inside the refinement box.
+    Region,
+    /// The criterion's `refine` flag (moments diagnostics, paper Sec. III).
+    Criterion,
+    /// Inside the box, or flagged.
+    RegionOrCriterion,
+    /// Inside the box and flagged.
+    RegionAndCriterion,
+}
+
+impl Trigger {
+    /// True when the trigger needs a region.
+    pub fn uses_region(self) -> bool {
+        self != Trigger::Criterion
+    }
+
+    /// True when the trigger needs the criterion's flags.
+    pub fn uses_criterion(self) -> bool {
+        self != Trigger::Region
+    }
+}
+
+/// `[adaptivity]`, with the documented defaults.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AdaptivitySpec {
+    /// Section format version, must be 1.
+    pub version: u32,
+    /// What marks a particle for splitting.
+    pub trigger: Trigger,
+    /// Adapt every `every` steps (≥ 1).
+    #[serde(default = "default_every")]
+    pub every: u64,
+    /// Lower corner of the refinement box (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub region_min: Option<Vec<f64>>,
+    /// Upper corner of the refinement box (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub region_max: Option<Vec<f64>>,
+    /// Smallest allowed daughter mass, as a fraction of the base mass ρ₀ dx^D.
+    #[serde(default = "default_finest")]
+    pub finest_mass: f64,
+    /// Largest allowed merged mass, as a fraction of the base mass.
+    #[serde(default = "default_coarsest")]
+    pub coarsest_mass: f64,
+    /// Steps a created particle must live before it may be split or merged.
+    #[serde(default = "default_min_age")]
+    pub min_age: u64,
+    /// Consecutive untriggered adaptations before a refined particle may merge.
+    #[serde(default = "default_merge_after")]
+    pub merge_after: u32,
+    /// Region hysteresis: merging only outside the box grown by `merge_margin` h₀ (h₀ = base
+    /// support radius).
+    #[serde(default = "default_margin")]
+    pub merge_margin: f64,
+    /// Stencil ε override (daughter distance / parent support radius).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub epsilon: Option<f64>,
+    /// Stencil α override (daughter / parent support radius).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub support_ratio: Option<f64>,
+    /// Particle shifting at every adaptation.
+    #[serde(default)]
+    pub shifting: bool,
+    /// β of the shifting displacement (dimensionless).
+    #[serde(default = "default_shift_coef")]
+    pub shifting_coefficient: f64,
+    /// Shifting iterations per adaptation.
+    #[serde(default = "default_shift_iter")]
+    pub shifting_iterations: u32,
+    /// Largest displacement per iteration, in particle spacings Δx_a = (m_a/ρ_a)^{1/D}.
+    #[serde(default = "default_max_shift")]
+    pub max_shift: f64,
+}
+
+fn default_every() -> u64 {
+    10
+}
+fn default_finest() -> f64 {
+    0.1
+}
+fn default_coarsest() -> f64 {
+    1.0
+}
+fn default_min_age() -> u64 {
+    20
+}
+fn default_merge_after() -> u32 {
+    3
+}
+fn default_margin() -> f64 {
+    1.0
+}
+fn default_shift_coef() -> f64 {
+    0.02
+}
+fn default_shift_iter() -> u32 {
+    1
+}
+fn default_max_shift() -> f64 {
+    0.1
+}
+
+impl AdaptivitySpec {
+    /// Check the section for dimension `d`; the message names the key.
+    pub fn validate(&self, d: usize) -> Result<(), String> {
+        if self.version != 1 {
+            return Err(format!(
+                "`adaptivity.version` = {} is not supported (this build reads version 1)",
+                self.version
+            ));
+        }
+        if self.every == 0 {
+            return Err("`adaptivity.every` must be at least 1 step".into());
+        }
+        match (&self.region_min, &self.region_max) {
+            (Some(lo), Some(hi)) => {
+                if lo.len() != d || hi.len() != d {
+                    return Err(format!(
+                        "`adaptivity.region_min`/`region_max` need {d} values (dimension = {d})"
+                    ));
+                }
+                if lo.iter().chain(hi).any(|x| !x.is_finite()) {
+                    return Err("`adaptivity.region_min`/`region_max` must be finite".into());
+                }
+                if lo.iter().zip(hi).any(|(a, b)| a >= b) {
+                    return Err(
+                        "`adaptivity.region_min` must be below `region_max` on every axis".into(),
+                    );
+                }
+            }
+            (None, None) if self.trigger.uses_region() => {
+                return Err(format!(
+                    "`adaptivity.trigger` = \"{}\" needs `region_min` and `region_max`",
+                    trigger_name(self.trigger)
+                ));
+            }
+            (None, None) => {}
+            _ => return Err("`adaptivity.region_min` and `region_max` come together".into()),
+        }
+        if !(self.finest_mass > 0.0 && self.finest_mass < 1.0) {
+            return Err(format!(
+                "`adaptivity.finest_mass` must lie in (0, 1) (a fraction of the base mass), got {}",
+                self.finest_mass
+            ));
+        }
+        if !(self.coarsest_mass.is_finite() && self.coarsest_mass >= self.finest_mass) {
+            return Err(format!(
+                "`adaptivity.coarsest_mass` must be finite and ≥ `finest_mass`, got {}",
+                self.coarsest_mass
+            ));
+        }
+        if !(self.merge_margin.is_finite() && self.merge_margin >= 0.0) {
+            return Err(format!(
+                "`adaptivity.merge_margin` must be non-negative, got {}",
+                self.merge_margin
+            ));
+        }
+        if let Some(e) = self.epsilon {
+            if !(e.is_finite() && (0.0..1.0).contains(&e)) {
+                return Err(format!("`adaptivity.epsilon` must lie in [0, 1), got {e}"));
+            }
+        }
+        if let Some(a) = self.support_ratio {
+            if !(a.is_finite() && a > 0.0 && a <= 1.0) {
+                return Err(format!(
+                    "`adaptivity.support_ratio` must lie in (0, 1], got {a}"
+                ));
+            }
+        }
+        if !(self.shifting_coefficient.is_finite() && self.shifting_coefficient >= 0.0) {
+            return Err(format!(
+                "`adaptivity.shifting_coefficient` must be non-negative, got {}",
+                self.shifting_coefficient
+            ));
+        }
+        if !(self.max_shift.is_finite() && self.max_shift > 0.0 && self.max_shift <= 0.5) {
+            return Err(format!(
+                "`adaptivity.max_shift` must lie in (0, 0.5] spacings, got {}",
+                self.max_shift
+            ));
+        }
+        Ok(())
+    }
+}
+
+fn trigger_name(t: Trigger) -> &'static str {
+    match t {
+        Trigger::Region => "region",
+        Trigger::Criterion => "criterion",
+        Trigger::RegionOrCriterion => "region-or-criterion",
+        Trigger::RegionAndCriterion => "region-and-criterion",
+    }
+}

@@ -1,0 +1,276 @@
+//! Variable resolution: particle splitting and merging with exact conservation of mass and
+//! linear momentum, and particle shifting to regularise the daughters (see docs/adaptivity.md).
+//!
+//! [`adapt`] runs every K steps, after a completed step, on the solver's state:
+//! 1. **triggers**: a fluid particle is *triggered* when it lies in the refinement box and/or
+//!    carries the criterion's `refine` flag (moments diagnostics over fluid and walls,
+//!    [`crate::criterion::classify`]); an untriggered refined particle counts its *calm*
+//!    adaptations (outside the box grown by a margin, for the region trigger);
+//! 2. **merge** ([`merge`]): refined particles calm for `merge_after` adaptations and older than
+//!    `min_age` steps coalesce, a complete compact family of siblings back into its parent,
+//!    other refined particles in mutual-nearest pairs, never beyond the coarsest mass;
+//! 3. **split** ([`split`]): triggered particles older than `min_age` whose daughters stay at or
+//!    above the finest mass are replaced by the stencil's daughters ([`stencil`]);
+//! 4. **shift** ([`shifting`], optional): δ⁺-SPH particle shifting with the free-surface flags.
+//!
+//! The accelerations of the last evaluation travel with the particles (daughters take the
+//! parent's, a merged particle the mass-weighted mean, so Σ m a is unchanged); the pair list is
+//! rebuilt for the new set ([`super::Solver::refresh`]). Nothing changes, and the run stays bitwise
+//! that of a uniform run, when no particle is split, merged or shifted.
+
+pub mod merge;
+pub mod shifting;
+pub mod split;
+pub mod stencil;
+pub mod stencil_error;
+
+use super::Solver;
+use super::output;
+use crate::case::{AdaptivitySpec, Trigger};
+use crate::error::Error;
+use std::collections::BTreeMap;
+
+/// Adaptivity parameters (SI), built from a case's `[adaptivity]` section.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Params<const D: usize> {
+    /// What marks a particle for splitting.
+    pub trigger: Trigger,
+    /// Adapt every `every` steps.
+    pub every: u64,
+    /// Refinement box (m), lower and upper corners.
+    pub region: Option<([f64; D], [f64; D])>,
+    /// Base particle mass m₀ = ρ₀ dx^D (kg per m^{3−D}).
+    pub base_mass: f64,
+    /// Smallest allowed daughter mass (kg per m^{3−D}).
+    pub finest_mass: f64,
+    /// Largest allowed merged mass (kg per m^{3−D}).
+    pub coarsest_mass: f64,
+    /// Steps a created particle must live before it is split or merged again.
+    pub min_age: u64,
+    /// Untriggered adaptations before a refined particle may merge.
+    pub merge_after: u32,
+    /// Region hysteresis margin (m).
+    pub merge_margin: f64,
+    /// Splitting stencil.
+    pub stencil: stencil::Stencil<D>,
+    /// Shifting, when enabled.
+    pub shifting: Option<shifting::Params>,
+}
+
+impl<const D: usize> Params<D> {
+    /// From a validated `[adaptivity]` section, base spacing dx (m), rest density (kg/m^D) and
+    /// base support radius h₀ (m).
+    pub fn from_spec(spec: &AdaptivitySpec, dx: f64, rest_density: f64, h0: f64) -> Self {
+        let base_mass = rest_density * dx.powi(D as i32);
+        let arr = |v: &Vec<f64>| -> [f64; D] { std::array::from_fn(|k| v[k]) };
+        let region = match (&spec.region_min, &spec.region_max) {
+            (Some(lo), Some(hi)) => Some((arr(lo), arr(hi))),
+            _ => None,
+        };
+        Self {
+            trigger: spec.trigger,
+            every: spec.every,
+            region,
+            base_mass,
+            finest_mass: spec.finest_mass * base_mass,
+            coarsest_mass: spec.coarsest_mass * base_mass,
+            min_age: spec.min_age,
+            merge_after: spec.merge_after,
+            merge_margin: spec.merge_margin * h0,
+            stencil: stencil::default_stencil(spec.epsilon, spec.support_ratio),
+            shifting: spec.shifting.then_some(shifting::Params {
+                coefficient: spec.shifting_coefficient,
+                iterations: spec.shifting_iterations,
+                max_shift: spec.max_shift,
+            }),
+        }
+    }
+}
+
+/// Adaptivity state carried through a run (and its checkpoints).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct State {
+    /// Particles split so far.
+    pub splits: u64,
+    /// Merge events so far (a family or a pair coalescing into one particle).
+    pub merges: u64,
+    /// Next fresh particle id.
+    pub next_id: u32,
+    /// For every particle that was split: its id → the family it belonged to itself, so that a
+    /// family merging back restores the parent's id and family.
+    pub lineage: BTreeMap<u32, u32>,
+}
+
+impl State {
+    /// State at the start of a run whose largest particle id is `max_id`.
+    pub fn new(max_id: u32) -> Self {
+        Self {
+            next_id: max_id.saturating_add(1),
+            ..Default::default()
+        }
+    }
+
+    /// A fresh particle id (an error once 2³² − 1 ids are used).
+    fn fresh_id(&mut self) -> Result<u32, Error> {
+        let id = self.next_id;
+        if id == u32::MAX {
+            return Err(Error::Simulation("particle ids exhausted".into()));
+        }
+        self.next_id += 1;
+        Ok(id)
+    }
+}
+
+/// What one adaptation did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Outcome {
+    /// Particles split.
+    pub splits: usize,
+    /// Merge events.
+    pub merges: usize,
+    /// True when shifting moved particles.
+    pub shifted: bool,
+}
+
+fn inside<const D: usize>(x: &[f64; D], lo: &[f64; D], hi: &[f64; D], margin: f64) -> bool {
+    (0..D).all(|k| x[k] >= lo[k] - margin && x[k] <= hi[k] + margin)
+}
+
+/// One adaptation of the solver's fluid particles (see the module docs).
+pub fn adapt<const D: usize>(
+    solver: &mut Solver<D>,
+    params: &Params<D>,
+    state: &mut State,
+) -> Result<Outcome, Error> {
+    let n = solver.particles.len();
+    // 1. triggers
+    let flags = if params.trigger.uses_criterion() {
+        let diag = output::diagnostics(&solver.particles, solver.kernel())?;
+        Some(output::criterion_flags(
+            &solver.particles,
+            &diag,
+            solver.kernel().support_radius(),
+        )?)
+    } else {
+        None
+    };
+    let p = &mut solver.particles;
+    let mut triggered = vec![false; n];
+    for a in 0..n {
+        if p.is_wall[a] {
+            continue;
+        }
+        let in_box = |margin: f64| {
+            params
+                .region
+                .as_ref()
+                .is_some_and(|(lo, hi)| inside(&p.position[a], lo, hi, margin))
+        };
+        let flagged = flags.as_ref().is_some_and(|f| f.refine[a] != 0);
+        let (now, near) = match params.trigger {
+            Trigger::Region => (in_box(0.0), in_box(params.merge_margin)),
+            Trigger::Criterion => (flagged, flagged),
+            Trigger::RegionOrCriterion => (
+                in_box(0.0) || flagged,
+                in_box(params.merge_margin) || flagged,
+            ),
+            Trigger::RegionAndCriterion => (
+                in_box(0.0) && flagged,
+                in_box(params.merge_margin) && flagged,
+            ),
+        };
+        triggered[a] = now;
+        let r = &mut p.refinement[a];
+        r.calm = if near { 0 } else { r.calm.saturating_add(1) };
+    }
+    let steps = solver.steps;
+    // 2. merge (decided on the current arrays and pair list), 3. split
+    let merged = merge::plan(solver, params, &triggered)?;
+    let splits = split::plan(solver, params, &triggered, &merged.removed);
+    let outcome_merges = merged.groups.len();
+    let outcome_splits = splits.len();
+    if outcome_merges > 0 || outcome_splits > 0 {
+        let h0 = solver.params.support_radius;
+        let kind = solver.params.kernel;
+        let (p, acc) = solver.state_mut();
+        let mut keep = vec![true; p.len()];
+        let mut added = Vec::new();
+        merge::apply(
+            p, acc, &merged, params, state, steps, h0, kind, &mut keep, &mut added,
+        )?;
+        split::apply(p, acc, &splits, params, state, steps, &mut keep, &mut added)?;
+        p.retain(&keep);
+        let mut k = 0;
+        acc.retain(|_| {
+            k += 1;
+            keep[k - 1]
+        });
+        for (particle, a) in added {
+            particle.push_into(p);
+            acc.push(a);
+        }
+        state.splits += outcome_splits as u64;
+        state.merges += outcome_merges as u64;
+        solver.refresh()?;
+    }
+    // 4. shifting
+    let mut shifted = false;
+    if let Some(sp) = &params.shifting {
+        for _ in 0..sp.iterations {
+            let diag = output::diagnostics(&solver.particles, solver.kernel())?;
+            let flags = output::criterion_flags(
+                &solver.particles,
+                &diag,
+                solver.kernel().support_radius(),
+            )?;
+            shifted |= shifting::shift(solver, sp, &flags.surface);
+            solver.refresh()?;
+        }
+    }
+    Ok(Outcome {
+        splits: outcome_splits,
+        merges: outcome_merges,
+        shifted,
+    })
+}
+
+/// One particle's complete state, for particles created by splitting or merging.
+#[derive(Clone, Copy, Debug)]
+pub struct NewParticle<const D: usize> {
+    /// Position (m).
+    pub position: [f64; D],
+    /// Velocity (m/s).
+    pub velocity: [f64; D],
+    /// Density (kg/m^D).
+    pub density: f64,
+    /// Pressure (Pa).
+    pub pressure: f64,
+    /// Mass (kg per m^{3−D}).
+    pub mass: f64,
+    /// Support radius (m).
+    pub support_radius: f64,
+    /// Id.
+    pub id: u32,
+    /// Bookkeeping.
+    pub refinement: super::particles::Refinement,
+}
+
+impl<const D: usize> NewParticle<D> {
+    fn push_into(self, p: &mut super::Particles<D>) {
+        p.position.push(self.position);
+        p.velocity.push(self.velocity);
+        p.density.push(self.density);
+        p.pressure.push(self.pressure);
+        p.mass.push(self.mass);
+        p.is_wall.push(false);
+        p.id.push(self.id);
+        p.support_radius.push(self.support_radius);
+        p.refinement.push(self.refinement);
+    }
+}
+
+/// Level shown for a particle of mass `m`: round(log(m₀/m) / log(n)), n = daughters per split.
+pub fn mass_level(m: f64, base_mass: f64, daughters: usize) -> u8 {
+    let l = ((base_mass / m).ln() / (daughters as f64).ln()).round();
+    l.clamp(0.0, 255.0) as u8
+}
