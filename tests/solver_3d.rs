@@ -16,8 +16,8 @@ fn dam_break_3d_collapses() {
         .unwrap()
         .with_overrides(Some(8.0), None, None)
         .unwrap();
-    let prm = driver::params::<3>(&case);
-    let geometry = driver::geometry::<3>(&case);
+    let prm = setup::params::<3>(&case);
+    let geometry = setup::geometry::<3>(&case);
     let particles = setup::build(&geometry, &prm.eos, case.file.fluid.gravity).unwrap();
     let mut s = Solver::new(prm, particles).unwrap();
     let dx = prm.spacing;

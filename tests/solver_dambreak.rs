@@ -15,9 +15,9 @@ fn solver(file: &str, resolution: f64) -> (Case, Solver<2>) {
         .unwrap()
         .with_overrides(Some(resolution), None, None)
         .unwrap();
-    let prm = driver::params::<2>(&case);
+    let prm = setup::params::<2>(&case);
     let particles = setup::build(
-        &driver::geometry::<2>(&case),
+        &setup::geometry::<2>(&case),
         &prm.eos,
         case.file.fluid.gravity,
     )
@@ -68,7 +68,7 @@ fn buchner_p1_impact_time_and_plateau() {
     let (hh, g, rho0): (f64, f64, f64) = (0.6, 9.81, 1000.0);
     let t_scale = (g / hh).sqrt();
     let probe = case.file.probe[0].position.clone();
-    let tank = driver::geometry::<2>(&case).tank_size();
+    let tank = setup::geometry::<2>(&case).tank_size();
     let x = [probe[0].min(tank[0]), probe[1]];
     let mut p1 = Vec::new();
     advance(&mut s, 5.4 / t_scale, 0.001, |s| {

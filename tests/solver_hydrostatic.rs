@@ -15,9 +15,9 @@ fn solver(resolution: f64) -> Solver<2> {
         .unwrap()
         .with_overrides(Some(resolution), None, None)
         .unwrap();
-    let prm = driver::params::<2>(&case);
+    let prm = setup::params::<2>(&case);
     let particles = setup::build(
-        &driver::geometry::<2>(&case),
+        &setup::geometry::<2>(&case),
         &prm.eos,
         case.file.fluid.gravity,
     )

@@ -8,11 +8,14 @@
 //! every = 10                  # adapt every K steps
 //! region_min = [0.0, 0.0]     # m: refinement box (needed by the region triggers)
 //! region_max = [0.6, 0.3]     # m
+//! stencil = "lattice"         # "lattice" (2^D daughters), "hexagon" (2D), "icosahedron" (3D)
 //! finest_mass = 0.1           # smallest daughter mass / base mass m₀ = ρ₀ dx^D
 //! coarsest_mass = 1.0         # largest merged mass / m₀
 //! min_age = 20                # steps before a created particle may be split or merged
 //! merge_after = 3             # adaptations a particle must be untriggered before it merges
 //! merge_margin = 1.0          # region hysteresis: merge only outside the box grown by this × h₀
+//! support_slope = 0.2         # refined h relaxes to κ Δx as a field with |dh/dx| ≤ this
+//! support_rate = 0.0          # … by at most this fraction per adaptation (0: off, h = α h_p)
 //! shifting = false            # particle shifting (Sun et al. 2017) at every adaptation
 //! shifting_coefficient = 0.02 # β in δr = −β h² Σ (1 + R (W/W(Δx))⁴) ∇W V (dimensionless)
 //! shifting_iterations = 1
@@ -45,6 +48,19 @@ impl Trigger {
     pub fn uses_criterion(self) -> bool {
         self != Trigger::Region
     }
+}
+
+/// The splitting patterns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StencilPattern {
+    /// 2^D daughters on the corners of a cube of side Δx_p/2 (Δx_p = h_p/(h/dx)), α = 1/2:
+    /// a refined lattice region becomes the lattice of half the spacing, and h/dx is kept.
+    Lattice,
+    /// 2D hexagon + centre of Vacondio et al. (2012).
+    Hexagon,
+    /// 3D icosahedron + centre of Vacondio et al. (2016).
+    Icosahedron,
 }
 
 /// `[adaptivity]`, with the documented defaults.
@@ -80,12 +96,21 @@ pub struct AdaptivitySpec {
     /// support radius).
     #[serde(default = "default_margin")]
     pub merge_margin: f64,
+    /// Splitting pattern (default `lattice`).
+    #[serde(default = "default_pattern")]
+    pub stencil: StencilPattern,
     /// Stencil ε override (daughter distance / parent support radius).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub epsilon: Option<f64>,
     /// Stencil α override (daughter / parent support radius).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub support_ratio: Option<f64>,
+    /// Grading slope s of the support-radius field (dimensionless dh/dx).
+    #[serde(default = "default_slope")]
+    pub support_slope: f64,
+    /// Largest relative change of a refined particle's h per adaptation.
+    #[serde(default = "default_rate")]
+    pub support_rate: f64,
     /// Particle shifting at every adaptation.
     #[serde(default)]
     pub shifting: bool,
@@ -100,6 +125,15 @@ pub struct AdaptivitySpec {
     pub max_shift: f64,
 }
 
+fn default_pattern() -> StencilPattern {
+    StencilPattern::Lattice
+}
+fn default_slope() -> f64 {
+    0.2
+}
+fn default_rate() -> f64 {
+    0.0
+}
 fn default_every() -> u64 {
     10
 }
@@ -183,6 +217,15 @@ impl AdaptivitySpec {
                 self.merge_margin
             ));
         }
+        match (self.stencil, d) {
+            (StencilPattern::Hexagon, 3) => {
+                return Err("`adaptivity.stencil` = \"hexagon\" is a 2D stencil (use \"icosahedron\" or \"lattice\" in 3D)".into());
+            }
+            (StencilPattern::Icosahedron, 2) => {
+                return Err("`adaptivity.stencil` = \"icosahedron\" is a 3D stencil (use \"hexagon\" or \"lattice\" in 2D)".into());
+            }
+            _ => {}
+        }
         if let Some(e) = self.epsilon {
             if !(e.is_finite() && (0.0..1.0).contains(&e)) {
                 return Err(format!("`adaptivity.epsilon` must lie in [0, 1), got {e}"));
@@ -194,6 +237,21 @@ impl AdaptivitySpec {
                     "`adaptivity.support_ratio` must lie in (0, 1], got {a}"
                 ));
             }
+        }
+        if !(self.support_slope.is_finite()
+            && self.support_slope > 0.0
+            && self.support_slope <= 1.0)
+        {
+            return Err(format!(
+                "`adaptivity.support_slope` must lie in (0, 1], got {}",
+                self.support_slope
+            ));
+        }
+        if !(self.support_rate.is_finite() && self.support_rate >= 0.0 && self.support_rate < 1.0) {
+            return Err(format!(
+                "`adaptivity.support_rate` must lie in [0, 1), got {}",
+                self.support_rate
+            ));
         }
         if !(self.shifting_coefficient.is_finite() && self.shifting_coefficient >= 0.0) {
             return Err(format!(

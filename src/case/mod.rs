@@ -41,7 +41,7 @@
 
 mod adaptivity;
 
-pub use adaptivity::{AdaptivitySpec, Trigger};
+pub use adaptivity::{AdaptivitySpec, StencilPattern, Trigger};
 
 use crate::error::Error;
 use crate::kernel::KernelKind;
@@ -57,6 +57,11 @@ pub enum WallCondition {
     /// Zero wall velocity: viscous term with the dummy velocity −ṽ_w (Adami et al. 2012, Eq. 23).
     NoSlip,
 }
+
+/// The Colagrossi & Landrini (2003) case, compiled in (`bench`, `reproduce`).
+pub const COLAGROSSI: &str = include_str!("../../cases/dambreak_colagrossi_2d.toml");
+/// The Koshizuka & Oka (1996) case file, compiled in for `reproduce`.
+pub const KOSHIZUKA: &str = include_str!("../../cases/dambreak_koshizuka_2d.toml");
 
 /// The case-file format version this build reads.
 pub const VERSION: u32 = 1;

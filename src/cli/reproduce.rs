@@ -72,7 +72,7 @@ fn steps() -> Vec<Step> {
             title: "Dam-break surge front against Koshizuka & Oka (1996)",
             run: |out| {
                 Ok(crate::solver::reproduce_case_section(
-                    crate::solver::bench::KOSHIZUKA,
+                    crate::case::KOSHIZUKA,
                     Path::new("cases/dambreak_koshizuka_2d.toml"),
                     &out.join("koshizuka"),
                     KOSHIZUKA_RESOLUTION,

@@ -3,18 +3,14 @@
 //! a baseline measured in the same run (one neighbour traversal of the same particles, the
 //! cheapest possible loop over all pairs).
 
-use super::{Solver, driver, output, setup};
+use super::{Solver, output, setup};
+use crate::case::COLAGROSSI;
 use crate::case::Case;
 use crate::error::Error;
 use crate::moments;
 use crate::neighbors::CellList;
 use std::path::Path;
 use std::time::Instant;
-
-/// The Colagrossi & Landrini (2003) case, compiled in.
-pub const COLAGROSSI: &str = include_str!("../../cases/dambreak_colagrossi_2d.toml");
-/// The Koshizuka & Oka (1996) case file, compiled in for `reproduce`.
-pub const KOSHIZUKA: &str = include_str!("../../cases/dambreak_koshizuka_2d.toml");
 
 /// Result of [`solver_benchmark`].
 #[derive(Clone, Debug)]
@@ -66,9 +62,9 @@ pub fn solver_benchmark(resolution: f64, steps: u64) -> Result<SolverBench, Erro
         None,
         None,
     )?;
-    let prm = driver::params::<2>(&case);
+    let prm = setup::params::<2>(&case);
     let particles = setup::build(
-        &driver::geometry::<2>(&case),
+        &setup::geometry::<2>(&case),
         &prm.eos,
         case.file.fluid.gravity,
     )?;

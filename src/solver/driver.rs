@@ -8,13 +8,12 @@
 
 use super::adaptivity;
 use super::checkpoint::{self, Checkpoint, Totals};
-use super::eos::Tait;
-use super::setup::{self, Geometry};
-use super::{Params, Solver, output, probes};
+use super::setup;
+use super::summary::{FluidCount, PhaseTimes, RunSummary};
+use super::{Solver, output, probes};
 use crate::case::Case;
 use crate::error::Error;
 use crate::report::Section;
-use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -33,87 +32,6 @@ pub struct RunOptions {
     pub stop: Option<Arc<AtomicBool>>,
     /// Write the figures at the end.
     pub figures: bool,
-}
-
-/// Wall time per phase (s).
-#[derive(Clone, Copy, Debug, Default, Serialize)]
-pub struct PhaseTimes {
-    /// Cell list and reordering.
-    pub neighbors: f64,
-    /// EOS, walls, continuity, momentum.
-    pub forces: f64,
-    /// Kicks, drift, time step, checks.
-    pub integration: f64,
-    /// Moments diagnostics and criterion flags at the outputs.
-    pub criterion: f64,
-    /// Snapshots, probes, checkpoints.
-    pub output: f64,
-    /// Adaptation (criterion, split, merge, shifting, pair-list refresh).
-    pub adaptivity: f64,
-}
-
-/// What a run did (also written as `summary.json`).
-#[derive(Clone, Debug, Serialize)]
-pub struct RunSummary {
-    /// Case name.
-    pub case: String,
-    /// `completed` or `interrupted`.
-    pub status: String,
-    /// Dimension.
-    pub dimension: usize,
-    /// Particle spacing dx (m).
-    pub spacing: f64,
-    /// Support radius h (m).
-    pub support_radius: f64,
-    /// Kernel name.
-    pub kernel: String,
-    /// Fluid particles.
-    pub n_fluid: usize,
-    /// Wall particles.
-    pub n_wall: usize,
-    /// Steps taken in total.
-    pub steps: u64,
-    /// Steps taken by this invocation.
-    pub steps_this_run: u64,
-    /// Simulated time reached (s).
-    pub time: f64,
-    /// Wall time of this invocation (s).
-    pub wall_time: f64,
-    /// (fluid + wall particles) × steps / wall time of the time loop.
-    pub particle_steps_per_second: f64,
-    /// Wall time per phase (s).
-    pub phases: PhaseTimes,
-    /// Total fluid mass at the start of this invocation and at its end (kg per m^{3−D}).
-    pub fluid_mass: [f64; 2],
-    /// Particles split since t = 0.
-    pub splits: u64,
-    /// Merge events (families or pairs coalescing) since t = 0.
-    pub merges: u64,
-    /// Fluid particles at t = 0, at the end and the largest count seen.
-    pub fluid_count: FluidCount,
-    /// Σ over steps since t = 0 of the particles (fluid and wall) in the step.
-    pub particle_steps: u64,
-    /// Σ over steps since t = 0 of the fluid particles in the step.
-    pub fluid_particle_steps: u64,
-    /// Fluid mass at t = 0 and at the end (kg per m^{3−D}).
-    pub mass: [f64; 2],
-    /// Fluid linear momentum at t = 0 and at the end (kg m/s per m^{3−D}).
-    pub momentum: [Vec<f64>; 2],
-    /// Fluid particles outside the tank's bounding box (walls extended to infinity upward).
-    pub particles_outside: usize,
-    /// Comparison with experiments, when the case has reference data.
-    pub validation: super::figures::Validation,
-}
-
-/// Fluid particle counts of a run.
-#[derive(Clone, Copy, Debug, Default, Serialize)]
-pub struct FluidCount {
-    /// At t = 0.
-    pub start: u64,
-    /// At the end.
-    pub end: u64,
-    /// Largest count seen.
-    pub max: u64,
 }
 
 /// Run a case (dimension chosen by the case file).
@@ -145,56 +63,6 @@ pub fn resume(
     )
 }
 
-/// Solver parameters of a case.
-pub fn params<const D: usize>(case: &Case) -> Params<D> {
-    let f = &case.file;
-    let mut gravity = [0.0; D];
-    gravity[D - 1] = -f.fluid.gravity;
-    let dx = case.spacing();
-    Params {
-        eos: Tait {
-            rest_density: f.fluid.rest_density,
-            speed_of_sound: f.fluid.speed_of_sound,
-        },
-        gravity,
-        kernel: case.kernel(),
-        spacing: dx,
-        support_radius: f.discretization.support_over_spacing * dx,
-        delta: f.numerics.delta,
-        alpha: f.numerics.artificial_viscosity,
-        wall: f.geometry.walls,
-        cfl: f.numerics.cfl,
-        max_density_deviation: f.numerics.max_density_deviation,
-    }
-}
-
-/// Tank geometry of a case.
-pub fn geometry<const D: usize>(case: &Case) -> Geometry<D> {
-    let g = &case.file.geometry;
-    let arr = |v: &[f64]| -> [f64; D] { std::array::from_fn(|k| v[k]) };
-    Geometry {
-        tank: arr(&g.tank),
-        column_min: arr(&g.column_min),
-        column_max: arr(&g.column_max),
-        spacing: case.spacing(),
-        wall_layers: case.file.discretization.support_over_spacing.ceil() as usize,
-        support_radius: case.file.discretization.support_over_spacing * case.spacing(),
-    }
-}
-
-/// Adaptivity parameters of a case (`None` for a uniform run).
-pub fn adaptivity_params<const D: usize>(case: &Case) -> Option<adaptivity::Params<D>> {
-    let f = &case.file;
-    f.adaptivity.as_ref().map(|spec| {
-        adaptivity::Params::from_spec(
-            spec,
-            case.spacing(),
-            f.fluid.rest_density,
-            f.discretization.support_over_spacing * case.spacing(),
-        )
-    })
-}
-
 /// The run's mutable bookkeeping besides the solver.
 struct Run {
     next_output: u64,
@@ -210,7 +78,7 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
     let start = Instant::now();
     let out = &options.out;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let prm = params::<D>(case);
+    let prm = setup::params::<D>(case);
     let (mut solver, mut run) = if options.resume {
         let ck = Checkpoint::<D>::load(&checkpoint::path_in(out))?;
         let solver = Solver::from_state(prm, ck.particles, ck.acceleration, ck.time, ck.steps)?;
@@ -226,7 +94,7 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
         (solver, run)
     } else {
         let g = case.file.fluid.gravity;
-        let particles = setup::build(&geometry::<D>(case), &prm.eos, g)?;
+        let particles = setup::build(&setup::geometry::<D>(case), &prm.eos, g)?;
         let solver = Solver::new(prm, particles)?;
         let p = &solver.particles;
         let n_fluid = p.n_fluid() as u64;
@@ -251,7 +119,7 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
             },
         )
     };
-    let adapt = adaptivity_params::<D>(case);
+    let adapt = setup::adaptivity_params::<D>(case);
     let mass0 = solver.particles.fluid_mass();
     let steps0 = solver.steps;
     let o = &case.file.output;
@@ -344,7 +212,7 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
     let p = &solver.particles;
     let n_fluid = p.n_fluid();
     let steps_this_run = solver.steps - steps0;
-    let tank = geometry::<D>(case).tank_size();
+    let tank = setup::geometry::<D>(case).tank_size();
     let outside_tank =
         |x: &[f64; D]| (0..D - 1).any(|k| x[k] < 0.0 || x[k] > tank[k]) || x[D - 1] < 0.0;
     let outside = (0..p.len())
@@ -422,7 +290,7 @@ fn probe_row<const D: usize>(case: &Case, solver: &Solver<D>) -> Vec<f64> {
         height,
         height / l,
     ];
-    let tank = geometry::<D>(case).tank_size();
+    let tank = setup::geometry::<D>(case).tank_size();
     for probe in &f.probe {
         let x: [f64; D] = std::array::from_fn(|k| probe.position[k].clamp(0.0, tank[k]));
         let pr = probes::pressure_at(p, solver.kernel(), x);
@@ -432,27 +300,8 @@ fn probe_row<const D: usize>(case: &Case, solver: &Solver<D>) -> Vec<f64> {
     row
 }
 
-/// Column names of probes.csv.
-pub fn probe_header(case: &Case) -> Vec<String> {
-    let mut h: Vec<String> = [
-        "t",
-        "T",
-        "front",
-        "front_scaled",
-        "height_left",
-        "height_left_scaled",
-    ]
-    .map(String::from)
-    .to_vec();
-    for p in &case.file.probe {
-        h.push(format!("p_{}", p.name));
-        h.push(format!("P_{}", p.name));
-    }
-    h
-}
-
 fn write_probes(case: &Case, rows: &[Vec<f64>], out: &Path) -> Result<(), Error> {
-    let header = probe_header(case);
+    let header = probes::header(case);
     crate::io::atomic_write(&out.join("probes.csv"), |w| {
         use std::io::Write;
         writeln!(
@@ -566,7 +415,7 @@ fn save_checkpoint<const D: usize>(
 /// `resolution` into `out_dir`, with figures, and describe it for the `reproduce` report.
 pub fn reproduce_section(out_dir: &Path, resolution: f64) -> Result<Section, Error> {
     reproduce_case_section(
-        super::bench::COLAGROSSI,
+        crate::case::COLAGROSSI,
         Path::new("cases/dambreak_colagrossi_2d.toml"),
         out_dir,
         resolution,

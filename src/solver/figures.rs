@@ -4,7 +4,7 @@
 //!
 //! Experimental data are compiled in (copies of `cases/data/*.csv`, sources in their headers).
 
-use super::driver::RunSummary;
+use super::summary::RunSummary;
 use crate::case::Case;
 use crate::error::Error;
 use crate::kernel::Kernel;
@@ -97,7 +97,7 @@ pub fn write_all<const D: usize>(
     out: &Path,
     kernel: &Kernel<D>,
 ) -> Result<Validation, Error> {
-    let header = super::driver::probe_header(case);
+    let header = super::probes::header(case);
     let mut v = Validation::default();
     let t = column(&header, rows, "T").unwrap_or_default();
     let z = column(&header, rows, "front_scaled").unwrap_or_default();

@@ -32,10 +32,12 @@ pub mod pair_loop;
 pub mod particles;
 pub mod probes;
 pub mod setup;
+pub mod summary;
 pub mod time_step;
 
-pub use driver::{RunOptions, RunSummary, reproduce_case_section, reproduce_section, run_case};
+pub use driver::{RunOptions, reproduce_case_section, reproduce_section, run_case};
 pub use particles::Particles;
+pub use summary::RunSummary;
 
 use crate::error::Error;
 use crate::kernel::{Kernel, KernelKind};

@@ -66,3 +66,22 @@ pub fn pressure_at<const D: usize>(p: &Particles<D>, kernel: &Kernel<D>, x: [f64
     }
     if den > 0.0 { num / den } else { 0.0 }
 }
+
+/// Column names of probes.csv.
+pub fn header(case: &crate::case::Case) -> Vec<String> {
+    let mut h: Vec<String> = [
+        "t",
+        "T",
+        "front",
+        "front_scaled",
+        "height_left",
+        "height_left_scaled",
+    ]
+    .map(String::from)
+    .to_vec();
+    for p in &case.file.probe {
+        h.push(format!("p_{}", p.name));
+        h.push(format!("P_{}", p.name));
+    }
+    h
+}

@@ -7,8 +7,10 @@
 //! ⌈h/dx⌉). Fluid densities start hydrostatic, ρ = ρ₀ (ρ₀|g|(H − y)/B + 1)^{1/7}, masses are
 //! ρ dx^D, so every particle starts with the volume dx^D.
 
+use super::Params;
 use super::eos::Tait;
 use super::particles::Particles;
+use crate::case::Case;
 use crate::error::Error;
 
 /// Tank and column geometry (lengths in m).
@@ -119,4 +121,56 @@ pub fn build<const D: usize>(
         }
     });
     Ok(particles)
+}
+
+/// Solver parameters of a case.
+pub fn params<const D: usize>(case: &Case) -> Params<D> {
+    let f = &case.file;
+    let mut gravity = [0.0; D];
+    gravity[D - 1] = -f.fluid.gravity;
+    let dx = case.spacing();
+    Params {
+        eos: Tait {
+            rest_density: f.fluid.rest_density,
+            speed_of_sound: f.fluid.speed_of_sound,
+        },
+        gravity,
+        kernel: case.kernel(),
+        spacing: dx,
+        support_radius: f.discretization.support_over_spacing * dx,
+        delta: f.numerics.delta,
+        alpha: f.numerics.artificial_viscosity,
+        wall: f.geometry.walls,
+        cfl: f.numerics.cfl,
+        max_density_deviation: f.numerics.max_density_deviation,
+    }
+}
+
+/// Tank geometry of a case.
+pub fn geometry<const D: usize>(case: &Case) -> Geometry<D> {
+    let g = &case.file.geometry;
+    let arr = |v: &[f64]| -> [f64; D] { std::array::from_fn(|k| v[k]) };
+    Geometry {
+        tank: arr(&g.tank),
+        column_min: arr(&g.column_min),
+        column_max: arr(&g.column_max),
+        spacing: case.spacing(),
+        wall_layers: case.file.discretization.support_over_spacing.ceil() as usize,
+        support_radius: case.file.discretization.support_over_spacing * case.spacing(),
+    }
+}
+
+/// Adaptivity parameters of a case (`None` for a uniform run).
+pub fn adaptivity_params<const D: usize>(
+    case: &Case,
+) -> Option<crate::solver::adaptivity::Params<D>> {
+    let f = &case.file;
+    f.adaptivity.as_ref().map(|spec| {
+        crate::solver::adaptivity::Params::from_spec(
+            spec,
+            case.spacing(),
+            f.fluid.rest_density,
+            f.discretization.support_over_spacing * case.spacing(),
+        )
+    })
 }

@@ -11,7 +11,8 @@
 //!    other refined particles in mutual-nearest pairs, never beyond the coarsest mass;
 //! 3. **split** ([`split`]): triggered particles older than `min_age` whose daughters stay at or
 //!    above the finest mass are replaced by the stencil's daughters ([`stencil`]);
-//! 4. **shift** ([`shifting`], optional): δ⁺-SPH particle shifting with the free-surface flags.
+//! 4. **relax** ([`resolution`]): refined particles move h towards κ Δx as a graded field;
+//! 5. **shift** ([`shifting`], optional): δ⁺-SPH particle shifting with the free-surface flags.
 //!
 //! The accelerations of the last evaluation travel with the particles (daughters take the
 //! parent's, a merged particle the mass-weighted mean, so Σ m a is unchanged); the pair list is
@@ -19,6 +20,7 @@
 //! that of a uniform run, when no particle is split, merged or shifted.
 
 pub mod merge;
+pub mod resolution;
 pub mod shifting;
 pub mod split;
 pub mod stencil;
@@ -55,6 +57,8 @@ pub struct Params<const D: usize> {
     pub stencil: stencil::Stencil<D>,
     /// Shifting, when enabled.
     pub shifting: Option<shifting::Params>,
+    /// Support-radius relaxation of refined particles.
+    pub relaxation: resolution::Params,
 }
 
 impl<const D: usize> Params<D> {
@@ -77,12 +81,17 @@ impl<const D: usize> Params<D> {
             min_age: spec.min_age,
             merge_after: spec.merge_after,
             merge_margin: spec.merge_margin * h0,
-            stencil: stencil::default_stencil(spec.epsilon, spec.support_ratio),
+            stencil: stencil::build(spec.stencil, h0 / dx, spec.epsilon, spec.support_ratio)
+                .unwrap_or_else(|| stencil::lattice(h0 / dx)),
             shifting: spec.shifting.then_some(shifting::Params {
                 coefficient: spec.shifting_coefficient,
                 iterations: spec.shifting_iterations,
                 max_shift: spec.max_shift,
             }),
+            relaxation: resolution::Params {
+                slope: spec.support_slope,
+                rate: spec.support_rate,
+            },
         }
     }
 }
@@ -189,6 +198,11 @@ pub fn adapt<const D: usize>(
     let splits = split::plan(solver, params, &triggered, &merged.removed);
     let outcome_merges = merged.groups.len();
     let outcome_splits = splits.len();
+    // support radii of the refined particles relax on the current pairs (merged and split
+    // particles get theirs below)
+    let gradients = split::parent_gradients(solver, &splits);
+    let relaxed = params.relaxation.rate > 0.0
+        && resolution::relax(solver, &params.relaxation, params.base_mass);
     if outcome_merges > 0 || outcome_splits > 0 {
         let h0 = solver.params.support_radius;
         let kind = solver.params.kernel;
@@ -198,7 +212,9 @@ pub fn adapt<const D: usize>(
         merge::apply(
             p, acc, &merged, params, state, steps, h0, kind, &mut keep, &mut added,
         )?;
-        split::apply(p, acc, &splits, params, state, steps, &mut keep, &mut added)?;
+        split::apply(
+            p, acc, &splits, &gradients, params, state, steps, &mut keep, &mut added,
+        )?;
         p.retain(&keep);
         let mut k = 0;
         acc.retain(|_| {
@@ -211,6 +227,8 @@ pub fn adapt<const D: usize>(
         }
         state.splits += outcome_splits as u64;
         state.merges += outcome_merges as u64;
+        solver.refresh()?;
+    } else if relaxed {
         solver.refresh()?;
     }
     // 4. shifting

@@ -1,7 +1,8 @@
 //! Splitting: a parent is replaced by the daughters of a [`super::stencil::Stencil`].
 //!
 //! Daughter k: x_k = x_p + ε h_p R e_k, m_k = λ_k m_p (Σ m_k = m_p to one rounding),
-//! h_k = α h_p, v_k = v_p, ρ_k = ρ_p, p_k = p_p, and the parent's acceleration of the last
+//! h_k = α h_p, v_k = v_p, ρ_k = ρ_p + ⟨∇ρ⟩_p·(x_k − x_p) (Taylor-corrected with the renormalised
+//! density gradient; the pressure follows from the EOS), and the parent's acceleration of the last
 //! evaluation. Hence Σ m_k = m_p and Σ m_k v_k = m_p v_p: mass and linear momentum are
 //! conserved to rounding. R aligns the stencil with the velocity in 2D (Vacondio et al. 2012).
 //!
@@ -10,7 +11,7 @@
 //! be below the finest mass, and no daughter would come closer than dx₀/2 to a wall particle
 //! (dx₀ = base spacing; the first fluid layer sits dx₀ from the wall particles).
 
-use super::stencil::rotation_along;
+use super::stencil::rotation_for;
 use super::{NewParticle, Params, State};
 use crate::error::Error;
 use crate::solver::Solver;
@@ -49,9 +50,10 @@ fn clear_of_walls<const D: usize>(
     dx0: f64,
 ) -> bool {
     let p = &solver.particles;
-    let offsets = params
-        .stencil
-        .offsets(p.support_radius[a], &rotation_along(&p.velocity[a]));
+    let offsets = params.stencil.offsets(
+        p.support_radius[a],
+        &rotation_for(&params.stencil, &p.velocity[a]),
+    );
     let (part, range) = solver.pairs.row(a);
     let min2 = 0.25 * dx0 * dx0;
     range.into_iter().all(|q| {
@@ -65,13 +67,29 @@ fn clear_of_walls<const D: usize>(
     })
 }
 
+/// The renormalised density gradient ⟨∇ρ⟩ᴸ (kg/m^{D+1}) of each planned parent, on the
+/// current pairs ([`crate::solver::continuity::DensityGradient`]).
+pub fn parent_gradients<const D: usize>(solver: &Solver<D>, parents: &[usize]) -> Vec<[f64; D]> {
+    use crate::solver::pair_loop::PairLoop;
+    let stage = crate::solver::continuity::DensityGradient {
+        particles: &solver.particles,
+    };
+    parents
+        .iter()
+        .map(|&a| stage.particle(&solver.pairs, a))
+        .collect()
+}
+
 /// Replace the planned parents by their daughters: parents get `keep = false`, daughters are
-/// appended to `added` with their accelerations.
+/// appended to `added` with their accelerations. `gradients` (one per parent) Taylor-correct
+/// the daughters' density, ρ_k = ρ_p + ⟨∇ρ⟩_p·(x_k − x_p), so that a split in a stratified
+/// fluid starts in hydrostatic balance (the masses stay λ_k m_p).
 #[allow(clippy::too_many_arguments)]
 pub fn apply<const D: usize>(
     p: &Particles<D>,
     acc: &[[f64; D]],
     parents: &[usize],
+    gradients: &[[f64; D]],
     params: &Params<D>,
     state: &mut State,
     steps: u64,
@@ -79,8 +97,8 @@ pub fn apply<const D: usize>(
     added: &mut Vec<(NewParticle<D>, [f64; D])>,
 ) -> Result<(), Error> {
     let s = &params.stencil;
-    for &a in parents {
-        let offsets = s.offsets(p.support_radius[a], &rotation_along(&p.velocity[a]));
+    for (&a, grad) in parents.iter().zip(gradients) {
+        let offsets = s.offsets(p.support_radius[a], &rotation_for(s, &p.velocity[a]));
         let masses = s.masses(p.mass[a]);
         let r = p.refinement[a];
         state.lineage.insert(p.id[a], r.family);
@@ -90,7 +108,7 @@ pub fn apply<const D: usize>(
                 NewParticle {
                     position,
                     velocity: p.velocity[a],
-                    density: p.density[a],
+                    density: p.density[a] + (0..D).map(|d| grad[d] * o[d]).sum::<f64>(),
                     pressure: p.pressure[a],
                     mass: *m,
                     support_radius: s.support_ratio * p.support_radius[a],

@@ -20,7 +20,11 @@ pub struct Stencil<const D: usize> {
     pub epsilon: f64,
     /// α = h_daughter / h_parent.
     pub support_ratio: f64,
+    /// Rotate the stencil to align with the parent's velocity (2D).
+    pub align_with_velocity: bool,
 }
+
+pub use crate::case::StencilPattern as Pattern;
 
 /// Mass fraction of the centre daughter of the 2D hexagon (Vacondio et al. 2012, as coded in
 /// pysph `swe/basic.py` ParticleSplit).
@@ -98,6 +102,32 @@ pub fn hexagon() -> Stencil<2> {
         mass_fractions: with_remainder(fractions),
         epsilon: 0.2,
         support_ratio: 0.9,
+        align_with_velocity: true,
+    }
+}
+
+/// The lattice stencil: 2^D daughters of mass 1/2^D at x_p + (Δx_p/4)(±1, …, ±1), support
+/// radius 0.9 h_p (relaxing later towards h/dx of the base, see [`super::resolution`]), where
+/// Δx_p = h_p / `support_over_spacing` is the parent's spacing. A block of the lattice of
+/// spacing Δx split entirely is exactly the lattice of spacing Δx/2: no disorder, and two
+/// levels give m₀/16 in 2D (m₀/64 in 3D).
+/// Not aligned with the velocity (the daughters keep the lattice axes).
+pub fn lattice<const D: usize>(support_over_spacing: f64) -> Stencil<D> {
+    let n = 1usize << D;
+    let directions: Vec<[f64; D]> = (0..n)
+        .map(|k| {
+            std::array::from_fn(|d| {
+                let s = if (k >> d) & 1 == 1 { 1.0 } else { -1.0 };
+                s / (D as f64).sqrt()
+            })
+        })
+        .collect();
+    Stencil {
+        directions,
+        mass_fractions: with_remainder(vec![1.0 / n as f64; n]),
+        epsilon: (D as f64).sqrt() / (4.0 * support_over_spacing),
+        support_ratio: 0.9,
+        align_with_velocity: false,
     }
 }
 
@@ -129,37 +159,66 @@ pub fn icosahedron() -> Stencil<3> {
         directions,
         epsilon: ICOSAHEDRON_EPSILON,
         support_ratio: ICOSAHEDRON_SUPPORT_RATIO,
+        align_with_velocity: false,
     }
 }
 
-/// The default stencil of dimension `D` (hexagon in 2D, icosahedron in 3D), with an optional
-/// override of ε and α.
-pub fn default_stencil<const D: usize>(
+/// The stencil of `pattern` in `D` dimensions (the hexagon is 2D only, the icosahedron 3D
+/// only: `None` otherwise), with optional overrides of ε and α; `support_over_spacing` is the
+/// base h/dx (for the lattice pattern).
+pub fn build<const D: usize>(
+    pattern: Pattern,
+    support_over_spacing: f64,
     epsilon: Option<f64>,
     support_ratio: Option<f64>,
-) -> Stencil<D> {
-    let (dirs, fr, e, a): (Vec<Vec<f64>>, Vec<f64>, f64, f64) = if D == 2 {
-        let s = hexagon();
-        (
-            s.directions.iter().map(|d| d.to_vec()).collect(),
-            s.mass_fractions,
-            s.epsilon,
-            s.support_ratio,
-        )
-    } else {
-        let s = icosahedron();
-        (
-            s.directions.iter().map(|d| d.to_vec()).collect(),
-            s.mass_fractions,
-            s.epsilon,
-            s.support_ratio,
-        )
+) -> Option<Stencil<D>> {
+    let convert = |s: Stencil<2>| -> Stencil<D> {
+        Stencil {
+            directions: s
+                .directions
+                .iter()
+                .map(|d| std::array::from_fn(|k| d[k]))
+                .collect(),
+            mass_fractions: s.mass_fractions,
+            epsilon: s.epsilon,
+            support_ratio: s.support_ratio,
+            align_with_velocity: s.align_with_velocity,
+        }
     };
-    Stencil {
-        directions: dirs.iter().map(|d| std::array::from_fn(|k| d[k])).collect(),
-        mass_fractions: fr,
-        epsilon: epsilon.unwrap_or(e),
-        support_ratio: support_ratio.unwrap_or(a),
+    let mut s: Stencil<D> = match (pattern, D) {
+        (Pattern::Lattice, _) => lattice(support_over_spacing),
+        (Pattern::Hexagon, 2) => convert(hexagon()),
+        (Pattern::Icosahedron, 3) => {
+            let i = icosahedron();
+            Stencil {
+                directions: i
+                    .directions
+                    .iter()
+                    .map(|d| std::array::from_fn(|k| d[k]))
+                    .collect(),
+                mass_fractions: i.mass_fractions,
+                epsilon: i.epsilon,
+                support_ratio: i.support_ratio,
+                align_with_velocity: i.align_with_velocity,
+            }
+        }
+        _ => return None,
+    };
+    if let Some(e) = epsilon {
+        s.epsilon = e;
+    }
+    if let Some(a) = support_ratio {
+        s.support_ratio = a;
+    }
+    Some(s)
+}
+
+/// The rotation of a parent moving with velocity `v` for this stencil.
+pub fn rotation_for<const D: usize>(stencil: &Stencil<D>, v: &[f64; D]) -> [[f64; D]; D] {
+    if stencil.align_with_velocity {
+        rotation_along(v)
+    } else {
+        rotation_along(&[0.0; D])
     }
 }
 
@@ -209,6 +268,36 @@ mod tests {
                 })
                 .count();
             assert_eq!(near, 5);
+        }
+    }
+
+    #[test]
+    fn a_split_lattice_block_is_the_lattice_of_half_the_spacing() {
+        // parents on the lattice of spacing 1 with h = 3: the daughters are the points
+        // (i + 1/4, j + 1/4) + {0, 1/2}², i.e. the lattice of spacing 1/2 shifted by 1/4
+        let s = lattice::<2>(3.0);
+        assert_eq!(s.len(), 4);
+        let o = s.offsets(3.0, &rotation_for(&s, &[1.0, 2.0]));
+        let mut seen: Vec<(i64, i64)> = Vec::new();
+        for i in 0..3 {
+            for j in 0..3 {
+                for d in &o {
+                    let x = (i as f64 + d[0] - 0.25) * 2.0;
+                    let y = (j as f64 + d[1] - 0.25) * 2.0;
+                    assert!((x - x.round()).abs() < 1e-14 && (y - y.round()).abs() < 1e-14);
+                    seen.push((x.round() as i64, y.round() as i64));
+                }
+            }
+        }
+        seen.sort_unstable();
+        seen.dedup();
+        assert_eq!(seen.len(), 36, "every fine lattice point exactly once");
+        assert_eq!(s.support_ratio, 0.9);
+        let c = lattice::<3>(3.0);
+        assert_eq!(c.len(), 8);
+        assert_eq!(c.mass_fractions.iter().sum::<f64>(), 1.0);
+        for d in &c.directions {
+            assert!((d.iter().map(|x| x * x).sum::<f64>() - 1.0).abs() < 1e-15);
         }
     }
 

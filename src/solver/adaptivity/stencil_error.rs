@@ -17,7 +17,9 @@
 //! ε is in units of the parent's *support radius* (the papers use smoothing lengths, half of
 //! it), as everywhere in [`super::stencil`].
 
-use super::stencil::{ICOSAHEDRON_SUPPORT_RATIO, Stencil, hexagon, icosahedron, rotation_along};
+use super::stencil::{
+    ICOSAHEDRON_SUPPORT_RATIO, Stencil, hexagon, icosahedron, lattice, rotation_for,
+};
 use crate::kernel::quadrature::{gauss_legendre, integrate_pieces};
 use crate::kernel::{Kernel, KernelKind, sphere_area};
 use std::fmt::Write as _;
@@ -45,7 +47,7 @@ fn continuous_error_with<const D: usize>(
     let parent = Kernel::<D>::new(kind, 1.0).expect("h = 1 is valid");
     let alpha = stencil.support_ratio;
     let daughter = Kernel::<D>::new(kind, alpha).expect("support ratio must be positive");
-    let centres = stencil.offsets(1.0, &rotation_along(&[0.0; D]));
+    let centres = stencil.offsets(1.0, &rotation_for(stencil, &[0.0; D]));
     let lambda = &stencil.mass_fractions;
     let reach = (stencil.epsilon + alpha).max(1.0);
     let axes: [(Vec<f64>, Vec<f64>); D] =
@@ -166,7 +168,7 @@ pub fn lattice_error<const D: usize>(
     };
     let origin = [0.0; D];
     let others: Vec<&[f64; D]> = lattice.iter().filter(|x| dist(x, &origin) > 0.0).collect();
-    let daughters = stencil.offsets(h, &rotation_along(&[0.0; D]));
+    let daughters = stencil.offsets(h, &rotation_for(stencil, &[0.0; D]));
     let masses = stencil.masses(1.0);
     let reference = |x: &[f64; D]| -> f64 { lattice.iter().map(|b| k_lat.value(dist(x, b))).sum() };
     // ρ at x of a lattice particle (own = k_lat) or a daughter (own = k_dau) after the split.
@@ -282,6 +284,18 @@ pub fn error_table() -> String {
          |---|---|---|---|---|---|---|\n",
     );
     for kind in TABLE_KERNELS {
+        row(
+            &mut out,
+            "2D lattice 2×2 (default)",
+            &lattice::<2>(3.0),
+            kind,
+        );
+        row(
+            &mut out,
+            "3D lattice 2×2×2 (default)",
+            &lattice::<3>(3.0),
+            kind,
+        );
         row(&mut out, "2D hexagon (published)", &hexagon(), kind);
         let (eps, _) = optimal_epsilon(&hexagon(), kind, 0.05, 0.45);
         row(

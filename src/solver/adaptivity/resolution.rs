@@ -1,0 +1,62 @@
+//! Support-radius relaxation: refined particles move their h_a towards κ Δx_a (κ = h₀/dx₀, the
+//! base h/dx; Δx_a = (m_a/ρ₀)^{1/d}), while h stays a smooth field.
+//!
+//! A sharp jump of h between neighbours breaks the partition of unity of the pair kernels
+//! W(r, h_ab): a coarse particle next to particles of half its h sees none of them beyond
+//! h_ab = 3h₀/4, and its Shepard sum drops as at a free surface. So daughters start near their
+//! parent's h (α = 0.9) and, at every adaptation,
+//!
+//! h_a ← clamp( max(κ Δx_a, max_b (h_b − s |r_ab|)), (1 − q) h_a, (1 + q) h_a ),
+//!
+//! with the grading slope s (dimensionless dh/dx, default 0.2: h halves over ≥ 2.5 h₀ … 7.5 dx₀)
+//! and the rate q per adaptation (default 0.05), over the pair-list neighbours b (the Muta &
+//! Ramachandran 2022 idea of a graded target spacing, in a simpler per-particle form).
+//! Particles at the base mass have the goal h₀ and keep it exactly once there (so uniform runs
+//! are untouched); walls keep h₀, and no particle exceeds h₀.
+
+use crate::solver::Solver;
+use rayon::prelude::*;
+
+/// Relaxation parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params {
+    /// Grading slope s (dimensionless).
+    pub slope: f64,
+    /// Largest relative change of h per adaptation.
+    pub rate: f64,
+}
+
+/// New support radii (current order) from the solver's particles and pair list; returns true
+/// when one changed. `base_mass` (kg per m^{3−D}) marks the particles that keep h₀.
+pub fn relax<const D: usize>(solver: &mut Solver<D>, rp: &Params, base_mass: f64) -> bool {
+    let h0 = solver.params.support_radius;
+    let kappa = h0 / solver.params.spacing;
+    let rho0 = solver.params.eos.rest_density;
+    let p = &solver.particles;
+    let pairs = &solver.pairs;
+    let new: Vec<f64> = (0..p.len())
+        .into_par_iter()
+        .with_min_len(256)
+        .map(|a| {
+            let h = p.support_radius[a];
+            if p.is_wall[a] || h == h0 && p.mass[a] >= base_mass * (1.0 - 1e-9) {
+                return h;
+            }
+            let mut goal = if p.mass[a] >= base_mass * (1.0 - 1e-9) {
+                h0
+            } else {
+                kappa * (p.mass[a] / rho0).powf(1.0 / D as f64)
+            };
+            let (part, range) = pairs.row(a);
+            for q in range {
+                let pair = &part.pairs[q];
+                let r = pair.r.iter().map(|x| x * x).sum::<f64>().sqrt();
+                goal = goal.max(p.support_radius[pair.b as usize] - rp.slope * r);
+            }
+            goal.clamp((1.0 - rp.rate) * h, (1.0 + rp.rate) * h).min(h0)
+        })
+        .collect();
+    let changed = new != solver.particles.support_radius;
+    solver.particles.support_radius = new;
+    changed
+}

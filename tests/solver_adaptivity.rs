@@ -1,0 +1,388 @@
+//! Variable resolution: splitting and merging conserve mass and momentum exactly and are each
+//! other's inverse; a hydrostatic tank with a refined band stays hydrostatic; adaptivity that
+//! triggers nothing leaves a run bitwise unchanged; 1 and 2 threads agree bit for bit.
+
+use sphmoments::case::Case;
+use sphmoments::kernel::KernelKind;
+use sphmoments::solver::adaptivity::{self, Params, State, stencil};
+use sphmoments::solver::{Particles, Solver, driver, eos::Tait, setup};
+use std::path::Path;
+
+fn case(name: &str, resolution: Option<f64>) -> Case {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("cases")
+        .join(name);
+    Case::load(&path)
+        .unwrap()
+        .with_overrides(resolution, None, None)
+        .unwrap()
+}
+
+fn solver_of<const D: usize>(c: &Case) -> Solver<D> {
+    let prm = setup::params::<D>(c);
+    let particles = setup::build(&setup::geometry::<D>(c), &prm.eos, c.file.fluid.gravity).unwrap();
+    Solver::new(prm, particles).unwrap()
+}
+
+/// The driver's loop: a step, then an adaptation every `every` steps.
+fn advance<const D: usize>(s: &mut Solver<D>, ad: Option<(&Params<D>, &mut State)>, t_end: f64) {
+    let mut ad = ad;
+    while s.time < t_end {
+        let dt = s.stable_dt().min(t_end - s.time);
+        s.step(dt).unwrap();
+        if let Some((p, st)) = ad.as_mut() {
+            if s.steps % p.every == 0 {
+                adaptivity::adapt(s, p, st).unwrap();
+            }
+        }
+    }
+}
+
+fn by_id<const D: usize>(p: &Particles<D>) -> Vec<(u32, usize)> {
+    let mut v: Vec<(u32, usize)> = (0..p.len()).map(|a| (p.id[a], a)).collect();
+    v.sort_unstable();
+    v
+}
+
+/// A free lattice block (no walls) of n^D particles, spacing dx = 0.01 m, h = 3 dx, with a
+/// deterministic non-uniform velocity field; no gravity.
+fn block<const D: usize>(n: usize) -> Solver<D> {
+    let dx = 0.01;
+    let eos = Tait {
+        rest_density: 1000.0,
+        speed_of_sound: 20.0,
+    };
+    let h = 3.0 * dx;
+    let mut p = Particles::<D>::default();
+    for k in 0..n.pow(D as u32) {
+        let x: [f64; D] = std::array::from_fn(|d| ((k / n.pow(d as u32)) % n) as f64 * dx);
+        p.push(x, 1000.0, 1000.0 * dx.powi(D as i32), h, false);
+        let a = p.len() - 1;
+        p.velocity[a] = std::array::from_fn(|d| ((a * 7 + d * 3) % 11) as f64 * 0.01 - 0.05);
+    }
+    let prm = sphmoments::solver::Params {
+        eos,
+        gravity: [0.0; D],
+        kernel: KernelKind::WendlandC2,
+        spacing: dx,
+        support_radius: h,
+        delta: 0.1,
+        alpha: 0.1,
+        wall: sphmoments::case::WallCondition::FreeSlip,
+        cfl: 1.0,
+        max_density_deviation: 0.3,
+    };
+    Solver::new(prm, p).unwrap()
+}
+
+fn region_params<const D: usize>(lo: [f64; D], hi: [f64; D], finest: f64) -> Params<D> {
+    let dx: f64 = 0.01;
+    Params {
+        trigger: sphmoments::case::Trigger::Region,
+        every: 1,
+        region: Some((lo, hi)),
+        base_mass: 1000.0 * dx.powi(D as i32),
+        finest_mass: finest * 1000.0 * dx.powi(D as i32),
+        coarsest_mass: 1000.0 * dx.powi(D as i32),
+        min_age: 0,
+        merge_after: 1,
+        merge_margin: 0.0,
+        stencil: stencil::lattice(3.0),
+        shifting: None,
+        relaxation: adaptivity::resolution::Params {
+            slope: 0.2,
+            rate: 0.05,
+        },
+    }
+}
+
+fn momentum_norm<const D: usize>(p: &Particles<D>) -> f64 {
+    (0..p.len())
+        .map(|a| p.mass[a] * p.velocity[a].iter().map(|v| v * v).sum::<f64>().sqrt())
+        .sum()
+}
+
+fn split_then_merge_restores_the_block<const D: usize>(n: usize) {
+    let mut s = block::<D>(n);
+    let before = s.particles.clone();
+    let (m0, q0) = (before.fluid_mass(), before.fluid_momentum());
+    let scale_q = momentum_norm(&before);
+    let n0 = before.len();
+    let mut st = State::new(n0 as u32 - 1);
+    // split everything
+    let all = region_params::<D>([-1.0; D], [1.0; D], 0.01);
+    let done = adaptivity::adapt(&mut s, &all, &mut st).unwrap();
+    let daughters = stencil::lattice::<D>(3.0).len();
+    assert_eq!(done.splits, n0);
+    assert_eq!(s.particles.len(), n0 * daughters);
+    let (m1, q1) = (s.particles.fluid_mass(), s.particles.fluid_momentum());
+    assert!((m1 - m0).abs() <= 1e-12 * m0, "mass {m1} vs {m0}");
+    for d in 0..D {
+        assert!(
+            (q1[d] - q0[d]).abs() <= 1e-12 * scale_q,
+            "momentum {q1:?} vs {q0:?}"
+        );
+    }
+    assert!(s.is_mixed());
+    // nothing triggered any more: the families coalesce back into their parents
+    let none = region_params::<D>([10.0; D], [11.0; D], 0.01);
+    s.steps += 1;
+    let done = adaptivity::adapt(&mut s, &none, &mut st).unwrap();
+    assert_eq!(done.merges, n0);
+    let after = &s.particles;
+    assert_eq!(after.len(), n0, "particle count back to the start");
+    let (m2, q2) = (after.fluid_mass(), after.fluid_momentum());
+    assert!((m2 - m0).abs() <= 1e-12 * m0, "mass {m2} vs {m0}");
+    for d in 0..D {
+        assert!(
+            (q2[d] - q0[d]).abs() <= 1e-12 * scale_q,
+            "momentum {q2:?} vs {q0:?}"
+        );
+    }
+    // the same particles (ids, positions, velocities, masses) as before the split
+    let (ia, ib) = (by_id(&before), by_id(after));
+    for ((id_a, a), (id_b, b)) in ia.iter().zip(&ib) {
+        assert_eq!(id_a, id_b);
+        for d in 0..D {
+            assert!((before.position[*a][d] - after.position[*b][d]).abs() < 1e-15);
+            assert!((before.velocity[*a][d] - after.velocity[*b][d]).abs() < 1e-15);
+        }
+        assert!((before.mass[*a] - after.mass[*b]).abs() <= 1e-15 * before.mass[*a]);
+        assert_eq!(after.refinement[*b].level, 0);
+    }
+    assert!(st.lineage.is_empty());
+}
+
+#[test]
+fn split_then_merge_of_a_2d_block_conserves_and_restores() {
+    split_then_merge_restores_the_block::<2>(12);
+}
+
+#[test]
+fn split_then_merge_of_a_3d_block_conserves_and_restores() {
+    split_then_merge_restores_the_block::<3>(6);
+}
+
+#[test]
+fn split_respects_the_finest_mass() {
+    let mut s = block::<2>(8);
+    let mut st = State::new(63);
+    // finest mass 0.3 m0: the lattice stencil's daughters (m0/4) would be lighter
+    let p = region_params::<2>([-1.0; 2], [1.0; 2], 0.3);
+    let done = adaptivity::adapt(&mut s, &p, &mut st).unwrap();
+    assert_eq!(done.splits, 0);
+    assert!(!s.is_mixed());
+}
+
+#[test]
+fn pairs_merge_when_a_family_is_broken() {
+    // split one particle, then remove the family link of its daughters: they can only
+    // coalesce in mutual-nearest pairs, which conserve mass and momentum as well
+    let mut s = block::<2>(8);
+    let mut st = State::new(63);
+    let p = region_params::<2>([0.025, 0.025], [0.035, 0.035], 0.01);
+    adaptivity::adapt(&mut s, &p, &mut st).unwrap();
+    assert_eq!(s.particles.len(), 64 + 3);
+    let (m0, q0) = (s.particles.fluid_mass(), s.particles.fluid_momentum());
+    for r in s.particles.refinement.iter_mut() {
+        r.family = sphmoments::solver::particles::NO_FAMILY;
+    }
+    let none = region_params::<2>([10.0; 2], [11.0; 2], 0.01);
+    let mut merges = 0;
+    for _ in 0..6 {
+        s.steps += 1;
+        merges += adaptivity::adapt(&mut s, &none, &mut st).unwrap().merges;
+    }
+    assert!(merges >= 2, "{merges} pair merges");
+    assert!(s.particles.len() < 67);
+    let m = s.particles.fluid_mass();
+    assert!((m - m0).abs() <= 1e-12 * m0);
+    let q = s.particles.fluid_momentum();
+    let scale = momentum_norm(&s.particles);
+    for d in 0..2 {
+        assert!((q[d] - q0[d]).abs() <= 1e-12 * scale);
+    }
+    // no merged particle exceeds the coarsest mass
+    assert!(
+        s.particles
+            .mass
+            .iter()
+            .all(|&mi| mi <= p.coarsest_mass * (1.0 + 1e-12))
+    );
+}
+
+#[test]
+fn adaptivity_that_triggers_nothing_leaves_the_run_bitwise_unchanged() {
+    let c = case("hydrostatic_tank_2d_refined.toml", Some(16.0));
+    let mut plain = solver_of::<2>(&c);
+    let mut adaptive = solver_of::<2>(&c);
+    let mut ap = setup::adaptivity_params::<2>(&c).unwrap();
+    ap.region = Some(([5.0, 5.0], [6.0, 6.0])); // outside the tank
+    let mut st = State::new(10_000);
+    advance(&mut plain, None, 0.05);
+    advance(&mut adaptive, Some((&ap, &mut st)), 0.05);
+    assert!(plain.steps >= 50);
+    let (a, b) = (&plain.particles, &adaptive.particles);
+    assert!(
+        a.position == b.position
+            && a.velocity == b.velocity
+            && a.density == b.density
+            && a.pressure == b.pressure
+    );
+    assert_eq!(plain.time, adaptive.time);
+}
+
+/// Run a refined hydrostatic tank case for 1 s (drift measured from the first adaptation,
+/// which refines the band) and check the pressure against ρ₀ g (H − z) at depth ≥ h on both
+/// sides of the interfaces, the drift and the largest velocity.
+fn refined_tank<const D: usize>(file: &str, h_col: f64, max_drift: f64) {
+    let c = case(file, None);
+    let mut s = solver_of::<D>(&c);
+    let ap = setup::adaptivity_params::<D>(&c).unwrap();
+    let mut st = State::new(s.particles.len() as u32);
+    let mass0 = s.particles.fluid_mass();
+    while s.steps < ap.every {
+        let dt = s.stable_dt();
+        s.step(dt).unwrap();
+    }
+    adaptivity::adapt(&mut s, &ap, &mut st).unwrap();
+    assert!(st.splits > 100, "{} splits", st.splits);
+    let start = s.particles.clone();
+    advance(&mut s, Some((&ap, &mut st)), 1.0);
+    let (rho0, g) = (1000.0, 9.81);
+    let dx = s.params.spacing;
+    let h = s.params.support_radius;
+    let p = &s.particles;
+    let (mut worst_coarse, mut worst_fine, mut v_max, mut drift) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let start_ids = by_id(&start);
+    for a in (0..p.len()).filter(|&a| !p.is_wall[a]) {
+        let x = p.position[a];
+        let depth = h_col - x[D - 1];
+        if depth >= h {
+            let e = (p.pressure[a] - rho0 * g * depth).abs() / (rho0 * g * depth);
+            if p.refinement[a].level > 0 {
+                worst_fine = worst_fine.max(e);
+            } else {
+                worst_coarse = worst_coarse.max(e);
+            }
+        }
+        v_max = v_max.max(p.velocity[a].iter().map(|v| v * v).sum::<f64>().sqrt());
+        if let Ok(k) = start_ids.binary_search_by_key(&p.id[a], |e| e.0) {
+            let x0 = start.position[start_ids[k].1];
+            let d: f64 = (0..D).map(|k| (x[k] - x0[k]).powi(2)).sum::<f64>().sqrt() / dx;
+            drift = drift.max(d);
+        }
+    }
+    println!(
+        "{file}: pressure error coarse {worst_coarse:.4}, fine {worst_fine:.4}; \
+         largest |v| {v_max:.3e} m/s ({:.2e} sqrt(gH)); drift {drift:.4} dx; {} fluid particles",
+        v_max / (g * h_col).sqrt(),
+        p.n_fluid()
+    );
+    assert!(worst_coarse < 0.02, "coarse side: {worst_coarse}");
+    assert!(worst_fine < 0.02, "refined side: {worst_fine}");
+    assert!(drift < max_drift, "a particle drifted {drift} dx");
+    assert!(
+        v_max < 0.01 * (g * h_col).sqrt(),
+        "spurious current {v_max} m/s"
+    );
+    let m = s.particles.fluid_mass();
+    assert!((m - mass0).abs() <= 1e-12 * mass0);
+}
+
+#[test]
+fn hydrostatic_tank_with_a_refined_band_stays_hydrostatic_2d() {
+    // measured 0.121 dx, at the coarse column next to each interface: the 0.1 dx of the uniform
+    // tank is missed (docs/adaptivity.md); this bound still catches any real current
+    refined_tank::<2>("hydrostatic_tank_2d_refined.toml", 0.5, 0.15);
+}
+
+#[test]
+fn hydrostatic_tank_with_a_refined_slab_stays_hydrostatic_3d() {
+    // measured 0.204 dx (H/dx = 8 only): the 0.1 dx target is missed (docs/adaptivity.md)
+    refined_tank::<3>("hydrostatic_tank_3d_refined.toml", 0.2, 0.25);
+}
+
+#[test]
+fn dam_break_with_a_refinement_region_keeps_p1_within_the_validation_bounds() {
+    let c = case("dambreak_colagrossi_2d_region.toml", None);
+    let out = std::env::temp_dir().join(format!("sphm_adaptive_dam_{}", std::process::id()));
+    let options = driver::RunOptions {
+        out: out.clone(),
+        figures: true,
+        ..Default::default()
+    };
+    let s = sphmoments::solver::run_case(&c, &options).unwrap();
+    let _ = std::fs::remove_dir_all(&out);
+    assert_eq!(s.status, "completed");
+    assert!(
+        s.splits > 100 && s.merges > 10,
+        "{} splits, {} merges",
+        s.splits,
+        s.merges
+    );
+    assert!(s.fluid_count.max > s.fluid_count.start);
+    assert!(
+        (s.mass[1] - s.mass[0]).abs() <= 1e-12 * s.mass[0],
+        "mass {:?}",
+        s.mass
+    );
+    let v = &s.validation;
+    let (t, te) = (
+        v.p1_impact_time.unwrap(),
+        v.p1_impact_time_experiment.unwrap(),
+    );
+    let (m, me) = (
+        v.p1_plateau_mean.unwrap(),
+        v.p1_plateau_mean_experiment.unwrap(),
+    );
+    println!(
+        "adaptive dam break: impact T = {t:.3} (exp {te:.3}), plateau {m:.3} (exp {me:.3}), \
+         {} splits, {} merges, fluid {:?}, adaptivity {:.2} s of {:.1} s",
+        s.splits, s.merges, s.fluid_count, s.phases.adaptivity, s.wall_time
+    );
+    // the bounds of tests/solver_dambreak.rs
+    assert!(
+        (t - te).abs() / te < 0.05,
+        "impact at T = {t}, experiment {te}"
+    );
+    assert!(
+        (m - me).abs() / me < 0.15,
+        "plateau mean {m}, experiment {me}"
+    );
+    // the uniform run at the same base resolution loses 4 of 1250 particles over the walls
+    // (splashes); refinement must not make that worse than 0.5 % of the fluid
+    assert!(
+        s.particles_outside as f64 <= 0.005 * s.n_fluid as f64,
+        "{} particles outside the tank",
+        s.particles_outside
+    );
+}
+
+#[test]
+fn adaptive_runs_are_bitwise_identical_on_one_and_two_threads() {
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let c = case("hydrostatic_tank_2d_refined.toml", Some(16.0));
+            let mut s = solver_of::<2>(&c);
+            let mut ap = setup::adaptivity_params::<2>(&c).unwrap();
+            ap.shifting = Some(adaptivity::shifting::Params {
+                coefficient: 0.02,
+                iterations: 1,
+                max_shift: 0.1,
+            });
+            let mut st = State::new(10_000);
+            advance(&mut s, Some((&ap, &mut st)), 0.04);
+            assert!(st.splits > 0);
+            s.particles
+        })
+    };
+    assert!(
+        run(1) == run(2),
+        "1-thread and 2-thread adaptive runs differ"
+    );
+}
