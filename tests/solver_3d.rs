@@ -3,7 +3,7 @@
 //! pressure starts hydrostatic.
 
 use sphmoments::case::Case;
-use sphmoments::solver::{Solver, driver, probes, setup};
+use sphmoments::solver::{Solver, probes, setup};
 use std::path::Path;
 
 #[test]

@@ -30,10 +30,10 @@ fn advance<const D: usize>(s: &mut Solver<D>, ad: Option<(&Params<D>, &mut State
     while s.time < t_end {
         let dt = s.stable_dt().min(t_end - s.time);
         s.step(dt).unwrap();
-        if let Some((p, st)) = ad.as_mut() {
-            if s.steps % p.every == 0 {
-                adaptivity::adapt(s, p, st).unwrap();
-            }
+        if let Some((p, st)) = ad.as_mut()
+            && s.steps.is_multiple_of(p.every)
+        {
+            adaptivity::adapt(s, p, st).unwrap();
         }
     }
 }
@@ -385,4 +385,57 @@ fn adaptive_runs_are_bitwise_identical_on_one_and_two_threads() {
         run(1) == run(2),
         "1-thread and 2-thread adaptive runs differ"
     );
+}
+
+#[test]
+fn shifting_moves_a_displaced_particle_back_and_never_across_the_surface() {
+    let dx = 0.01;
+    let mut s = block::<2>(16);
+    // displace an interior particle by 0.3 dx
+    let centre = (0..s.particles.len())
+        .find(|&a| {
+            let x = s.particles.position[a];
+            (x[0] - 7.0 * dx).abs() < 1e-12 && (x[1] - 7.0 * dx).abs() < 1e-12
+        })
+        .unwrap();
+    let id_c = s.particles.id[centre];
+    s.particles.position[centre][0] += 0.3 * dx;
+    s.refresh().unwrap();
+    let before = s.particles.clone();
+    let mut ap = region_params::<2>([10.0; 2], [11.0; 2], 0.01);
+    ap.shifting = Some(adaptivity::shifting::Params {
+        coefficient: 0.02,
+        iterations: 1,
+        max_shift: 0.1,
+    });
+    let mut st = State::new(1000);
+    let done = adaptivity::adapt(&mut s, &ap, &mut st).unwrap();
+    assert!(done.shifted);
+    let (ib, ia) = (by_id(&before), by_id(&s.particles));
+    let find = |v: &[(u32, usize)], id: u32| v[v.binary_search_by_key(&id, |e| e.0).unwrap()].1;
+    let (b, a) = (find(&ib, id_c), find(&ia, id_c));
+    let moved = s.particles.position[a][0] - before.position[b][0];
+    assert!(
+        moved < 0.0,
+        "the displaced particle must move back towards its site: {moved}"
+    );
+    assert!(
+        moved.abs() <= 0.1 * dx * (1.0 + 1e-12),
+        "capped at 0.1 dx: {moved}"
+    );
+    // the middle particle of the top row is flagged surface: it moves only along the surface
+    let top = (0..before.len())
+        .find(|&k| {
+            let x = before.position[k];
+            (x[0] - 8.0 * dx).abs() < 1e-12 && (x[1] - 15.0 * dx).abs() < 1e-12
+        })
+        .unwrap();
+    let a_top = find(&ia, before.id[top]);
+    let dy = s.particles.position[a_top][1] - before.position[top][1];
+    assert!(
+        dy.abs() < 1e-3 * dx,
+        "a surface particle moved {dy} across the surface"
+    );
+    // shifting moves particles, never mass
+    assert_eq!(s.particles.fluid_mass(), before.fluid_mass());
 }

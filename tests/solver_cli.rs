@@ -168,3 +168,54 @@ fn diverging_run_stops_naming_step_time_and_particle() {
     assert!(out.join("snapshot_last_good.vtu").exists());
     assert!(out.join("snapshot_0000.vtu").exists());
 }
+
+#[test]
+fn adaptive_resume_is_bitwise_identical_with_changing_particle_counts() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    let case =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/dambreak_colagrossi_2d_region.toml");
+    let c = case.to_str().unwrap();
+    let common = [
+        "--resolution",
+        "10",
+        "--output-interval",
+        "0.15",
+        "--no-figures",
+    ];
+    // splits start at t ≈ 0.4 s, merges after the impact: resume between them
+    run(&[&[c, "--end-time", "1.5"], &common[..]].concat(), &a);
+    run(&[&[c, "--end-time", "0.9"], &common[..]].concat(), &b);
+    let o = bin()
+        .args(["run", "--no-figures", "--end-time", "1.5", "--resume"])
+        .arg(&b)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in ["checkpoint.bin", "snapshot_0010.vtu", "probes.csv"] {
+        assert!(
+            bytes(a.join(f)) == bytes(b.join(f)),
+            "{f} differs between the resumed and the uninterrupted adaptive run"
+        );
+    }
+    let sa: serde_json::Value = serde_json::from_slice(&bytes(a.join("summary.json"))).unwrap();
+    let sb: serde_json::Value = serde_json::from_slice(&bytes(b.join("summary.json"))).unwrap();
+    for key in [
+        "splits",
+        "merges",
+        "fluid_count",
+        "particle_steps",
+        "mass",
+        "momentum",
+    ] {
+        assert_eq!(sa[key], sb[key], "summary {key}");
+    }
+    assert!(sa["splits"].as_u64().unwrap() > 0 && sa["merges"].as_u64().unwrap() > 0);
+    let vtu = String::from_utf8_lossy(&bytes(a.join("snapshot_0010.vtu"))).into_owned();
+    for col in ["mass", "support_radius", "level"] {
+        assert!(
+            vtu.contains(&format!("Name=\"{col}\"")),
+            "snapshot lacks {col}"
+        );
+    }
+}

@@ -4,7 +4,7 @@
 
 use sphmoments::case::Case;
 use sphmoments::solver::figures::{self, BUCHNER, IMPACT_THRESHOLD, KOSHIZUKA_OKA, PLATEAU};
-use sphmoments::solver::{Solver, driver, probes, setup};
+use sphmoments::solver::{Solver, probes, setup};
 use std::path::Path;
 
 fn solver(file: &str, resolution: f64) -> (Case, Solver<2>) {

@@ -3,7 +3,7 @@
 //! and the result is bitwise the same on 1 and 2 threads.
 
 use sphmoments::case::Case;
-use sphmoments::solver::{Solver, driver, setup};
+use sphmoments::solver::{Solver, setup};
 use std::path::Path;
 
 fn solver(resolution: f64) -> Solver<2> {

@@ -226,17 +226,17 @@ impl AdaptivitySpec {
             }
             _ => {}
         }
-        if let Some(e) = self.epsilon {
-            if !(e.is_finite() && (0.0..1.0).contains(&e)) {
-                return Err(format!("`adaptivity.epsilon` must lie in [0, 1), got {e}"));
-            }
+        if let Some(e) = self.epsilon
+            && !(e.is_finite() && (0.0..1.0).contains(&e))
+        {
+            return Err(format!("`adaptivity.epsilon` must lie in [0, 1), got {e}"));
         }
-        if let Some(a) = self.support_ratio {
-            if !(a.is_finite() && a > 0.0 && a <= 1.0) {
-                return Err(format!(
-                    "`adaptivity.support_ratio` must lie in (0, 1], got {a}"
-                ));
-            }
+        if let Some(a) = self.support_ratio
+            && !(a.is_finite() && a > 0.0 && a <= 1.0)
+        {
+            return Err(format!(
+                "`adaptivity.support_ratio` must lie in (0, 1], got {a}"
+            ));
         }
         if !(self.support_slope.is_finite()
             && self.support_slope > 0.0

@@ -71,6 +71,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 let b = crate::solver::bench::solver_benchmark(r, steps)?;
                 println!("{}", crate::solver::bench::table_row(&b));
             }
+            println!();
+            println!("adaptivity (every 10 steps, region = right half of the column):");
+            println!("{}", crate::solver::bench::adaptivity_header());
+            for &r in &resolution {
+                for criterion in [false, true] {
+                    let b = crate::solver::bench::adaptivity_benchmark(r, steps, criterion)?;
+                    println!("{}", crate::solver::bench::adaptivity_row(&b));
+                }
+            }
         }
     }
     Ok(())

@@ -128,3 +128,118 @@ pub fn table_row(b: &SolverBench) -> String {
         b.step_over_baseline()
     )
 }
+
+/// Result of [`adaptivity_benchmark`].
+#[derive(Clone, Debug)]
+pub struct AdaptivityBench {
+    /// H/dx of the base particles.
+    pub resolution: f64,
+    /// Trigger name.
+    pub trigger: &'static str,
+    /// Steps timed.
+    pub steps: u64,
+    /// Adaptations in them.
+    pub adaptations: u64,
+    /// Fluid particles at the start and at the end.
+    pub fluid: (usize, usize),
+    /// Splits and merges.
+    pub splits: u64,
+    /// Merge events.
+    pub merges: u64,
+    /// Wall time of the steps (s).
+    pub t_steps: f64,
+    /// Wall time of the adaptations (s).
+    pub t_adapt: f64,
+}
+
+impl AdaptivityBench {
+    /// Adaptation share of the run's wall time.
+    pub fn share(&self) -> f64 {
+        self.t_adapt / (self.t_steps + self.t_adapt)
+    }
+}
+
+/// The Colagrossi column at H/dx = `resolution` with the right half of the column, x ≥ H, as
+/// refinement region (lattice stencil, one level) and adaptation every 10 steps: `steps` steps,
+/// timing the steps and the adaptations (split, merge, pair-list refresh; with
+/// `criterion = true` the trigger is the criterion's refine flag in that region, so moments and
+/// flags are evaluated at every adaptation).
+pub fn adaptivity_benchmark(
+    resolution: f64,
+    steps: u64,
+    criterion: bool,
+) -> Result<AdaptivityBench, Error> {
+    use super::adaptivity;
+    let trigger = if criterion {
+        "region-and-criterion"
+    } else {
+        "region"
+    };
+    let text = format!(
+        "{COLAGROSSI}\n[adaptivity]\nversion = 1\ntrigger = \"{trigger}\"\nevery = 10\n\
+         region_min = [0.6, 0.0]\nregion_max = [1.2, 0.6]\nfinest_mass = 0.2\n"
+    );
+    let case = Case::parse(&text, Path::new("dambreak_colagrossi_2d.toml"))?.with_overrides(
+        Some(resolution),
+        None,
+        None,
+    )?;
+    let prm = setup::params::<2>(&case);
+    let particles = setup::build(
+        &setup::geometry::<2>(&case),
+        &prm.eos,
+        case.file.fluid.gravity,
+    )?;
+    let ap = setup::adaptivity_params::<2>(&case)
+        .ok_or_else(|| Error::Simulation("no adaptivity".into()))?;
+    let mut solver = Solver::new(prm, particles)?;
+    let mut state = adaptivity::State::new(solver.particles.len() as u32);
+    let n0 = solver.particles.n_fluid();
+    let (mut t_steps, mut t_adapt, mut adaptations) = (0.0, 0.0, 0);
+    for _ in 0..steps {
+        let s0 = Instant::now();
+        let dt = solver.stable_dt();
+        solver.step(dt)?;
+        t_steps += s0.elapsed().as_secs_f64();
+        if solver.steps.is_multiple_of(ap.every) {
+            let a0 = Instant::now();
+            adaptivity::adapt(&mut solver, &ap, &mut state)?;
+            t_adapt += a0.elapsed().as_secs_f64();
+            adaptations += 1;
+        }
+    }
+    Ok(AdaptivityBench {
+        resolution,
+        trigger,
+        steps,
+        adaptations,
+        fluid: (n0, solver.particles.n_fluid()),
+        splits: state.splits,
+        merges: state.merges,
+        t_steps,
+        t_adapt,
+    })
+}
+
+/// Markdown header of the adaptivity table.
+pub fn adaptivity_header() -> String {
+    "| H/dx | trigger | steps | adaptations | fluid start → end | splits | merges | steps (s) | adaptation (s) | adaptation share |\n|---|---|---|---|---|---|---|---|---|---|".into()
+}
+
+/// One Markdown row of the adaptivity table.
+pub fn adaptivity_row(b: &AdaptivityBench) -> String {
+    format!(
+        "| {} | {} | {} | {} | {} → {} | {} | {} | {:.3} | {:.3} | {:.1} % |",
+        b.resolution,
+        b.trigger,
+        b.steps,
+        b.adaptations,
+        b.fluid.0,
+        b.fluid.1,
+        b.splits,
+        b.merges,
+        b.t_steps,
+        b.t_adapt,
+        100.0 * b.share()
+    )
+}

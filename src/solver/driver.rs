@@ -182,14 +182,14 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
         }
         run.totals.particle_steps += n_all;
         run.totals.fluid_particle_steps += n_fluid;
-        if let Some(ap) = &adapt {
-            if solver.steps % ap.every == 0 {
-                let t0 = Instant::now();
-                adaptivity::adapt(&mut solver, ap, &mut run.adaptivity)?;
-                run.phases.adaptivity += t0.elapsed().as_secs_f64();
-                let nf = solver.particles.n_fluid() as u64;
-                run.totals.fluid_max = run.totals.fluid_max.max(nf);
-            }
+        if let Some(ap) = &adapt
+            && solver.steps.is_multiple_of(ap.every)
+        {
+            let t0 = Instant::now();
+            adaptivity::adapt(&mut solver, ap, &mut run.adaptivity)?;
+            run.phases.adaptivity += t0.elapsed().as_secs_f64();
+            let nf = solver.particles.n_fluid() as u64;
+            run.totals.fluid_max = run.totals.fluid_max.max(nf);
         }
         let done = solver.steps - steps0;
         if done % 50 == 0 {

@@ -128,15 +128,16 @@ pub fn plan<const D: usize>(
         })
         .collect();
     for a in 0..n {
-        if let Some(b) = nearest[a] {
-            if a < b && nearest[b] == Some(a) {
-                plan.removed[a] = true;
-                plan.removed[b] = true;
-                plan.groups.push(Group {
-                    members: vec![a, b],
-                    family: None,
-                });
-            }
+        if let Some(b) = nearest[a]
+            && a < b
+            && nearest[b] == Some(a)
+        {
+            plan.removed[a] = true;
+            plan.removed[b] = true;
+            plan.groups.push(Group {
+                members: vec![a, b],
+                family: None,
+            });
         }
     }
     Ok(plan)

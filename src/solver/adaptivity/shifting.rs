@@ -9,8 +9,10 @@
 //! CFL·Ma, default 0.02), over fluid and wall neighbours (walls push particles away). On a
 //! particle the criterion flags as free surface, the normal component is removed,
 //! δr ← (I − n nᵀ) δr with n = −Σ_b V_b ∇_a W_ab / |…| (outward): no shift across the surface.
-//! |δr_a| is capped at `max_shift` Δx_a. Shifting runs at adaptations only, off by default, and
-//! does not correct the particle's fields (no Taylor correction; the shift is small).
+//! |δr_a| is capped at `max_shift` Δx_a. The density follows the particle to first order,
+//! ρ_a ← ρ_a + ⟨∇ρ⟩ᴸ_a·δr_a (renormalised gradient of [`crate::solver::continuity`]), so a shift
+//! in a stratified fluid does not disturb its pressure; mass is untouched. Shifting runs at
+//! adaptations only and is off by default (the validated uniform results stay as they are).
 
 use crate::solver::Solver;
 use rayon::prelude::*;
@@ -79,6 +81,15 @@ pub fn shift<const D: usize>(solver: &mut Solver<D>, sp: &Params, surface: &[u32
             dr
         })
         .collect();
+    let gradient: Vec<[f64; D]> = {
+        use crate::solver::pair_loop::PairLoop;
+        let stage = crate::solver::continuity::DensityGradient { particles: p };
+        (0..p.len())
+            .into_par_iter()
+            .with_min_len(256)
+            .map(|a| stage.particle(pairs, a))
+            .collect()
+    };
     let mut moved = false;
     let p = &mut solver.particles;
     for (a, dr) in shifts.iter().enumerate() {
@@ -86,6 +97,7 @@ pub fn shift<const D: usize>(solver: &mut Solver<D>, sp: &Params, surface: &[u32
             moved = true;
             for d in 0..D {
                 p.position[a][d] += dr[d];
+                p.density[a] += gradient[a][d] * dr[d];
             }
         }
     }
