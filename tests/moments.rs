@@ -401,3 +401,89 @@ fn compute_into_reuses_buffers_without_changing_results() {
     let fresh = moments::compute(&small, &vec![0.01; small.len()], &k, false).unwrap();
     assert_eq!(reused, fresh);
 }
+
+/// Brute-force DESIGN.md §2 with a support radius per particle: pair kernel W(r, (h_a + h_b)/2),
+/// self term V_a W(0, h_a).
+fn reference_variable<const D: usize>(
+    pos: &[[f64; D]],
+    vol: &[f64],
+    h: &[f64],
+    kind: KernelKind,
+) -> Vec<Vec<f64>> {
+    let side = D + 1;
+    (0..pos.len())
+        .map(|a| {
+            let mut m = vec![0.0; side * side];
+            for b in 0..pos.len() {
+                let k = Kernel::<D>::new(kind, if a == b { h[a] } else { 0.5 * (h[a] + h[b]) })
+                    .unwrap();
+                let r: [f64; D] = std::array::from_fn(|i| pos[a][i] - pos[b][i]);
+                let rn = r.iter().map(|x| x * x).sum::<f64>().sqrt();
+                if rn >= k.support_radius() {
+                    continue;
+                }
+                let (w, g) = (k.value(rn), k.gradient(r));
+                m[0] += vol[b] * w;
+                for j in 0..D {
+                    m[1 + j] -= vol[b] * r[j] * w;
+                    m[(1 + j) * side] += vol[b] * g[j];
+                    for i in 0..D {
+                        m[(1 + i) * side + 1 + j] -= vol[b] * r[j] * g[i];
+                    }
+                }
+            }
+            m
+        })
+        .collect()
+}
+
+fn check_variable<const D: usize>(kind: KernelKind) {
+    let dx = 0.05;
+    let pos = jittered::<D>(if D == 2 { 14 } else { 6 }, dx, 0.3, 21);
+    let mut rng = Pcg64::seed_from_u64(8);
+    let vol: Vec<f64> = (0..pos.len()).map(|_| dx.powi(D as i32)).collect();
+    // two resolutions side by side and a random spread
+    let h: Vec<f64> = pos
+        .iter()
+        .map(|x| if x[0] < 0.3 { 3.0 } else { 2.0 } * dx * (0.9 + 0.2 * rng.random::<f64>()))
+        .collect();
+    let d = moments::compute_variable(&pos, &vol, &h, kind, false).unwrap();
+    let full = reference_variable(&pos, &vol, &h, kind);
+    for a in 0..pos.len() {
+        let scale = full[a].iter().map(|x| x.abs()).fold(1.0, f64::max);
+        for e in 0..(D + 1) * (D + 1) {
+            assert!(
+                (d.matrix(a)[e] - full[a][e]).abs() < 1e-13 * scale,
+                "{} {D}D particle {a} entry {e}: {} vs {}",
+                kind.name(),
+                d.matrix(a)[e],
+                full[a][e]
+            );
+        }
+    }
+}
+
+#[test]
+fn variable_support_agrees_with_brute_force_and_reduces_to_uniform() {
+    for kind in [
+        KernelKind::WendlandC2,
+        KernelKind::CubicSpline,
+        KernelKind::Gaussian,
+    ] {
+        check_variable::<2>(kind);
+        check_variable::<3>(kind);
+    }
+    // with every h equal the result is compute()'s, bit for bit
+    let dx = 0.05;
+    let pos = jittered::<2>(12, dx, 0.3, 3);
+    let vol = vec![dx * dx; pos.len()];
+    let h = vec![3.0 * dx; pos.len()];
+    let k = Kernel::<2>::new(KernelKind::WendlandC2, 3.0 * dx).unwrap();
+    let a = moments::compute(&pos, &vol, &k, true).unwrap();
+    let b = moments::compute_variable(&pos, &vol, &h, KernelKind::WendlandC2, true).unwrap();
+    assert!(a == b);
+    assert!(moments::compute_variable(&pos, &vol, &h[1..], KernelKind::WendlandC2, false).is_err());
+    let mut bad = h.clone();
+    bad[3] = -1.0;
+    assert!(moments::compute_variable(&pos, &vol, &bad, KernelKind::WendlandC2, false).is_err());
+}

@@ -439,3 +439,63 @@ fn shifting_moves_a_displaced_particle_back_and_never_across_the_surface() {
     // shifting moves particles, never mass
     assert_eq!(s.particles.fluid_mass(), before.fluid_mass());
 }
+
+#[test]
+fn the_criterion_trigger_splits_flagged_particles_only() {
+    // a block with a coarse patch: there only every other particle on each axis is kept, with
+    // 4 times the mass (the same density, twice the spacing: low resolution for the same h)
+    let mut s = block::<2>(24);
+    let dx = 0.01;
+    let keep: Vec<bool> = s
+        .particles
+        .position
+        .iter()
+        .map(|x| {
+            let (i, j) = ((x[0] / dx).round() as i64, (x[1] / dx).round() as i64);
+            !((8..16).contains(&i) && (8..16).contains(&j) && (i % 2 == 1 || j % 2 == 1))
+        })
+        .collect();
+    for a in 0..s.particles.len() {
+        let x = s.particles.position[a];
+        let (i, j) = ((x[0] / dx).round() as i64, (x[1] / dx).round() as i64);
+        if (8..16).contains(&i) && (8..16).contains(&j) {
+            s.particles.mass[a] *= 4.0;
+        }
+    }
+    let mut acc = s.acceleration().to_vec();
+    let (p, a) = s.state_mut();
+    p.retain(&keep);
+    let mut k = 0;
+    acc.retain(|_| {
+        k += 1;
+        keep[k - 1]
+    });
+    *a = acc;
+    s.refresh().unwrap();
+    let diag = sphmoments::solver::output::diagnostics(&s.particles, s.kernel()).unwrap();
+    let flags = sphmoments::solver::output::criterion_flags(&s.particles, &diag, 0.03).unwrap();
+    let flag_of = |id: u32| {
+        let a = s.particles.id.iter().position(|&x| x == id).unwrap();
+        (flags.refine[a], flags.surface[a])
+    };
+    let flagged = flags.refine.iter().filter(|&&f| f != 0).count();
+    assert!(flagged > 0, "the sparse patch must be flagged");
+    let mut ap = region_params::<2>([10.0; 2], [11.0; 2], 0.01);
+    ap.trigger = sphmoments::case::Trigger::Criterion;
+    let mut st = State::new(10_000);
+    let mass0 = s.particles.fluid_mass();
+    let before: Vec<(u32, (u32, u32))> =
+        s.particles.id.iter().map(|&id| (id, flag_of(id))).collect();
+    let done = adaptivity::adapt(&mut s, &ap, &mut st).unwrap();
+    assert_eq!(done.splits, flagged, "every flagged particle is split");
+    for id in st.lineage.keys() {
+        let (_, (refine, surface)) = before.iter().find(|e| e.0 == *id).unwrap();
+        assert_eq!(
+            (*refine, *surface),
+            (1, 0),
+            "split particle {id} was not flagged refine"
+        );
+    }
+    let m = s.particles.fluid_mass();
+    assert!((m - mass0).abs() <= 1e-12 * mass0);
+}

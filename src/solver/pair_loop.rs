@@ -190,3 +190,60 @@ pub fn run<const D: usize, L: PairLoop<D>>(stage: &L, pairs: &PairList<D>, out: 
         .map(|a| stage.particle(pairs, a))
         .collect_into_vec(out);
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::KernelKind;
+
+    #[test]
+    fn the_mixed_path_with_equal_support_is_the_uniform_path_bit_for_bit() {
+        let dx = 0.1;
+        let pos: Vec<[f64; 2]> = (0..400)
+            .map(|k| {
+                let (i, j) = ((k % 20) as f64, (k / 20) as f64);
+                [
+                    i * dx + 0.013 * (j * 1.7).sin() * dx,
+                    j * dx + 0.02 * (i * 0.9).cos() * dx,
+                ]
+            })
+            .collect();
+        let is_wall: Vec<bool> = (0..400).map(|k| k < 40).collect();
+        for kind in [KernelKind::WendlandC2, KernelKind::QuinticSpline] {
+            let h = 3.0 * dx;
+            let kernel = Kernel::<2>::new(kind, h).unwrap();
+            let cells = CellList::new(&pos, h).unwrap();
+            let wall_sorted: Vec<bool> =
+                cells.order().iter().map(|&i| is_wall[i as usize]).collect();
+            let mut uniform = PairList::default();
+            uniform.rebuild(&cells, &kernel, &wall_sorted, None);
+            let same = vec![h; 400];
+            let mut mixed = PairList::default();
+            mixed.rebuild(&cells, &kernel, &wall_sorted, Some(&same));
+            assert_eq!(uniform.n_pairs(), mixed.n_pairs());
+            for a in 0..400 {
+                let (cu, ru) = uniform.row(a);
+                let (cm, rm) = mixed.row(a);
+                assert_eq!(cu.pairs[ru], cm.pairs[rm]);
+            }
+            // with_support(h) reproduces the kernel's own constants
+            let mut direct = None;
+            kernel.dispatch(Probe(&mut direct, h));
+            let (w1, s1, w2, s2) = direct.unwrap();
+            assert_eq!(w1.to_bits(), w2.to_bits());
+            assert_eq!(s1.to_bits(), s2.to_bits());
+        }
+    }
+
+    struct Probe<'a>(&'a mut Option<(f64, f64, f64, f64)>, f64);
+
+    impl KernelVisitor<2> for Probe<'_> {
+        type Output = ();
+        fn visit<S: Shape>(self, k: TypedKernel<2, S>) {
+            let r2 = (0.37 * self.1).powi(2);
+            let (w1, s1) = k.value_and_gradient_factor(r2);
+            let (w2, s2) = k.with_support(self.1).value_and_gradient_factor(r2);
+            *self.0 = Some((w1, s1, w2, s2));
+        }
+    }
+}
