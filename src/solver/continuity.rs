@@ -93,6 +93,8 @@ pub struct DensityRate<'a, const D: usize> {
     pub diffusion: f64,
     /// Base support radius h₀ (m).
     pub base_support: f64,
+    /// True when some particle's h differs from h₀ (otherwise no per-pair factor is formed).
+    pub mixed: bool,
 }
 
 impl<const D: usize> PairLoop<D> for DensityRate<'_, D> {
@@ -126,8 +128,12 @@ impl<const D: usize> PairLoop<D> for DensityRate<'_, D> {
                 }
                 let r2: f64 = r_ab.iter().map(|x| x * x).sum();
                 let psi_r = if r2 > 0.0 { psi_r } else { 0.0 };
-                let ratio = support_ratio(&p.support_radius, a, b, self.base_support);
-                diff += psi_r * s * v_b * ratio;
+                if self.mixed {
+                    let ratio = support_ratio(&p.support_radius, a, b, self.base_support);
+                    diff += psi_r * s * v_b * ratio;
+                } else {
+                    diff += psi_r * s * v_b;
+                }
             }
         }
         rho_a * div + self.diffusion * diff

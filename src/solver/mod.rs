@@ -251,6 +251,7 @@ impl<const D: usize> Solver<D> {
             gradient: &self.gradient,
             diffusion,
             base_support: prm.support_radius,
+            mixed: self.is_mixed(),
         };
         pair_loop::run(&rate, pairs, &mut self.density_rate);
         Ok(())
@@ -279,6 +280,7 @@ impl<const D: usize> Solver<D> {
             viscosity: prm.alpha * prm.eos.speed_of_sound * prm.smoothing_length(),
             smoothing_length: prm.smoothing_length(),
             base_support: prm.support_radius,
+            mixed: self.is_mixed(),
             wall: prm.wall,
         };
         pair_loop::run(&acc, &self.pairs, &mut self.acceleration);

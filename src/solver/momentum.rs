@@ -31,6 +31,8 @@ pub struct Acceleration<'a, const D: usize> {
     /// Base support radius h₀ (m); a pair of mixed resolution scales `viscosity` and
     /// `smoothing_length` by h_ab/h₀.
     pub base_support: f64,
+    /// True when some particle's h differs from h₀ (otherwise no per-pair factor is formed).
+    pub mixed: bool,
     /// Wall velocity condition.
     pub wall: WallCondition,
 }
@@ -67,7 +69,11 @@ impl<const D: usize> PairLoop<D> for Acceleration<'_, D> {
                     vr += (v_a[d] - v_b[d]) * r_ab[d];
                 }
                 if vr < 0.0 {
-                    let k = support_ratio(&p.support_radius, a, b, self.base_support);
+                    let k = if self.mixed {
+                        support_ratio(&p.support_radius, a, b, self.base_support)
+                    } else {
+                        1.0
+                    };
                     coef +=
                         -(self.viscosity * k) * vr / ((r2 + eta2 * k * k) * 0.5 * (rho_a + rho_b));
                 }
