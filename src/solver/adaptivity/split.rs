@@ -9,7 +9,8 @@
 //! A parent is split when it is triggered, not merged in the same adaptation, older than
 //! `min_age` steps (particles of the set-up have no age limit), its lightest daughter would not
 //! be below the finest mass, and no daughter would come closer than dx₀/2 to a wall particle
-//! (dx₀ = base spacing; the first fluid layer sits dx₀ from the wall particles).
+//! (dx₀ = base spacing; the first fluid layer sits dx₀ from the wall particles). Next to walls
+//! (a wall particle among the neighbours) only level-0 particles are split.
 
 use super::stencil::rotation_for;
 use super::{NewParticle, Params, State};
