@@ -2,11 +2,11 @@
 //! (surface recall ≥ 0.98, interior FPR ≤ 1 % for at least one method), analytic values of the
 //! pieces, and the API's error handling and determinism.
 
-use sphmoments::criterion::cases::{self, Arrangement, Shape};
-use sphmoments::criterion::evaluation::{Config, Evaluated, Score};
 use sphmoments::criterion::{Params, SurfaceMethod, classify, marrone, paper};
 use sphmoments::kernel::{Kernel, KernelKind};
 use sphmoments::moments;
+use sphmoments::study::criterion_evaluation::cases::{self, Arrangement, Shape};
+use sphmoments::study::criterion_evaluation::{Config, Evaluated, Score};
 
 fn small() -> Config {
     Config {
@@ -226,6 +226,13 @@ fn bad_input_is_an_error_not_a_panic() {
         ..Params::default()
     };
     assert!(classify(&pos, &d, 1.0, &bad).is_err());
+    for margin in [-0.1, 1.5, f64::NAN] {
+        let bad = Params {
+            coarsen_margin: margin,
+            ..Params::default()
+        };
+        assert!(classify(&pos, &d, 1.0, &bad).is_err(), "margin {margin}");
+    }
 }
 
 #[test]
@@ -295,4 +302,163 @@ fn paper_flag_is_its_score_above_the_drop() {
         "{:?}",
         c.stats.diagonal
     );
+}
+
+/// Every particle that is free surface, low resolution, non-uniform or refined is not coarsen.
+fn coarsen_excludes_the_other_flags(c: &sphmoments::criterion::Classification, what: &str) {
+    for a in 0..c.coarsen.len() {
+        if c.coarsen[a] {
+            assert!(
+                !(c.free_surface[a] || c.low_resolution[a] || c.nonuniform[a] || c.refine[a]),
+                "{what}: particle {a} is coarsen and flagged"
+            );
+        }
+    }
+}
+
+#[test]
+fn perfect_lattices_coarsen_the_interior_and_never_the_surface() {
+    let cfg = small();
+    let sets_2d = [Shape::Block, Shape::Ball, Shape::BlockWithHole]
+        .into_iter()
+        .flat_map(|s| [(Arrangement::Cartesian, s), (Arrangement::Hexagonal, s)]);
+    for (arrangement, shape) in sets_2d {
+        for ratio in [2.0, 3.0, 4.0] {
+            let e = Evaluated::<2>::new(arrangement, shape, ratio, &cfg).unwrap();
+            let c = classify(&e.case.positions, &e.diag, e.h, &Params::default()).unwrap();
+            let what = format!("{arrangement:?} {shape:?} h/dx {ratio}");
+            check_lattice_coarsen(&c, &e.case.depth, e.h, shape == Shape::Block, &what);
+        }
+    }
+    let e = Evaluated::<3>::new(Arrangement::Cartesian, Shape::Block, 3.0, &cfg).unwrap();
+    let c = classify(&e.case.positions, &e.diag, e.h, &Params::default()).unwrap();
+    check_lattice_coarsen(&c, &e.case.depth, e.h, true, "3D cartesian block");
+}
+
+fn check_lattice_coarsen(
+    c: &sphmoments::criterion::Classification,
+    depth: &[f64],
+    h: f64,
+    flat: bool,
+    what: &str,
+) {
+    let interior: Vec<usize> = (0..depth.len()).filter(|&a| depth[a] > h).collect();
+    assert!(!interior.is_empty(), "{what}: no interior");
+    for &a in &interior {
+        assert!(c.coarsen[a], "{what}: interior particle {a} not coarsen");
+    }
+    for a in 0..depth.len() {
+        assert!(
+            !(c.free_surface[a] && c.coarsen[a]),
+            "{what}: surface {a} coarsen"
+        );
+        // a flat-faced block: the outermost layer is exactly the surface
+        if flat && depth[a] < 1.0 {
+            assert!(!c.coarsen[a], "{what}: outer layer {a} coarsen");
+        }
+    }
+    coarsen_excludes_the_other_flags(c, what);
+}
+
+#[test]
+fn flagged_particles_are_never_coarsen() {
+    let methods = [
+        SurfaceMethod::Paper,
+        SurfaceMethod::Marrone,
+        SurfaceMethod::Both,
+    ];
+    // two resolutions: the coarse half is low resolution, the fine half coarsen
+    for jitter in [0.0, 0.1] {
+        let t = cases::two_resolution::<2>(32.0, jitter, 3).unwrap();
+        let h = 4.0;
+        let k = Kernel::<2>::new(KernelKind::WendlandC2, h).unwrap();
+        let d = moments::compute(&t.case.positions, &t.case.volumes, &k, false).unwrap();
+        for method in methods {
+            let p = Params {
+                surface_method: method,
+                ..Params::default()
+            };
+            let c = classify(&t.case.positions, &d, h, &p).unwrap();
+            let what = format!("two resolutions, jitter {jitter}, {method:?}");
+            assert!(c.low_resolution.iter().any(|&l| l), "{what}");
+            assert!(c.coarsen.iter().any(|&x| x), "{what}: nothing coarsen");
+            coarsen_excludes_the_other_flags(&c, &what);
+        }
+    }
+    // jittered and Poisson-disk sets, 2D and 3D
+    let cfg = small();
+    for arrangement in [
+        Arrangement::Jitter10,
+        Arrangement::Jitter25,
+        Arrangement::PoissonDisk,
+    ] {
+        for method in methods {
+            let p = Params {
+                surface_method: method,
+                ..Params::default()
+            };
+            let e = Evaluated::<2>::new(arrangement, Shape::Ball, 3.0, &cfg).unwrap();
+            let c = classify(&e.case.positions, &e.diag, e.h, &p).unwrap();
+            coarsen_excludes_the_other_flags(&c, &format!("2D {arrangement:?} {method:?}"));
+            let e = Evaluated::<3>::new(arrangement, Shape::Block, 3.0, &cfg).unwrap();
+            let c = classify(&e.case.positions, &e.diag, e.h, &p).unwrap();
+            coarsen_excludes_the_other_flags(&c, &format!("3D {arrangement:?} {method:?}"));
+        }
+    }
+}
+
+#[test]
+fn coarsen_is_a_strict_subset_of_neither_refined_nor_surface() {
+    // a Cartesian block with a mildly jittered (0.1 dx) central ball: the ball's particles
+    // spread over the band between the margin and the non-uniformity threshold
+    let size = 32.0;
+    let mut pos = sphmoments::generators::cartesian::<2>(1.0, [size, size]).unwrap();
+    let r = |p: &[f64; 2]| ((p[0] - 16.0).powi(2) + (p[1] - 16.0).powi(2)).sqrt();
+    let ids: Vec<usize> = (0..pos.len()).filter(|&a| r(&pos[a]) < 8.0).collect();
+    let mut moved: Vec<[f64; 2]> = ids.iter().map(|&a| pos[a]).collect();
+    sphmoments::generators::jitter(&mut moved, 0.1, 7);
+    for (&a, p) in ids.iter().zip(moved) {
+        pos[a] = p;
+    }
+    let h = 3.0;
+    let k = Kernel::<2>::new(KernelKind::WendlandC2, h).unwrap();
+    let d = moments::compute(&pos, &vec![1.0; pos.len()], &k, false).unwrap();
+    let params = Params::default();
+    let c = classify(&pos, &d, h, &params).unwrap();
+    coarsen_excludes_the_other_flags(&c, "jittered ball");
+    let calm: Vec<bool> = (0..pos.len())
+        .map(|a| !c.refine[a] && !c.free_surface[a])
+        .collect();
+    // the rule, particle by particle, from the statistics classify reports
+    let x = paper::excess_imbalance(&d, h, c.stats.n_h.median);
+    let s = c.stats.imbalance;
+    let x_cut = params
+        .nonuniform_floor
+        .max(s.median + params.nonuniform_sigmas * s.spread);
+    let m = params.coarsen_margin;
+    for a in 0..pos.len() {
+        let inside = c.low_resolution_score[a] < m * params.resolution_drop
+            && x[a] - s.median < m * (x_cut - s.median);
+        assert_eq!(c.coarsen[a], calm[a] && inside, "particle {a}");
+    }
+    // strict: deep inside the jittered ball some calm particles are not coarsen …
+    let deep_in_ball = |a: usize| r(&pos[a]) < 8.0 - h;
+    let dead_band = (0..pos.len())
+        .filter(|&a| deep_in_ball(a) && calm[a] && !c.coarsen[a])
+        .count();
+    let coarse_in_ball = (0..pos.len())
+        .filter(|&a| deep_in_ball(a) && c.coarsen[a])
+        .count();
+    assert!(
+        dead_band > 0 && coarse_in_ball > 0,
+        "dead band {dead_band}, coarsen {coarse_in_ball}"
+    );
+    // … and with the full margin every calm particle is coarsen
+    let full = Params {
+        coarsen_margin: 1.0,
+        ..params
+    };
+    let c1 = classify(&pos, &d, h, &full).unwrap();
+    assert_eq!(c1.coarsen, calm);
+    assert_eq!(c1.refine, c.refine);
 }

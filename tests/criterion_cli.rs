@@ -41,7 +41,7 @@ fn classify_writes_flags_scores_and_a_summary() {
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let expected = "id,x,y,n_h,sum_r,det_err,lambda_min,m00,m01,m02,m10,m11,m12,m20,m21,m22,\
-                    free_surface,low_resolution,nonuniform,refine,surface_score,\
+                    free_surface,low_resolution,nonuniform,refine,coarsen,surface_score,\
                     low_resolution_score,nonuniform_score,tag";
     assert_eq!(header.join(","), expected);
     let rows: Vec<Vec<String>> = lines
@@ -62,16 +62,33 @@ fn classify_writes_flags_scores_and_a_summary() {
         i == 0 || j == 0 || i == 19 || j == 19
     }));
     assert!(rows.iter().all(|r| r[col("refine")] == "0"));
+    // coarsen: every particle with a full support (farther than h = 3 from the edges), no
+    // surface particle
+    let coarsen: Vec<usize> = rows
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r[col("coarsen")] == "1")
+        .map(|(a, _)| a)
+        .collect();
+    for a in 0..400 {
+        let (i, j) = (a % 20, a / 20);
+        if (3..17).contains(&i) && (3..17).contains(&j) {
+            assert!(coarsen.contains(&a), "interior particle {a} not coarsen");
+        }
+    }
+    assert!(coarsen.iter().all(|a| !surface.contains(a)));
     assert_eq!(rows[7][col("tag")], "7");
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(
         stderr.contains("free_surface: 76 of 400 (19.00 %)"),
         "{stderr}"
     );
+    let coarsen_line = format!("coarsen: {} of 400", coarsen.len());
     for flag in [
         "low_resolution: 0 of 400",
         "nonuniform: 0 of 400",
         "refine: 0 of 400",
+        coarsen_line.as_str(),
     ] {
         assert!(stderr.contains(flag), "{stderr}");
     }
@@ -114,6 +131,13 @@ fn bad_usage_exits_with_2() {
     };
     let o = run(&["--surface-method", "nearest"]);
     assert_eq!(o.status.code(), Some(2));
+    let o = run(&["--coarsen-margin", "1.5"]);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let o = run(&["--lambda-candidate", "0.1"]);
     assert_eq!(
         o.status.code(),

@@ -6,7 +6,7 @@
 #[ignore = "full evaluation, about a minute; run on demand"]
 fn full_evaluation_writes_tables_and_figure() {
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("criterion-evaluation");
-    let section = sphmoments::criterion::evaluation::run(&dir).unwrap();
+    let section = sphmoments::study::criterion_evaluation::run(&dir).unwrap();
     println!("{}", section.to_markdown());
     for f in [
         "criterion_surface.csv",

@@ -1,7 +1,8 @@
 //! `sphmoments classify`: moments diagnostics plus the adaptivity criterion's flags.
 
 use super::input::{InputArgs, write_output};
-use crate::criterion::{self, Params, SurfaceMethod};
+use crate::criterion::{self, ColumnValues, Params, SurfaceMethod};
+use crate::io::Column;
 use crate::moments;
 use std::path::PathBuf;
 
@@ -27,9 +28,13 @@ pub struct Args {
     /// Low resolution when the truncation-corrected neighbour ratio is below 1 − DROP.
     #[arg(long, value_name = "DROP", default_value_t = Params::default().resolution_drop)]
     resolution_drop: f64,
+    /// Coarsen only particles whose resolution and uniformity diagnostics stay below this
+    /// fraction (0 to 1) of the distance from the bulk median to their flag's threshold.
+    #[arg(long, value_name = "FRACTION", default_value_t = Params::default().coarsen_margin)]
+    coarsen_margin: f64,
     /// Output file (.csv): the moments columns, then free_surface,low_resolution,nonuniform,
-    /// refine (0/1), surface_score,low_resolution_score,nonuniform_score, then the input's
-    /// other columns.
+    /// refine,coarsen (0/1), surface_score,low_resolution_score,nonuniform_score, then the
+    /// input's other columns.
     #[arg(short, long, value_name = "FILE")]
     output: PathBuf,
 }
@@ -53,6 +58,7 @@ fn run_dim<const D: usize>(args: &Args) -> anyhow::Result<()> {
         marrone_lambda_candidate: args.lambda_candidate,
         marrone_lambda_isolated: args.lambda_isolated,
         resolution_drop: args.resolution_drop,
+        coarsen_margin: args.coarsen_margin,
         ..Params::default()
     };
     let diag = moments::compute(&input.positions, &input.volumes, &input.kernel, false)?;
@@ -63,11 +69,16 @@ fn run_dim<const D: usize>(args: &Args) -> anyhow::Result<()> {
         &params,
     )?;
     let mut table = diag.to_table(&input.positions);
-    c.append_to(&mut table);
+    for (name, values) in c.columns() {
+        let column = match values {
+            ColumnValues::Flag(v) => Column::U32(v.iter().map(|&b| u32::from(b)).collect()),
+            ColumnValues::Score(v) => Column::F64(v.to_vec()),
+        };
+        table.push(name, column);
+    }
     write_output(&args.output, table, input.extra)?;
     let n = diag.len().max(1) as f64;
-    let names = ["free_surface", "low_resolution", "nonuniform", "refine"];
-    for (name, count) in names.iter().zip(c.counts()) {
+    for (name, count) in c.counts() {
         eprintln!(
             "{name}: {count} of {} ({:.2} %)",
             diag.len(),

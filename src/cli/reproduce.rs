@@ -57,7 +57,7 @@ fn steps() -> Vec<Step> {
         },
         Step {
             title: "Adaptivity criterion: evaluation on generated sets",
-            run: |out| Ok(crate::criterion::evaluation::run(out)?),
+            run: |out| Ok(crate::study::criterion_evaluation::run(out)?),
         },
         Step {
             title: "Bursting dam (Colagrossi & Landrini 2003) with the criterion at run time",

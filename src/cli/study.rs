@@ -28,7 +28,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut sections = vec![run_study(&args.out, &options)?];
     if !args.no_criterion {
         eprintln!("criterion evaluation …");
-        let mut c = crate::criterion::evaluation::run(&args.out)?;
+        let mut c = crate::study::criterion_evaluation::run(&args.out)?;
         for (path, _) in &mut c.figures {
             if let Ok(rel) = path.strip_prefix(&args.out) {
                 *path = rel.to_path_buf();

@@ -16,17 +16,34 @@
 //! Then, with surface particles excluded (Sec. III-D): `low_resolution` from n_h and M[0][0],
 //! `nonuniform` from ‖Σ r_ab‖, each against its robust average over the non-surface particles
 //! ([`RobustStat`]: median and 1.4826·MAD), and `refine = (low_resolution ∨ nonuniform) ∧ ¬surface`.
+//!
+//! The other direction, the paper's areas "to be refined or coarsened": `coarsen` marks a particle
+//! that is not surface, not low resolution, not non-uniform **and** whose two diagnostics lie well
+//! inside the bulk band. Measured from the bulk median, each must stay below the fraction
+//! m = [`Params::coarsen_margin`] (default 0.5) of the distance at which its flag sets in:
+//! * resolution: 1 − q_a < m·`resolution_drop` (q_a as above; q_a > 1, more neighbours than the
+//!   bulk, passes: an over-resolved particle is what coarsening is for);
+//! * uniformity: x_a − x_ref < m·(x_cut − x_ref), with x_ref the bulk median of the excess
+//!   imbalance x and x_cut = max(`nonuniform_floor`, x_ref + `nonuniform_sigmas`·spread) the
+//!   value above which `nonuniform` is set.
+//!
+//! For m ≤ 1 these two conditions already exclude `low_resolution` and `nonuniform`; with the
+//! explicit exclusions `coarsen` ⊆ ¬refine ∧ ¬free_surface for every m, and for m < 1 the
+//! particles between the margin and a threshold are neither refined nor coarsened (the dead band
+//! that keeps a particle from flipping between the two). Hysteresis in time is left to the caller
+//! (the solver). On a perfect lattice every particle with a full support is `coarsen`.
+//!
 //! Every default of [`Params`] is justified by the measurements in `docs/criterion.md`
-//! (produced by [`evaluation`]).
+//! (produced by the analysis layer's `study::criterion_evaluation`; this module imports no
+//! file I/O).
 
-pub mod cases;
-pub mod evaluation;
 pub mod marrone;
 pub mod paper;
 mod stats;
 mod table;
 
 pub use stats::RobustStat;
+pub use table::ColumnValues;
 
 use crate::error::Error;
 use crate::moments::Diagnostics;
@@ -93,6 +110,11 @@ pub struct Params {
     /// … and also exceeds this absolute floor (so that round-off on a perfect lattice, where the
     /// spread is 0, flags nothing).
     pub nonuniform_floor: f64,
+    /// Coarsen only particles whose low-resolution score 1 − q_a and excess imbalance (both
+    /// measured from the bulk median) stay below this fraction of the distance to their flag's
+    /// threshold (see the module docs), in [0, 1]: 1 coarsens every particle that is neither
+    /// surface nor refined, smaller values leave a dead band between coarsen and refine.
+    pub coarsen_margin: f64,
 }
 
 impl Default for Params {
@@ -108,6 +130,7 @@ impl Default for Params {
             resolution_drop: 0.5,
             nonuniform_sigmas: 3.0,
             nonuniform_floor: 0.03,
+            coarsen_margin: 0.5,
         }
     }
 }
@@ -141,6 +164,9 @@ impl Params {
         }
         if !(self.nonuniform_floor.is_finite() && self.nonuniform_floor >= 0.0) {
             return bad("nonuniform_floor", self.nonuniform_floor);
+        }
+        if !unit(self.coarsen_margin) {
+            return bad("coarsen_margin", self.coarsen_margin);
         }
         Ok(())
     }
@@ -181,6 +207,10 @@ pub struct Classification {
     pub nonuniform: Vec<bool>,
     /// (low_resolution ∨ nonuniform) ∧ ¬free_surface.
     pub refine: Vec<bool>,
+    /// Well inside the bulk band in both resolution and uniformity, by the margin
+    /// [`Params::coarsen_margin`] (see the module docs); never set where `free_surface`,
+    /// `low_resolution`, `nonuniform` or `refine` is.
+    pub coarsen: Vec<bool>,
     /// Surface score of the method that set `free_surface` (paper's for `Both`).
     pub surface_score: Vec<f64>,
     /// 1 − q_a (see [`Params::resolution_drop`]); 0 for surface particles.
@@ -250,6 +280,7 @@ pub fn classify<const D: usize>(
         low_resolution: bulk.low_resolution,
         nonuniform: bulk.nonuniform,
         refine,
+        coarsen: bulk.coarsen,
         surface_score,
         low_resolution_score: bulk.low_resolution_score,
         nonuniform_score: bulk.nonuniform_score,

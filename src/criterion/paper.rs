@@ -21,6 +21,9 @@
 //!   missing, a uniform neighbourhood cut by a plane has e_cut(f) (exact, [`cut_imbalance`]);
 //!   the excess x_a = e_a − e_cut(f_a) is what the arrangement adds. Flag x_a > x_ref + k·spread
 //!   and x_a > floor; score (x_a − x_ref)/max(spread, floor/k).
+//! * **Coarsen**: neither of the above nor surface, with 1 − q_a < m·`resolution_drop` and
+//!   x_a − x_ref < m·(x_cut − x_ref), x_cut = max(floor, x_ref + k·spread) the non-uniformity
+//!   threshold and m = `coarsen_margin` (see the [criterion](super) docs).
 
 use super::{Params, RobustStat, SurfaceResult};
 use crate::moments::Diagnostics;
@@ -137,6 +140,7 @@ pub(super) struct Bulk {
     pub nonuniform: Vec<bool>,
     pub low_resolution_score: Vec<f64>,
     pub nonuniform_score: Vec<f64>,
+    pub coarsen: Vec<bool>,
     pub m00: RobustStat,
     pub n_h: RobustStat,
     pub imbalance: RobustStat,
@@ -162,7 +166,7 @@ pub(super) fn bulk(diag: &Diagnostics, h: f64, surface: &[bool], p: &Params) -> 
             1.0 - q
         })
         .collect();
-    let low_resolution = low_resolution_score
+    let low_resolution: Vec<bool> = low_resolution_score
         .iter()
         .zip(surface)
         .map(|(&s, &f)| !f && s > p.resolution_drop)
@@ -180,11 +184,25 @@ pub(super) fn bulk(diag: &Diagnostics, h: f64, surface: &[bool], p: &Params) -> 
             }
         })
         .collect();
-    let nonuniform = (0..n)
+    let nonuniform: Vec<bool> = (0..n)
         .map(|a| {
             !surface[a]
                 && e[a] > p.nonuniform_floor
                 && e[a] > e_ref.median + p.nonuniform_sigmas * e_ref.spread
+        })
+        .collect();
+    // nonuniform ⇔ x > x_cut; coarsen keeps both distances from the median below the margin
+    let x_cut = p
+        .nonuniform_floor
+        .max(e_ref.median + p.nonuniform_sigmas * e_ref.spread);
+    let m = p.coarsen_margin;
+    let coarsen = (0..n)
+        .map(|a| {
+            !surface[a]
+                && !low_resolution[a]
+                && !nonuniform[a]
+                && low_resolution_score[a] < m * p.resolution_drop
+                && e[a] - e_ref.median < m * (x_cut - e_ref.median)
         })
         .collect();
     Bulk {
@@ -192,6 +210,7 @@ pub(super) fn bulk(diag: &Diagnostics, h: f64, surface: &[bool], p: &Params) -> 
         nonuniform,
         low_resolution_score,
         nonuniform_score,
+        coarsen,
         m00: m00_ref,
         n_h: nh_ref,
         imbalance: e_ref,

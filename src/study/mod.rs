@@ -9,6 +9,10 @@
 //! content as a [`report::Section`](crate::report::Section); [`analyse`] does the computation
 //! alone (what the tests check).
 //!
+//! [`criterion_evaluation`] is the second analysis: the adaptivity criterion
+//! ([`crate::criterion`]) scored against the ground truth of generated sets with known geometry
+//! (its own [`criterion_evaluation::cases`]); `sphmoments study` and `reproduce` run both.
+//!
 //! # Example
 //! ```no_run
 //! use sphmoments::study::{StudyOptions, run};
@@ -17,6 +21,7 @@
 //! ```
 
 pub mod cases;
+pub mod criterion_evaluation;
 pub mod figures;
 pub mod fit;
 pub mod sweeps;

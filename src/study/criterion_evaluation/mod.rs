@@ -1,5 +1,9 @@
 //! Evaluation of the criterion on generated sets with known geometry ([`cases`]).
 //!
+//! This is analysis, not part of the classifier: it generates sets, writes tables and figures and
+//! returns a report section, while [`crate::criterion`] only classifies the diagnostics it is
+//! given (and imports no file I/O).
+//!
 //! Ground truth: a particle is **surface** when its distance to the free boundary is below one
 //! spacing dx (the outermost layer), **interior** when it exceeds h; particles in between form
 //! a band that is counted but not scored. Recall = flagged surface / surface particles,
@@ -9,15 +13,16 @@
 //! method and Marrone's, sweeps the thresholds, scores `low_resolution` on two-resolution sets,
 //! writes the tables (CSV) and a Fig.-6-style figure, and returns a report section.
 
+pub mod cases;
 mod figure;
 mod sweep;
 
-use super::cases::{self, Arrangement, Case, Shape};
-use super::{Params, SurfaceMethod, classify};
+use crate::criterion::{Params, SurfaceMethod, classify};
 use crate::error::Error;
 use crate::kernel::{Kernel, KernelKind};
 use crate::moments::{self, Diagnostics};
 use crate::report::Section;
+use cases::{Arrangement, Case, Shape};
 use std::fmt::Write as _;
 use std::path::Path;
 

@@ -1,7 +1,7 @@
 //! Threshold sweeps: recall and FPR over many cases as one threshold varies.
 
+use super::cases::{self, Arrangement};
 use super::{Evaluated, Score};
-use crate::criterion::cases::{self, Arrangement};
 use crate::criterion::{Params, SurfaceMethod, classify, marrone, paper};
 use crate::error::Error;
 use crate::kernel::Kernel;

@@ -1,7 +1,7 @@
 //! The paper's Fig. 6 idea on generated sets: particles coloured by flag.
 
+use super::cases::{self, Arrangement, Shape};
 use super::{Config, Evaluated};
-use crate::criterion::cases::{self, Arrangement, Shape};
 use crate::criterion::{Classification, Params, SurfaceMethod, classify};
 use crate::error::Error;
 use crate::kernel::Kernel;

@@ -4,8 +4,8 @@
 //! All lengths are in units of the nominal spacing dx = 1. Every arrangement has one particle
 //! per volume dx^d (hexagonal: nearest-neighbour distance (2/√3)^{1/2}; fcc: cube edge 4^{1/3}),
 //! so h/dx means the same number of neighbours for all of them; the Poisson-disk set's spacing is
-//! its measured one, (box volume / count)^{1/d}. These generators are self-contained so that
-//! the evaluation depends only on the core.
+//! its measured one, (box volume / count)^{1/d}. The hexagonal and fcc fills are here; the
+//! Cartesian lattice, the jitter and the Poisson-disk sampler come from [`crate::generators`].
 
 use crate::error::Error;
 use crate::generators;
