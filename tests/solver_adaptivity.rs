@@ -441,7 +441,7 @@ fn shifting_moves_a_displaced_particle_back_and_never_across_the_surface() {
 }
 
 #[test]
-fn the_criterion_trigger_splits_flagged_particles_only() {
+fn the_criterion_trigger_splits_refine_and_merges_coarsen_particles() {
     // a block with a coarse patch: there only every other particle on each axis is kept, with
     // 4 times the mass (the same density, twice the spacing: low resolution for the same h)
     let mut s = block::<2>(24);
@@ -482,6 +482,7 @@ fn the_criterion_trigger_splits_flagged_particles_only() {
     assert!(flagged > 0, "the sparse patch must be flagged");
     let mut ap = region_params::<2>([10.0; 2], [11.0; 2], 0.01);
     ap.trigger = sphmoments::case::Trigger::Criterion;
+    ap.coarsest_mass = 4.0 * ap.base_mass; // the patch's particles may come back
     let mut st = State::new(10_000);
     let mass0 = s.particles.fluid_mass();
     let before: Vec<(u32, (u32, u32))> =
@@ -496,6 +497,15 @@ fn the_criterion_trigger_splits_flagged_particles_only() {
             "split particle {id} was not flagged refine"
         );
     }
+    let m = s.particles.fluid_mass();
+    assert!((m - mass0).abs() <= 1e-12 * mass0);
+    // the daughters fill the patch like the rest of the lattice: the criterion now marks them
+    // `coarsen`, and after `merge_after` calm adaptations the families merge back
+    let n_refined = s.particles.len();
+    s.steps += 1;
+    let again = adaptivity::adapt(&mut s, &ap, &mut st).unwrap();
+    assert!(again.merges > 0, "no coarsening");
+    assert!(s.particles.len() < n_refined);
     let m = s.particles.fluid_mass();
     assert!((m - mass0).abs() <= 1e-12 * mass0);
 }

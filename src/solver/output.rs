@@ -19,6 +19,8 @@ pub struct Flags {
     pub surface: Vec<u32>,
     /// 1 for particles marked for refinement.
     pub refine: Vec<u32>,
+    /// 1 for particles well inside the bulk band (candidates for coarsening).
+    pub coarsen: Vec<u32>,
 }
 
 /// Moments diagnostics of all particles (volumes m/ρ) with the kernel of the run; with mixed
@@ -69,10 +71,12 @@ pub fn criterion_flags<const D: usize>(
     let mut flags = Flags {
         surface: vec![0; p.len()],
         refine: vec![0; p.len()],
+        coarsen: vec![0; p.len()],
     };
     for (k, &a) in fluid.iter().enumerate() {
         flags.surface[a] = u32::from(c.free_surface[k]);
         flags.refine[a] = u32::from(c.refine[k]);
+        flags.coarsen[a] = u32::from(c.coarsen[k]);
     }
     Ok(flags)
 }
@@ -136,6 +140,7 @@ pub fn snapshot_table<const D: usize>(
         }
         t.push("surface", Column::U32(flags.surface.clone()));
         t.push("refine", Column::U32(flags.refine.clone()));
+        t.push("coarsen", Column::U32(flags.coarsen.clone()));
     }
     t
 }

@@ -4,8 +4,9 @@
 //! [`adapt`] runs every K steps, after a completed step, on the solver's state:
 //! 1. **triggers**: a fluid particle is *triggered* when it lies in the refinement box and/or
 //!    carries the criterion's `refine` flag (moments diagnostics over fluid and walls,
-//!    [`crate::criterion::classify`]); an untriggered refined particle counts its *calm*
-//!    adaptations (outside the box grown by a margin, for the region trigger);
+//!    [`crate::criterion::classify`]); a particle counts its *calm* adaptations, those outside
+//!    the box grown by a margin (region trigger) and/or with the criterion's `coarsen` flag
+//!    (criterion trigger: diagnostics well inside the bulk band);
 //! 2. **merge** ([`merge`]): refined particles calm for `merge_after` adaptations and older than
 //!    `min_age` steps coalesce, a complete compact family of siblings back into its parent,
 //!    other refined particles in mutual-nearest pairs, never beyond the coarsest mass;
@@ -176,21 +177,23 @@ pub fn adapt<const D: usize>(
                 .is_some_and(|(lo, hi)| inside(&p.position[a], lo, hi, margin))
         };
         let flagged = flags.as_ref().is_some_and(|f| f.refine[a] != 0);
-        let (now, near) = match params.trigger {
+        let coarsen = flags.as_ref().is_some_and(|f| f.coarsen[a] != 0);
+        // `now`: split trigger; `keep`: a refined particle stays fine (its calm count restarts)
+        let (now, keep) = match params.trigger {
             Trigger::Region => (in_box(0.0), in_box(params.merge_margin)),
-            Trigger::Criterion => (flagged, flagged),
+            Trigger::Criterion => (flagged, !coarsen),
             Trigger::RegionOrCriterion => (
                 in_box(0.0) || flagged,
-                in_box(params.merge_margin) || flagged,
+                in_box(params.merge_margin) || !coarsen,
             ),
             Trigger::RegionAndCriterion => (
                 in_box(0.0) && flagged,
-                in_box(params.merge_margin) && flagged,
+                in_box(params.merge_margin) && !coarsen,
             ),
         };
         triggered[a] = now;
         let r = &mut p.refinement[a];
-        r.calm = if near { 0 } else { r.calm.saturating_add(1) };
+        r.calm = if keep { 0 } else { r.calm.saturating_add(1) };
     }
     let steps = solver.steps;
     // 2. merge (decided on the current arrays and pair list), 3. split
