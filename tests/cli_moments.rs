@@ -222,3 +222,53 @@ fn kernels_table_and_curves() {
     let res = bin().args(["kernels", "--dim", "4"]).output().unwrap();
     assert_eq!(res.status.code(), Some(2));
 }
+
+#[test]
+fn a_support_radius_in_the_wrong_unit_is_caught_before_the_work() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    let mut csv = String::from("x,y,volume\n");
+    for k in 0..400 {
+        csv.push_str(&format!(
+            "{},{},0.0001\n",
+            (k % 20) as f64 * 0.01,
+            (k / 20) as f64 * 0.01
+        ));
+    }
+    let input = write(d, "lattice.csv", &csv);
+    // h = 30 with spacing 0.01: 3000 spacings, about 2.8e7 neighbours per particle
+    expect_bad(
+        d,
+        &input,
+        &["--h", "30"],
+        &["3000 spacings per support", "mm", "--force"],
+    );
+    let out = d.join("forced.csv");
+    let run = |h: &str, extra: &[&str]| {
+        bin()
+            .args(["moments", "-i"])
+            .arg(&input)
+            .args(["--dim", "2", "--h", h, "-o"])
+            .arg(&out)
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let forced = run("30", &["--force"]);
+    assert!(
+        forced.status.success(),
+        "{}",
+        String::from_utf8_lossy(&forced.stderr)
+    );
+    // 1.2 spacings per support: about 3.5 neighbours, a warning but a result
+    let sparse = run("0.012", &[]);
+    let stderr = String::from_utf8_lossy(&sparse.stderr);
+    assert!(sparse.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("warning") && stderr.contains("neighbours per particle"),
+        "{stderr}"
+    );
+    // the usual h = 3 dx says nothing
+    let usual = run("0.03", &[]);
+    assert!(!String::from_utf8_lossy(&usual.stderr).contains("warning"));
+}

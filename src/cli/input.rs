@@ -55,6 +55,15 @@ pub struct InputArgs {
     /// Name of the column/array holding the density (default: density, rho, Rhop, dens, any case).
     #[arg(long, value_name = "NAME")]
     pub density_from: Option<String>,
+    /// Run even when h gives far more neighbours than SPH uses (more than 10³ per particle in
+    /// 2D, 10⁴ in 3D: usually h or the positions in the wrong unit).
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Largest estimated neighbour count per particle accepted without --force, per dimension.
+pub fn neighbour_limit(dim: usize) -> f64 {
+    if dim == 2 { 1e3 } else { 1e4 }
 }
 
 /// Particles loaded and checked.
@@ -103,12 +112,42 @@ impl InputArgs {
                 )));
             }
         };
+        self.check_resolution(&file.positions, kernel.support_radius())?;
         Ok(Loaded {
             positions: file.positions,
             volumes,
             extra: file.extra,
             kernel,
         })
+    }
+
+    /// Stop (exit 2) when h gives far more neighbours than SPH uses, unless --force; warn when
+    /// it gives fewer than 4 (see `neighbors::resolution`).
+    fn check_resolution<const D: usize>(
+        &self,
+        positions: &[[f64; D]],
+        h: f64,
+    ) -> anyhow::Result<()> {
+        let Some(r) = crate::neighbors::resolution::estimate(positions, h)? else {
+            return Ok(());
+        };
+        let what = format!(
+            "h = {h} with a particle spacing of about {:.4}: {:.0} spacings per support, about \
+             {:.2e} neighbours per particle (SPH uses 2–4 spacings, 10–300 neighbours)",
+            r.spacing, r.spacings_per_support, r.neighbours
+        );
+        if r.neighbours > neighbour_limit(D) && !self.force {
+            let hint = if r.spacings_per_support > 300.0 {
+                "; is h in mm (or the positions in m)?"
+            } else {
+                "; is h in the unit of the positions?"
+            };
+            return Err(usage(format!("{what}{hint} Pass --force to run anyway")));
+        }
+        if r.neighbours < 4.0 {
+            eprintln!("warning: {what}; the moments will be far from the identity");
+        }
+        Ok(())
     }
 }
 
