@@ -272,3 +272,80 @@ fn a_support_radius_in_the_wrong_unit_is_caught_before_the_work() {
     let usual = run("0.03", &[]);
     assert!(!String::from_utf8_lossy(&usual.stderr).contains("warning"));
 }
+
+#[test]
+fn a_smoothing_length_per_particle_uses_the_pair_mean() {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    let hs = |x: f64| if x < 5.0 { 1.55 } else { 1.05 };
+    let mut pts = Vec::new();
+    let (mut uniform, mut mixed) = (String::from("x,y,h\n"), String::from("x,y,h\n"));
+    for k in 0..100 {
+        let (x, y) = ((k % 10) as f64, (k / 10) as f64);
+        pts.push((x, y));
+        uniform.push_str(&format!("{x},{y},1.55\n"));
+        mixed.push_str(&format!("{x},{y},{}\n", hs(x)));
+    }
+    let (u, m) = (write(d, "u.csv", &uniform), write(d, "m.csv", &mixed));
+    let run = |input: &Path, args: &[&str], out: &str| {
+        let out = d.join(out);
+        let o = bin()
+            .args(["moments", "-i"])
+            .arg(input)
+            .args(["--dim", "2", "--volume", "1", "-o"])
+            .arg(&out)
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read_to_string(out).unwrap()
+    };
+    // every h_s equal: the same numbers as --h 3.1
+    let from = run(
+        &u,
+        &["--smoothing-length-from", "h", "--support-factor", "2"],
+        "a.csv",
+    );
+    let plain = run(&u, &["--h", "3.1"], "b.csv");
+    assert_eq!(from, plain);
+    // mixed: n_h counts the b with |r_ab| < (h_a + h_b)/2, h = 2 h_s
+    let text = run(
+        &m,
+        &["--smoothing-length-from", "h", "--support-factor", "2"],
+        "c.csv",
+    );
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "n_h").unwrap();
+    for (a, line) in lines.enumerate() {
+        let n_h: u32 = line.split(',').nth(col).unwrap().parse().unwrap();
+        let (xa, ya) = pts[a];
+        let expected = pts
+            .iter()
+            .enumerate()
+            .filter(|&(b, &(xb, yb))| {
+                let h_ab = hs(xa) + hs(xb); // (2 h_s,a + 2 h_s,b)/2
+                b != a && (xa - xb).powi(2) + (ya - yb).powi(2) < h_ab * h_ab
+            })
+            .count() as u32;
+        assert_eq!(n_h, expected, "particle {a}");
+    }
+    // a missing or bad array is a usage error
+    let o = bin()
+        .args(["moments", "-i"])
+        .arg(&m)
+        .args([
+            "--dim",
+            "2",
+            "--volume",
+            "1",
+            "--smoothing-length-from",
+            "hsml",
+        ])
+        .args(["--support-factor", "2", "-o"])
+        .arg(d.join("x.csv"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("`hsml`"));
+}

@@ -162,3 +162,131 @@ fn bad_usage_exits_with_2() {
     assert_eq!(o.status.code(), Some(2));
     assert!(!out.exists());
 }
+
+/// Rows (x, y, free_surface) of a classify output CSV.
+fn surface_rows(path: &std::path::Path) -> Vec<(f64, f64, u32)> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    let (x, y, s) = (col("x"), col("y"), col("free_surface"));
+    lines
+        .map(|l| {
+            let c: Vec<&str> = l.split(',').collect();
+            (
+                c[x].parse().unwrap(),
+                c[y].parse().unwrap(),
+                c[s].parse().unwrap(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn boundary_particles_complete_the_support_at_a_wall() {
+    // a 30 × 10 block (spacing 1) resting on three layers of wall particles
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let (mut fluid, mut wall, mut both) = (
+        String::from("x,y\n"),
+        String::from("x,y\n"),
+        String::from("x,y,type\n"),
+    );
+    for j in 0..10 {
+        for i in 0..30 {
+            let (x, y) = (i as f64 + 0.5, j as f64 + 0.5);
+            fluid.push_str(&format!("{x},{y}\n"));
+            both.push_str(&format!("{x},{y},0\n"));
+        }
+    }
+    for k in 0..3 {
+        for i in -4..34 {
+            let (x, y) = (i as f64 + 0.5, -(k as f64) - 0.5);
+            wall.push_str(&format!("{x},{y}\n"));
+            both.push_str(&format!("{x},{y},1\n"));
+        }
+    }
+    let (f, w, b) = (d.join("fluid.csv"), d.join("wall.csv"), d.join("both.csv"));
+    std::fs::write(&f, fluid).unwrap();
+    std::fs::write(&w, wall).unwrap();
+    std::fs::write(&b, both).unwrap();
+    let classify = |input: &std::path::Path, extra: &[&str], out: &str| {
+        let out = d.join(out);
+        let o = bin()
+            .args(["classify", "-i"])
+            .arg(input)
+            .args(["--dim", "2", "--h", "3.1", "--volume", "1", "-o"])
+            .arg(&out)
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        out
+    };
+    // bottom row away from the open sides (more than h from x = 0 and x = 30)
+    let bottom = |rows: &[(f64, f64, u32)]| -> (usize, usize) {
+        let row: Vec<_> = rows
+            .iter()
+            .filter(|r| r.1 == 0.5 && r.0 > 4.0 && r.0 < 26.0)
+            .collect();
+        (row.iter().filter(|r| r.2 == 1).count(), row.len())
+    };
+    let alone = surface_rows(&classify(&f, &[], "alone.csv"));
+    let (flagged, n) = bottom(&alone);
+    assert_eq!(alone.len(), 300);
+    assert!(
+        flagged * 2 > n,
+        "without the wall the bottom row is surface: {flagged} of {n}"
+    );
+    let with_wall = classify(&f, &["--boundary", w.to_str().unwrap()], "wall.out.csv");
+    let rows = surface_rows(&with_wall);
+    assert_eq!(rows.len(), 300, "only the main input's rows are output");
+    assert_eq!(
+        bottom(&rows).0,
+        0,
+        "with the wall no bottom-row particle is surface"
+    );
+    // the top row stays surface
+    assert!(
+        rows.iter()
+            .filter(|r| r.1 == 9.5 && r.0 > 4.0 && r.0 < 26.0)
+            .all(|r| r.2 == 1)
+    );
+    // one file with a type array gives the same result; the type column is carried through
+    let tagged = classify(&b, &["--boundary-where", "type=1"], "tagged.csv");
+    let (t1, t2) = (
+        std::fs::read_to_string(&with_wall).unwrap(),
+        std::fs::read_to_string(&tagged).unwrap(),
+    );
+    // the carried-through `type` column is the last one of the tagged output
+    let without_last = |t: &str| -> Vec<String> {
+        t.lines()
+            .map(|l| l.rsplit_once(',').map_or(l, |(a, _)| a).to_string())
+            .collect()
+    };
+    assert!(t2.lines().next().unwrap().ends_with(",type"));
+    assert_eq!(
+        t1.lines().map(str::to_string).collect::<Vec<_>>(),
+        without_last(&t2)
+    );
+    // a missing array is a usage error naming it
+    let o = bin()
+        .args(["classify", "-i"])
+        .arg(&b)
+        .args([
+            "--dim",
+            "2",
+            "--h",
+            "3.1",
+            "--volume",
+            "1",
+            "--boundary-where",
+            "kind=1",
+            "-o",
+        ])
+        .arg(d.join("x.csv"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("`kind`"));
+}

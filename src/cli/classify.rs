@@ -3,7 +3,6 @@
 use super::input::{InputArgs, write_output};
 use crate::criterion::{self, ColumnValues, Params, SurfaceMethod};
 use crate::io::Column;
-use crate::moments;
 use std::path::PathBuf;
 
 /// Arguments of `sphmoments classify`.
@@ -61,7 +60,7 @@ fn run_dim<const D: usize>(args: &Args) -> anyhow::Result<()> {
         coarsen_margin: args.coarsen_margin,
         ..Params::default()
     };
-    let diag = moments::compute(&input.positions, &input.volumes, &input.kernel, false)?;
+    let diag = input.diagnostics(false)?;
     let c = criterion::classify(
         &input.positions,
         &diag,

@@ -23,7 +23,7 @@ pub struct InputArgs {
     #[arg(
         long,
         value_name = "H",
-        required_unless_present = "smoothing_length",
+        required_unless_present_any = ["smoothing_length", "smoothing_length_from"],
         allow_hyphen_values = true
     )]
     pub h: Option<f64>,
@@ -39,8 +39,19 @@ pub struct InputArgs {
     /// Support factor F = support radius / smoothing length (dimensionless): 2 for the cubic
     /// spline and Wendland kernels of DualSPHysics, pysph and SPHinXsys; 3 for pysph's quintic
     /// spline and Gaussian.
-    #[arg(long, value_name = "F", requires = "smoothing_length")]
+    #[arg(long, value_name = "F")]
     pub support_factor: Option<f64>,
+    /// Name of the array holding a smoothing length h_s per particle (PySPH writes `h` on every
+    /// particle; variable-h codes differ per particle): h_a = F·h_s,a with F from
+    /// --support-factor, and every pair uses h_ab = (h_a + h_b)/2 (as the solver's variable
+    /// resolution). Boundary files need the same array.
+    #[arg(
+        long,
+        value_name = "NAME",
+        conflicts_with_all = ["h", "smoothing_length"],
+        requires = "support_factor"
+    )]
+    pub smoothing_length_from: Option<String>,
     /// Particle volume V = m/ρ (length^dim) for every particle; required when the file has no
     /// volume (or mass and density) data, ignored otherwise.
     #[arg(long, value_name = "V", allow_hyphen_values = true)]
@@ -55,6 +66,16 @@ pub struct InputArgs {
     /// Name of the column/array holding the density (default: density, rho, Rhop, dens, any case).
     #[arg(long, value_name = "NAME")]
     pub density_from: Option<String>,
+    /// Boundary (wall) particles in another file, any input format (repeatable): they complete
+    /// the kernel supports and take part in M_a, but only the main input's rows are output.
+    /// Their volumes come from the same --volume-from/--mass-from/--density-from names (or the
+    /// recognised ones, or --volume).
+    #[arg(long, value_name = "FILE")]
+    pub boundary: Vec<PathBuf>,
+    /// Rows of the main input that are boundary particles, by an array value:
+    /// NAME=V[,V...] (e.g. `type=1` or `Type=0,1`); they act like --boundary particles.
+    #[arg(long, value_name = "NAME=V[,V...]")]
+    pub boundary_where: Option<String>,
     /// Run even when h gives far more neighbours than SPH uses (more than 10³ per particle in
     /// 2D, 10⁴ in 3D: usually h or the positions in the wrong unit).
     #[arg(long)]
@@ -72,12 +93,64 @@ pub struct Loaded<const D: usize> {
     pub volumes: Vec<f64>,
     pub extra: Table,
     pub kernel: Kernel<D>,
+    /// Boundary particles (positions, volumes), appended after the main rows for the moments.
+    pub boundary: (Vec<[f64; D]>, Vec<f64>),
+    /// Support radius per particle (main rows, then boundary) with --smoothing-length-from.
+    pub support: Option<Vec<f64>>,
+}
+
+impl<const D: usize> Loaded<D> {
+    /// Moments diagnostics of the main rows, with the boundary particles completing the supports.
+    pub fn diagnostics(&self, cheap: bool) -> anyhow::Result<crate::moments::Diagnostics> {
+        if let Some(h) = &self.support {
+            let n = self.positions.len();
+            let mut pos = self.positions.clone();
+            pos.extend_from_slice(&self.boundary.0);
+            let mut vol = self.volumes.clone();
+            vol.extend_from_slice(&self.boundary.1);
+            let mut d = crate::moments::compute_variable(&pos, &vol, h, self.kernel.kind(), cheap)?;
+            d.truncate(n);
+            return Ok(d);
+        }
+        if self.boundary.0.is_empty() {
+            return Ok(crate::moments::compute(
+                &self.positions,
+                &self.volumes,
+                &self.kernel,
+                cheap,
+            )?);
+        }
+        let n = self.positions.len();
+        let mut pos = self.positions.clone();
+        pos.extend_from_slice(&self.boundary.0);
+        let mut vol = self.volumes.clone();
+        vol.extend_from_slice(&self.boundary.1);
+        let mut d = crate::moments::compute(&pos, &vol, &self.kernel, cheap)?;
+        d.truncate(n);
+        Ok(d)
+    }
 }
 
 impl InputArgs {
-    /// The support radius h from --h or --smoothing-length × --support-factor.
+    /// The support radius h from --h or --smoothing-length × --support-factor (with
+    /// --smoothing-length-from: the support factor, to be multiplied by each particle's h_s).
     pub fn support_radius(&self) -> anyhow::Result<f64> {
         let positive = |v: f64| v.is_finite() && v > 0.0;
+        if self.smoothing_length_from.is_some() {
+            return match self.support_factor {
+                Some(f) if positive(f) => Ok(f),
+                Some(f) => Err(usage(format!("--support-factor must be positive, got {f}"))),
+                None => Err(usage("--smoothing-length-from needs --support-factor")),
+            };
+        }
+        if self.smoothing_length.is_some() && self.support_factor.is_none() {
+            return Err(usage("--smoothing-length needs --support-factor"));
+        }
+        if self.smoothing_length.is_none() && self.support_factor.is_some() {
+            return Err(usage(
+                "--support-factor goes with --smoothing-length or --smoothing-length-from",
+            ));
+        }
         match (self.h, self.smoothing_length, self.support_factor) {
             (Some(h), _, _) if positive(h) => Ok(h),
             (Some(h), _, _) => Err(usage(format!("--h must be a positive length, got {h}"))),
@@ -100,25 +173,142 @@ impl InputArgs {
             density: self.density_from.clone(),
         };
         let file = io::read_particles::<D>(&self.input, &source)?;
-        let volumes = match (file.volumes, self.volume) {
-            (Some(v), _) => v,
-            (None, Some(v)) if v.is_finite() && v > 0.0 => vec![v; file.positions.len()],
-            (None, Some(v)) => return Err(usage(format!("--volume must be positive, got {v}"))),
-            (None, None) => {
+        let volumes = self.volumes_of(&self.input, file.volumes, file.positions.len())?;
+        let mut support = self.support_of(&self.input, &file.extra)?;
+        let (mut positions, mut volumes, mut extra) = (file.positions, volumes, file.extra);
+        let mut boundary = (Vec::new(), Vec::new());
+        let mut boundary_support = Vec::new();
+        if let Some(spec) = &self.boundary_where {
+            let (name, values) = spec
+                .split_once('=')
+                .filter(|(n, v)| !n.is_empty() && !v.is_empty())
+                .ok_or_else(|| {
+                    usage(format!(
+                        "--boundary-where needs NAME=V[,V...], got `{spec}`"
+                    ))
+                })?;
+            let values: Vec<String> = values.split(',').map(str::to_string).collect();
+            let column = extra.get(name).ok_or_else(|| {
+                usage(format!(
+                    "{}: --boundary-where names the array `{name}`, which the file does not have \
+                     (its other arrays: {})",
+                    self.input.display(),
+                    if extra.names.is_empty() {
+                        "none".to_string()
+                    } else {
+                        extra.names.join(", ")
+                    }
+                ))
+            })?;
+            let is_boundary: Vec<bool> = (0..positions.len())
+                .map(|i| column.matches(i, &values))
+                .collect();
+            let keep: Vec<bool> = is_boundary.iter().map(|b| !b).collect();
+            for (i, &b) in is_boundary.iter().enumerate() {
+                if b {
+                    boundary.0.push(positions[i]);
+                    boundary.1.push(volumes[i]);
+                    if let Some(h) = &support {
+                        boundary_support.push(h[i]);
+                    }
+                }
+            }
+            if let Some(h) = &mut support {
+                let mut k = 0;
+                h.retain(|_| {
+                    k += 1;
+                    keep[k - 1]
+                });
+            }
+            let pick = |k: &[bool], i: usize| k[i];
+            positions = (0..positions.len())
+                .filter(|&i| pick(&keep, i))
+                .map(|i| positions[i])
+                .collect();
+            volumes = (0..volumes.len())
+                .filter(|&i| pick(&keep, i))
+                .map(|i| volumes[i])
+                .collect();
+            extra = extra.select_rows(&keep);
+        }
+        for path in &self.boundary {
+            let b = io::read_particles::<D>(path, &source)?;
+            let v = self.volumes_of(path, b.volumes, b.positions.len())?;
+            if let Some(h) = self.support_of(path, &b.extra)? {
+                boundary_support.extend(h);
+            }
+            boundary.0.extend(b.positions);
+            boundary.1.extend(v);
+        }
+        let support = support.map(|mut h| {
+            h.extend(boundary_support);
+            h
+        });
+        // the resolution check and the criterion use the median support radius
+        let kernel = match &support {
+            Some(h) => {
+                let mut sorted = h.clone();
+                sorted.sort_by(f64::total_cmp);
+                let median = sorted.get(sorted.len() / 2).copied().unwrap_or(1.0);
+                Kernel::<D>::new(self.kernel, median)?
+            }
+            None => kernel,
+        };
+        self.check_resolution(&positions, kernel.support_radius())?;
+        Ok(Loaded {
+            positions,
+            volumes,
+            extra,
+            kernel,
+            boundary,
+            support,
+        })
+    }
+
+    /// h_a = F·h_s,a from the --smoothing-length-from array of a file (None without the flag).
+    fn support_of(&self, path: &Path, extra: &Table) -> anyhow::Result<Option<Vec<f64>>> {
+        let Some(name) = &self.smoothing_length_from else {
+            return Ok(None);
+        };
+        let factor = self.support_radius()?;
+        let column = extra.get(name).ok_or_else(|| {
+            usage(format!(
+                "{}: --smoothing-length-from names the array `{name}`, which the file does not have",
+                path.display()
+            ))
+        })?;
+        let n = column.len();
+        let mut h = Vec::with_capacity(n);
+        for i in 0..n {
+            let v = match column {
+                Column::F64(v) => v[i],
+                Column::U32(v) => f64::from(v[i]),
+                Column::Text(v) => v[i].trim().parse::<f64>().unwrap_or(f64::NAN),
+            };
+            if !(v.is_finite() && v > 0.0) {
                 return Err(usage(format!(
-                    "{}: no volume (or mass and density) data; pass --volume V or name the \
-                     arrays with --volume-from / --mass-from and --density-from",
-                    self.input.display()
+                    "{}: row {} of `{name}` is not a positive smoothing length: {v}",
+                    path.display(),
+                    i + 1
                 )));
             }
-        };
-        self.check_resolution(&file.positions, kernel.support_radius())?;
-        Ok(Loaded {
-            positions: file.positions,
-            volumes,
-            extra: file.extra,
-            kernel,
-        })
+            h.push(factor * v);
+        }
+        Ok(Some(h))
+    }
+
+    /// The volumes of a file: its own, or --volume, or an error naming the file.
+    fn volumes_of(&self, path: &Path, own: Option<Vec<f64>>, n: usize) -> anyhow::Result<Vec<f64>> {
+        match (own, self.volume) {
+            (Some(v), _) => Ok(v),
+            (None, Some(v)) if v.is_finite() && v > 0.0 => Ok(vec![v; n]),
+            (None, Some(v)) => Err(usage(format!("--volume must be positive, got {v}"))),
+            (None, None) => Err(usage(format!(
+                "{}: no volume (or mass and density) data; pass --volume V or name the \
+                 arrays with --volume-from / --mass-from and --density-from",
+                path.display()
+            ))),
+        }
     }
 
     /// Stop (exit 2) when h gives far more neighbours than SPH uses, unless --force; warn when

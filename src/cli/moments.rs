@@ -1,7 +1,6 @@
 //! `sphmoments moments`: per-particle moments matrix and diagnostics.
 
 use super::input::{InputArgs, write_output_view};
-use crate::moments;
 use std::path::PathBuf;
 
 /// Arguments of `sphmoments moments`.
@@ -27,7 +26,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 
 fn run_dim<const D: usize>(args: &Args) -> anyhow::Result<()> {
     let input = args.input.load::<D>()?;
-    let diag = moments::compute(&input.positions, &input.volumes, &input.kernel, args.cheap)?;
+    let diag = input.diagnostics(args.cheap)?;
     let table = diag.table_view(&input.positions);
     write_output_view(&args.output, &input.positions, table, &input.extra)?;
     eprintln!("{} particles -> {}", diag.len(), args.output.display());

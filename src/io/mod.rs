@@ -89,6 +89,49 @@ impl Table {
             .position(|n| n == name)
             .map(|i| &self.columns[i])
     }
+
+    /// The rows whose `keep` entry is true, in order.
+    pub fn select_rows(&self, keep: &[bool]) -> Table {
+        fn pick<T: Clone>(v: &[T], keep: &[bool]) -> Vec<T> {
+            v.iter()
+                .zip(keep)
+                .filter(|(_, k)| **k)
+                .map(|(x, _)| x.clone())
+                .collect()
+        }
+        Table {
+            names: self.names.clone(),
+            columns: self
+                .columns
+                .iter()
+                .map(|c| match c {
+                    Column::F64(v) => Column::F64(pick(v, keep)),
+                    Column::U32(v) => Column::U32(pick(v, keep)),
+                    Column::Text(v) => Column::Text(pick(v, keep)),
+                })
+                .collect(),
+        }
+    }
+}
+
+impl Column {
+    /// True when row `i` equals one of `values` (numbers compare as numbers, so `1` matches
+    /// 1.0 in a float column; other text compares exactly).
+    pub fn matches(&self, i: usize, values: &[String]) -> bool {
+        let num = |x: f64| {
+            values
+                .iter()
+                .any(|v| v.trim().parse::<f64>().is_ok_and(|y| y == x))
+        };
+        match self {
+            Column::F64(v) => num(v[i]),
+            Column::U32(v) => num(f64::from(v[i])),
+            Column::Text(v) => match v[i].trim().parse::<f64>() {
+                Ok(x) => num(x) || values.iter().any(|s| s.trim() == v[i].trim()),
+                Err(_) => values.iter().any(|s| s.trim() == v[i].trim()),
+            },
+        }
+    }
 }
 
 /// Write a file atomically: `write` fills a temporary file next to `path`, which is then

@@ -91,6 +91,20 @@ impl Diagnostics {
         &self.m[a * nn..(a + 1) * nn]
     }
 
+    /// Keep the first `n` particles' diagnostics (e.g. drop boundary particles appended after
+    /// the particles of interest).
+    pub fn truncate(&mut self, n: usize) {
+        let nn = self.side() * self.side();
+        self.m.truncate(n * nn);
+        self.det_err.truncate(n);
+        self.sum_r.truncate(n);
+        self.n_h.truncate(n);
+        self.lambda_min.truncate(n);
+        if let Some(c) = &mut self.det_err_con {
+            c.truncate(n);
+        }
+    }
+
     /// Names of the moments columns `m00, m01, …` in DESIGN.md §3 order.
     pub fn matrix_column_names(&self) -> Vec<String> {
         let n = self.side();
