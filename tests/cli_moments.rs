@@ -349,3 +349,14 @@ fn a_smoothing_length_per_particle_uses_the_pair_mean() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("`hsml`"));
 }
+
+#[test]
+fn kernels_prints_twelve_significant_digits() {
+    let o = bin().args(["kernels", "--dim", "2"]).output().unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    let row = text.lines().find(|l| l.starts_with("wendland-c2")).unwrap();
+    assert!(row.trim_end().ends_with(" 14.4"), "{row}");
+    let poly = text.lines().find(|l| l.starts_with("poly6")).unwrap();
+    assert!(poly.trim_end().ends_with(" 10"), "{poly}");
+    assert!(!text.contains("99999"), "{text}");
+}

@@ -42,15 +42,22 @@ pub fn kernel_table(d: usize) -> String {
     );
     for k in KernelKind::ALL {
         s.push_str(&format!(
-            "{:<16} {:>20.15} {:>20.15} {:>20.15}\n",
+            "{:<16} {:>20} {:>20} {:>20}\n",
             k.name(),
-            k.alpha(d),
-            k.mu2(d),
-            k.c_k(d)
+            significant(k.alpha(d)),
+            significant(k.mu2(d)),
+            significant(k.c_k(d))
         ));
     }
     s.pop();
     s
+}
+
+/// `x` rounded to 12 significant digits, written in its shortest form (c_K = 14.4, not
+/// 14.399999999999993; `--csv` keeps full precision).
+fn significant(x: f64) -> String {
+    let rounded: f64 = format!("{x:.11e}").parse().unwrap_or(x);
+    format!("{rounded}")
 }
 
 fn curves<const D: usize>() -> Table {
