@@ -203,7 +203,8 @@ fn kernels_table_and_curves() {
         .skip(1)
         .map(|v| v.parse().unwrap())
         .collect();
-    assert!((vals[0] - 7.0 / std::f64::consts::PI).abs() < 1e-14);
+    // 12 significant digits in the table (full precision in --csv)
+    assert!((vals[0] - 7.0 / std::f64::consts::PI).abs() < 5e-12 * vals[0]);
     assert!((vals[2] - 14.4).abs() < 1e-12);
     let t = tempfile::tempdir().unwrap();
     let csv = t.path().join("k.csv");
