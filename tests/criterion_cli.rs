@@ -290,3 +290,65 @@ fn boundary_particles_complete_the_support_at_a_wall() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("`kind`"));
 }
+
+#[test]
+fn a_periodic_lattice_has_no_boundary_at_all() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = block(dir.path()); // 20 × 20, spacing 1, in [0, 20]²
+    let out = dir.path().join("p.csv");
+    let o = bin()
+        .args(["classify", "-i"])
+        .arg(&input)
+        .args(["--dim", "2", "--h", "3.1", "--volume", "1"])
+        .args([
+            "--periodic",
+            "x,y",
+            "--domain",
+            "0,20",
+            "--domain",
+            "0,20",
+            "-o",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    assert_eq!(rows.len(), 400);
+    // every particle sees the same neighbourhood: identical n_h and M, no flag
+    let first = &rows[0];
+    for r in &rows {
+        assert_eq!(r[col("n_h")], first[col("n_h")]);
+        for name in ["m00", "m11", "m22", "m12"] {
+            let (a, b): (f64, f64) = (
+                r[col(name)].parse().unwrap(),
+                first[col(name)].parse().unwrap(),
+            );
+            assert!((a - b).abs() < 1e-12, "{name}: {a} vs {b}");
+        }
+        assert_eq!(r[col("free_surface")], "0");
+    }
+    // n_h = #{(i, j) ≠ 0 : i² + j² < 3.1²} = 28 (i² + j² ≤ 9), the same for every particle
+    assert_eq!(first[col("n_h")], "28");
+    // a particle outside the domain, or a missing --domain, is a usage error
+    for extra in [
+        &["--periodic", "x", "--domain", "1,20"][..],
+        &["--periodic", "x"][..],
+    ] {
+        let o = bin()
+            .args(["classify", "-i"])
+            .arg(&input)
+            .args(["--dim", "2", "--h", "3.1", "--volume", "1", "-o"])
+            .arg(dir.path().join("x.csv"))
+            .args(extra)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{extra:?}");
+    }
+}

@@ -76,6 +76,14 @@ pub struct InputArgs {
     /// NAME=V[,V...] (e.g. `type=1` or `Type=0,1`); they act like --boundary particles.
     #[arg(long, value_name = "NAME=V[,V...]")]
     pub boundary_where: Option<String>,
+    /// Periodic axes (x, y, z; comma-separated): particles within h of one end of the domain
+    /// are neighbours of those at the other end (PySPH and DualSPHysics periodic cases).
+    #[arg(long, value_name = "AXES", value_delimiter = ',')]
+    pub periodic: Vec<String>,
+    /// The periodic domain MIN,MAX (length) of each --periodic axis, one --domain per axis in
+    /// the same order; every particle must lie in [MIN, MAX].
+    #[arg(long, value_name = "MIN,MAX", allow_hyphen_values = true)]
+    pub domain: Vec<String>,
     /// Run even when h gives far more neighbours than SPH uses (more than 10³ per particle in
     /// 2D, 10⁴ in 3D: usually h or the positions in the wrong unit).
     #[arg(long)]
@@ -240,10 +248,17 @@ impl InputArgs {
             boundary.0.extend(b.positions);
             boundary.1.extend(v);
         }
-        let support = support.map(|mut h| {
+        let mut support = support.map(|mut h| {
             h.extend(boundary_support);
             h
         });
+        self.add_periodic_images(
+            &positions,
+            &volumes,
+            &mut boundary,
+            &mut support,
+            kernel.support_radius(),
+        )?;
         // the resolution check and the criterion use the median support radius
         let kernel = match &support {
             Some(h) => {
@@ -263,6 +278,93 @@ impl InputArgs {
             boundary,
             support,
         })
+    }
+
+    /// Periodic images of the main and boundary particles within h of a periodic domain's ends,
+    /// appended to the boundary particles (so they complete the supports and are not output).
+    fn add_periodic_images<const D: usize>(
+        &self,
+        positions: &[[f64; D]],
+        volumes: &[f64],
+        boundary: &mut (Vec<[f64; D]>, Vec<f64>),
+        support: &mut Option<Vec<f64>>,
+        h: f64,
+    ) -> anyhow::Result<()> {
+        if self.periodic.is_empty() && self.domain.is_empty() {
+            return Ok(());
+        }
+        if self.periodic.len() != self.domain.len() {
+            return Err(usage(format!(
+                "--periodic names {} axes but {} --domain MIN,MAX were given (one per axis)",
+                self.periodic.len(),
+                self.domain.len()
+            )));
+        }
+        let n_main = positions.len();
+        let mut pos: Vec<[f64; D]> = positions.iter().chain(&boundary.0).copied().collect();
+        let mut vol: Vec<f64> = volumes.iter().chain(&boundary.1).copied().collect();
+        let mut hs: Option<Vec<f64>> = support.clone();
+        let h_max = hs
+            .as_ref()
+            .map_or(h, |v| v.iter().copied().fold(h, f64::max));
+        for (axis, range) in self.periodic.iter().zip(&self.domain) {
+            let k = match axis.trim() {
+                "x" => 0,
+                "y" => 1,
+                "z" if D == 3 => 2,
+                other => {
+                    return Err(usage(format!(
+                        "--periodic: `{other}` is not an axis of {D}D data (x, y{})",
+                        if D == 3 { ", z" } else { "" }
+                    )));
+                }
+            };
+            let bounds: Vec<f64> = range
+                .split(',')
+                .map(|v| v.trim().parse::<f64>())
+                .collect::<Result<_, _>>()
+                .map_err(|_| usage(format!("--domain needs MIN,MAX numbers, got `{range}`")))?;
+            let (lo, hi) = match bounds[..] {
+                [lo, hi] if lo.is_finite() && hi.is_finite() && lo < hi => (lo, hi),
+                _ => {
+                    return Err(usage(format!(
+                        "--domain needs MIN,MAX with MIN < MAX, got `{range}`"
+                    )));
+                }
+            };
+            let l = hi - lo;
+            if 2.0 * h_max > l {
+                return Err(usage(format!(
+                    "--domain {range}: the periodic length {l} is shorter than 2h = {}",
+                    2.0 * h_max
+                )));
+            }
+            if let Some(a) = pos.iter().position(|x| x[k] < lo || x[k] > hi) {
+                return Err(usage(format!(
+                    "particle {a} lies outside the periodic domain {range} on axis {axis}: {}",
+                    pos[a][k]
+                )));
+            }
+            let n = pos.len();
+            for a in 0..n {
+                for shift in [l, -l] {
+                    let y = pos[a][k] + shift;
+                    if y > lo - h_max && y < hi + h_max {
+                        let mut x = pos[a];
+                        x[k] = y;
+                        pos.push(x);
+                        vol.push(vol[a]);
+                        if let Some(v) = &mut hs {
+                            v.push(v[a]);
+                        }
+                    }
+                }
+            }
+        }
+        boundary.0 = pos[n_main..].to_vec();
+        boundary.1 = vol[n_main..].to_vec();
+        *support = hs;
+        Ok(())
     }
 
     /// h_a = F·h_s,a from the --smoothing-length-from array of a file (None without the flag).
