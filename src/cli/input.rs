@@ -300,13 +300,7 @@ impl InputArgs {
                 self.domain.len()
             )));
         }
-        let n_main = positions.len();
-        let mut pos: Vec<[f64; D]> = positions.iter().chain(&boundary.0).copied().collect();
-        let mut vol: Vec<f64> = volumes.iter().chain(&boundary.1).copied().collect();
-        let mut hs: Option<Vec<f64>> = support.clone();
-        let h_max = hs
-            .as_ref()
-            .map_or(h, |v| v.iter().copied().fold(h, f64::max));
+        let mut axes = Vec::new();
         for (axis, range) in self.periodic.iter().zip(&self.domain) {
             let k = match axis.trim() {
                 "x" => 0,
@@ -324,46 +318,26 @@ impl InputArgs {
                 .map(|v| v.trim().parse::<f64>())
                 .collect::<Result<_, _>>()
                 .map_err(|_| usage(format!("--domain needs MIN,MAX numbers, got `{range}`")))?;
-            let (lo, hi) = match bounds[..] {
-                [lo, hi] if lo.is_finite() && hi.is_finite() && lo < hi => (lo, hi),
-                _ => {
-                    return Err(usage(format!(
-                        "--domain needs MIN,MAX with MIN < MAX, got `{range}`"
-                    )));
-                }
+            let [min, max] = bounds[..] else {
+                return Err(usage(format!("--domain needs MIN,MAX, got `{range}`")));
             };
-            let l = hi - lo;
-            if 2.0 * h_max > l {
-                return Err(usage(format!(
-                    "--domain {range}: the periodic length {l} is shorter than 2h = {}",
-                    2.0 * h_max
-                )));
-            }
-            if let Some(a) = pos.iter().position(|x| x[k] < lo || x[k] > hi) {
-                return Err(usage(format!(
-                    "particle {a} lies outside the periodic domain {range} on axis {axis}: {}",
-                    pos[a][k]
-                )));
-            }
-            let n = pos.len();
-            for a in 0..n {
-                for shift in [l, -l] {
-                    let y = pos[a][k] + shift;
-                    if y > lo - h_max && y < hi + h_max {
-                        let mut x = pos[a];
-                        x[k] = y;
-                        pos.push(x);
-                        vol.push(vol[a]);
-                        if let Some(v) = &mut hs {
-                            v.push(v[a]);
-                        }
-                    }
-                }
+            axes.push(crate::neighbors::periodic::PeriodicAxis { axis: k, min, max });
+        }
+        let pos: Vec<[f64; D]> = positions.iter().chain(&boundary.0).copied().collect();
+        let vol: Vec<f64> = volumes.iter().chain(&boundary.1).copied().collect();
+        let reach = support
+            .as_ref()
+            .map_or(h, |v| v.iter().copied().fold(h, f64::max));
+        let images = crate::neighbors::periodic::images(&pos, &axes, reach)
+            .map_err(|e| usage(format!("--periodic: {e}")))?;
+        for (src, x) in images {
+            boundary.0.push(x);
+            boundary.1.push(vol[src]);
+            if let Some(v) = support.as_mut() {
+                let hs = v[src];
+                v.push(hs);
             }
         }
-        boundary.0 = pos[n_main..].to_vec();
-        boundary.1 = vol[n_main..].to_vec();
-        *support = hs;
         Ok(())
     }
 

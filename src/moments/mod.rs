@@ -36,7 +36,11 @@
 //! assert_eq!(d.n_h[c], 24); // lattice points with i² + j² < 9
 //! ```
 
+mod pair_kernel;
 mod table;
+
+pub use pair_kernel::compute_variable;
+use pair_kernel::{PairKernel, Uniform, Variable};
 
 use crate::dim;
 use crate::error::Error;
@@ -215,48 +219,6 @@ fn compute_impl<const D: usize>(
     Ok(())
 }
 
-/// Diagnostics with a support radius per particle (variable resolution, or another code's
-/// per-particle smoothing lengths): pair terms use the symmetric h_ab = (h_a + h_b)/2, so a
-/// pair counts when |r_ab| < h_ab; the self term is V_a W(0, h_a) and the cheap matrix uses
-/// c = c_K/h_a². With every h_a equal this is [`compute`] bit for bit.
-///
-/// `support` (length), one per particle, positive and finite.
-pub fn compute_variable<const D: usize>(
-    positions: &[[f64; D]],
-    volumes: &[f64],
-    support: &[f64],
-    kind: crate::kernel::KernelKind,
-    cheap: bool,
-) -> Result<Diagnostics, Error> {
-    if support.len() != positions.len() {
-        return Err(Error::InvalidInput(format!(
-            "{} support radii for {} particles",
-            support.len(),
-            positions.len()
-        )));
-    }
-    if let Some(a) = support.iter().position(|h| !(h.is_finite() && *h > 0.0)) {
-        return Err(Error::InvalidInput(format!(
-            "particle {a} has an invalid support radius {}",
-            support[a]
-        )));
-    }
-    let h_max = support.iter().copied().fold(0.0, f64::max);
-    let kernel = Kernel::new(kind, if support.is_empty() { 1.0 } else { h_max })?;
-    let cells = CellList::new(positions, kernel.support_radius())?;
-    let uniform = support.iter().all(|&h| h == h_max);
-    let mut out = Diagnostics::default();
-    compute_impl(
-        &cells,
-        volumes,
-        (!uniform).then_some(support),
-        &kernel,
-        cheap,
-        &mut out,
-    )?;
-    Ok(out)
-}
-
 /// The parallel per-particle loop, monomorphised per kernel shape.
 struct Job<'a, const D: usize> {
     cells: &'a CellList<D>,
@@ -268,67 +230,6 @@ struct Job<'a, const D: usize> {
     c: f64,
     w0: f64,
     out: &'a mut Diagnostics,
-}
-
-/// Kernel values of the pairs of one particle set: one h, or h_ab = (h_a + h_b)/2.
-trait PairKernel: Sync {
-    /// (W, s) with ∇_a W = s r_ab for the pair (s, t) of sorted indices, `None` when
-    /// |r_ab| ≥ h_ab.
-    fn pair(&self, s: usize, t: usize, r2: f64) -> Option<(f64, f64)>;
-    /// W(0, h_s).
-    fn w0(&self, s: usize) -> f64;
-    /// c = c_K/h_s² of the cheap matrix.
-    fn c(&self, s: usize) -> f64;
-}
-
-struct Uniform<const D: usize, S: Shape> {
-    k: TypedKernel<D, S>,
-    w0: f64,
-    c: f64,
-}
-
-impl<const D: usize, S: Shape> PairKernel for Uniform<D, S> {
-    #[inline(always)]
-    fn pair(&self, _: usize, _: usize, r2: f64) -> Option<(f64, f64)> {
-        Some(self.k.value_and_gradient_factor(r2))
-    }
-    fn w0(&self, _: usize) -> f64 {
-        self.w0
-    }
-    fn c(&self, _: usize) -> f64 {
-        self.c
-    }
-}
-
-struct Variable<'a, const D: usize, S: Shape> {
-    k: TypedKernel<D, S>,
-    h: &'a [f64],
-    h0: f64,
-    c_k: f64,
-}
-
-impl<const D: usize, S: Shape> PairKernel for Variable<'_, D, S> {
-    #[inline(always)]
-    fn pair(&self, s: usize, t: usize, r2: f64) -> Option<(f64, f64)> {
-        let h_ab = 0.5 * (self.h[s] + self.h[t]);
-        if r2 >= h_ab * h_ab {
-            return None;
-        }
-        Some(if h_ab == self.h0 {
-            self.k.value_and_gradient_factor(r2)
-        } else {
-            self.k.with_support(h_ab).value_and_gradient_factor(r2)
-        })
-    }
-    fn w0(&self, s: usize) -> f64 {
-        self.k
-            .with_support(self.h[s])
-            .value_and_gradient_factor(0.0)
-            .0
-    }
-    fn c(&self, s: usize) -> f64 {
-        self.c_k / (self.h[s] * self.h[s])
-    }
 }
 
 impl<const D: usize> KernelVisitor<D> for Job<'_, D> {

@@ -6,6 +6,7 @@
 //! distance h·(1 ± 1e−12).
 
 mod cell_list;
+pub mod periodic;
 pub mod resolution;
 
 pub use cell_list::{CellList, search};
