@@ -122,6 +122,7 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
     let adapt = setup::adaptivity_params::<D>(case);
     let mass0 = solver.particles.fluid_mass();
     let steps0 = solver.steps;
+    let particle_steps0 = run.totals.particle_steps;
     let o = &case.file.output;
     let end = o.end_time;
     let bar = progress_bar(options.progress, end, solver.time);
@@ -231,7 +232,8 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
         steps_this_run,
         time: solver.time,
         wall_time: start.elapsed().as_secs_f64(),
-        particle_steps_per_second: (p.len() as u64 * steps_this_run) as f64 / loop_time.max(1e-12),
+        particle_steps_per_second: (run.totals.particle_steps - particle_steps0) as f64
+            / loop_time.max(1e-12),
         phases: run.phases,
         fluid_mass: [mass0, p.fluid_mass()],
         splits: run.adaptivity.splits,

@@ -46,7 +46,8 @@ pub struct RunSummary {
     pub time: f64,
     /// Wall time of this invocation (s).
     pub wall_time: f64,
-    /// (fluid + wall particles) × steps / wall time of the time loop.
+    /// Σ over this invocation's steps of the (fluid + wall) particles in the step / wall time of
+    /// the time loop.
     pub particle_steps_per_second: f64,
     /// Wall time per phase (s).
     pub phases: PhaseTimes,
