@@ -19,9 +19,7 @@ fn case(name: &str, resolution: Option<f64>) -> Case {
 }
 
 fn solver_of<const D: usize>(c: &Case) -> Solver<D> {
-    let prm = setup::params::<D>(c);
-    let particles = setup::build(&setup::geometry::<D>(c), &prm.eos, c.file.fluid.gravity).unwrap();
-    Solver::new(prm, particles).unwrap()
+    setup::solver::<D>(c).unwrap()
 }
 
 /// The driver's loop: a step, then an adaptation every `every` steps.
@@ -462,15 +460,7 @@ fn the_criterion_trigger_splits_refine_and_merges_coarsen_particles() {
             s.particles.mass[a] *= 4.0;
         }
     }
-    let mut acc = s.acceleration().to_vec();
-    let (p, a) = s.state_mut();
-    p.retain(&keep);
-    let mut k = 0;
-    acc.retain(|_| {
-        k += 1;
-        keep[k - 1]
-    });
-    *a = acc;
+    s.retain(&keep);
     s.refresh().unwrap();
     let diag = sphmoments::solver::output::diagnostics(&s.particles, s.kernel()).unwrap();
     let flags = sphmoments::solver::output::criterion_flags(&s.particles, &diag, 0.03).unwrap();

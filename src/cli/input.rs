@@ -222,21 +222,10 @@ impl InputArgs {
                 }
             }
             if let Some(h) = &mut support {
-                let mut k = 0;
-                h.retain(|_| {
-                    k += 1;
-                    keep[k - 1]
-                });
+                io::retain_rows(h, &keep);
             }
-            let pick = |k: &[bool], i: usize| k[i];
-            positions = (0..positions.len())
-                .filter(|&i| pick(&keep, i))
-                .map(|i| positions[i])
-                .collect();
-            volumes = (0..volumes.len())
-                .filter(|&i| pick(&keep, i))
-                .map(|i| volumes[i])
-                .collect();
+            io::retain_rows(&mut positions, &keep);
+            io::retain_rows(&mut volumes, &keep);
             extra = extra.select_rows(&keep);
         }
         for path in &self.boundary {

@@ -58,6 +58,12 @@ impl Column {
     }
 }
 
+/// Keep the entries of `v` whose `keep` flag is true, in order (`keep` has one flag per entry).
+pub fn retain_rows<T>(v: &mut Vec<T>, keep: &[bool]) {
+    let mut flags = keep.iter();
+    v.retain(|_| flags.next().copied().unwrap_or(false));
+}
+
 /// A table of equally long named columns (one row per particle).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Table {

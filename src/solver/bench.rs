@@ -3,7 +3,7 @@
 //! a baseline measured in the same run (one neighbour traversal of the same particles, the
 //! cheapest possible loop over all pairs).
 
-use super::{Solver, output, setup};
+use super::{output, setup};
 use crate::case::COLAGROSSI;
 use crate::case::Case;
 use crate::error::Error;
@@ -62,13 +62,7 @@ pub fn solver_benchmark(resolution: f64, steps: u64) -> Result<SolverBench, Erro
         None,
         None,
     )?;
-    let prm = setup::params::<2>(&case);
-    let particles = setup::build(
-        &setup::geometry::<2>(&case),
-        &prm.eos,
-        case.file.fluid.gravity,
-    )?;
-    let mut solver = Solver::new(prm, particles)?;
+    let mut solver = setup::solver::<2>(&case)?;
     let dt0 = solver.stable_dt();
     solver.step(dt0)?;
     let t0 = solver.timings;
@@ -184,15 +178,9 @@ pub fn adaptivity_benchmark(
         None,
         None,
     )?;
-    let prm = setup::params::<2>(&case);
-    let particles = setup::build(
-        &setup::geometry::<2>(&case),
-        &prm.eos,
-        case.file.fluid.gravity,
-    )?;
     let ap = setup::adaptivity_params::<2>(&case)
         .ok_or_else(|| Error::Simulation("no adaptivity".into()))?;
-    let mut solver = Solver::new(prm, particles)?;
+    let mut solver = setup::solver::<2>(&case)?;
     let mut state = adaptivity::State::new(solver.particles.len() as u32);
     let n0 = solver.particles.n_fluid();
     let (mut t_steps, mut t_adapt, mut adaptations) = (0.0, 0.0, 0);

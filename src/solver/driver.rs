@@ -93,9 +93,7 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
         };
         (solver, run)
     } else {
-        let g = case.file.fluid.gravity;
-        let particles = setup::build(&setup::geometry::<D>(case), &prm.eos, g)?;
-        let solver = Solver::new(prm, particles)?;
+        let solver = setup::solver::<D>(case)?;
         let p = &solver.particles;
         let n_fluid = p.n_fluid() as u64;
         let totals = Totals {
@@ -128,6 +126,8 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
     let bar = progress_bar(options.progress, end, solver.time);
     let mut last_good = solver.particles.clone();
     let loop_start = Instant::now();
+    // fluid particles in the next step (changes only at adaptations)
+    let mut fluid_now = solver.particles.n_fluid() as u64;
     let mut status = "completed";
     let timings0 = solver.timings;
     loop {
@@ -161,10 +161,7 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
             dt = target - t;
         }
         last_good.clone_from(&solver.particles);
-        let (n_all, n_fluid) = (
-            solver.particles.len() as u64,
-            solver.particles.n_fluid() as u64,
-        );
+        let n_all = solver.particles.len() as u64;
         if let Err(e) = solver.step(dt) {
             let stem = out.join("snapshot_last_good");
             output::write_snapshot(
@@ -182,15 +179,15 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
             solver.time = target;
         }
         run.totals.particle_steps += n_all;
-        run.totals.fluid_particle_steps += n_fluid;
+        run.totals.fluid_particle_steps += fluid_now;
         if let Some(ap) = &adapt
             && solver.steps.is_multiple_of(ap.every)
         {
             let t0 = Instant::now();
             adaptivity::adapt(&mut solver, ap, &mut run.adaptivity)?;
             run.phases.adaptivity += t0.elapsed().as_secs_f64();
-            let nf = solver.particles.n_fluid() as u64;
-            run.totals.fluid_max = run.totals.fluid_max.max(nf);
+            fluid_now = solver.particles.n_fluid() as u64;
+            run.totals.fluid_max = run.totals.fluid_max.max(fluid_now);
         }
         let done = solver.steps - steps0;
         if done % 50 == 0 {

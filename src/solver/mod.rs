@@ -189,6 +189,13 @@ impl<const D: usize> Solver<D> {
         self.h_range.0 != h0 || self.h_range.1 != h0
     }
 
+    /// Remove the particles whose `keep` flag is false, with their accelerations (call
+    /// [`Solver::refresh`] afterwards).
+    pub fn retain(&mut self, keep: &[bool]) {
+        self.particles.retain(keep);
+        crate::io::retain_rows(&mut self.acceleration, keep);
+    }
+
     /// Particles and the accelerations of the last evaluation, for adaptivity to edit
     /// together; call [`Solver::refresh`] afterwards.
     pub fn state_mut(&mut self) -> (&mut Particles<D>, &mut Vec<[f64; D]>) {

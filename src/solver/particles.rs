@@ -104,22 +104,16 @@ impl<const D: usize> Particles<D> {
 
     /// Remove the particles whose `keep` entry is false, keeping the order of the others.
     pub fn retain(&mut self, keep: &[bool]) {
-        fn apply<T: Copy>(v: &mut Vec<T>, keep: &[bool]) {
-            let mut k = 0;
-            v.retain(|_| {
-                k += 1;
-                keep[k - 1]
-            });
-        }
-        apply(&mut self.position, keep);
-        apply(&mut self.velocity, keep);
-        apply(&mut self.density, keep);
-        apply(&mut self.pressure, keep);
-        apply(&mut self.mass, keep);
-        apply(&mut self.is_wall, keep);
-        apply(&mut self.id, keep);
-        apply(&mut self.support_radius, keep);
-        apply(&mut self.refinement, keep);
+        use crate::io::retain_rows;
+        retain_rows(&mut self.position, keep);
+        retain_rows(&mut self.velocity, keep);
+        retain_rows(&mut self.density, keep);
+        retain_rows(&mut self.pressure, keep);
+        retain_rows(&mut self.mass, keep);
+        retain_rows(&mut self.is_wall, keep);
+        retain_rows(&mut self.id, keep);
+        retain_rows(&mut self.support_radius, keep);
+        retain_rows(&mut self.refinement, keep);
     }
 
     /// Smallest and largest support radius (m) over all particles.

@@ -123,6 +123,14 @@ pub fn build<const D: usize>(
     Ok(particles)
 }
 
+/// The solver of a case at t = 0: its parameters, the tank and column particles, the initial
+/// forces.
+pub fn solver<const D: usize>(case: &Case) -> Result<super::Solver<D>, Error> {
+    let prm = params::<D>(case);
+    let particles = build(&geometry::<D>(case), &prm.eos, case.file.fluid.gravity)?;
+    super::Solver::new(prm, particles)
+}
+
 /// Solver parameters of a case.
 pub fn params<const D: usize>(case: &Case) -> Params<D> {
     let f = &case.file;

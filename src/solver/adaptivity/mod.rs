@@ -146,6 +146,13 @@ fn inside<const D: usize>(x: &[f64; D], lo: &[f64; D], hi: &[f64; D], margin: f6
     (0..D).all(|k| x[k] >= lo[k] - margin && x[k] <= hi[k] + margin)
 }
 
+/// The run-time criterion's flags of the solver's current particles (moments over fluid and
+/// walls, base h₀ for the criterion's thresholds).
+fn flags_of<const D: usize>(solver: &Solver<D>) -> Result<output::Flags, Error> {
+    let diag = output::diagnostics(&solver.particles, solver.kernel())?;
+    output::criterion_flags(&solver.particles, &diag, solver.kernel().support_radius())
+}
+
 /// One adaptation of the solver's fluid particles (see the module docs).
 pub fn adapt<const D: usize>(
     solver: &mut Solver<D>,
@@ -155,12 +162,7 @@ pub fn adapt<const D: usize>(
     let n = solver.particles.len();
     // 1. triggers
     let flags = if params.trigger.uses_criterion() {
-        let diag = output::diagnostics(&solver.particles, solver.kernel())?;
-        Some(output::criterion_flags(
-            &solver.particles,
-            &diag,
-            solver.kernel().support_radius(),
-        )?)
+        Some(flags_of(solver)?)
     } else {
         None
     };
@@ -218,12 +220,8 @@ pub fn adapt<const D: usize>(
         split::apply(
             p, acc, &splits, &gradients, params, state, steps, &mut keep, &mut added,
         )?;
-        p.retain(&keep);
-        let mut k = 0;
-        acc.retain(|_| {
-            k += 1;
-            keep[k - 1]
-        });
+        solver.retain(&keep);
+        let (p, acc) = solver.state_mut();
         for (particle, a) in added {
             particle.push_into(p);
             acc.push(a);
@@ -238,12 +236,7 @@ pub fn adapt<const D: usize>(
     let mut shifted = false;
     if let Some(sp) = &params.shifting {
         for _ in 0..sp.iterations {
-            let diag = output::diagnostics(&solver.particles, solver.kernel())?;
-            let flags = output::criterion_flags(
-                &solver.particles,
-                &diag,
-                solver.kernel().support_radius(),
-            )?;
+            let flags = flags_of(solver)?;
             shifted |= shifting::shift(solver, sp, &flags.surface);
             solver.refresh()?;
         }

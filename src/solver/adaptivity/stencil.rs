@@ -172,36 +172,10 @@ pub fn build<const D: usize>(
     epsilon: Option<f64>,
     support_ratio: Option<f64>,
 ) -> Option<Stencil<D>> {
-    let convert = |s: Stencil<2>| -> Stencil<D> {
-        Stencil {
-            directions: s
-                .directions
-                .iter()
-                .map(|d| std::array::from_fn(|k| d[k]))
-                .collect(),
-            mass_fractions: s.mass_fractions,
-            epsilon: s.epsilon,
-            support_ratio: s.support_ratio,
-            align_with_velocity: s.align_with_velocity,
-        }
-    };
     let mut s: Stencil<D> = match (pattern, D) {
         (Pattern::Lattice, _) => lattice(support_over_spacing),
-        (Pattern::Hexagon, 2) => convert(hexagon()),
-        (Pattern::Icosahedron, 3) => {
-            let i = icosahedron();
-            Stencil {
-                directions: i
-                    .directions
-                    .iter()
-                    .map(|d| std::array::from_fn(|k| d[k]))
-                    .collect(),
-                mass_fractions: i.mass_fractions,
-                epsilon: i.epsilon,
-                support_ratio: i.support_ratio,
-                align_with_velocity: i.align_with_velocity,
-            }
-        }
+        (Pattern::Hexagon, 2) => in_dimension(hexagon()),
+        (Pattern::Icosahedron, 3) => in_dimension(icosahedron()),
         _ => return None,
     };
     if let Some(e) = epsilon {
@@ -211,6 +185,22 @@ pub fn build<const D: usize>(
         s.support_ratio = a;
     }
     Some(s)
+}
+
+/// A stencil of dimension `A` as one of dimension `D` (only called with A = D, where the
+/// compiler cannot see that the types agree).
+fn in_dimension<const A: usize, const D: usize>(s: Stencil<A>) -> Stencil<D> {
+    Stencil {
+        directions: s
+            .directions
+            .iter()
+            .map(|d| std::array::from_fn(|k| d[k]))
+            .collect(),
+        mass_fractions: s.mass_fractions,
+        epsilon: s.epsilon,
+        support_ratio: s.support_ratio,
+        align_with_velocity: s.align_with_velocity,
+    }
 }
 
 /// The rotation of a parent moving with velocity `v` for this stencil.
