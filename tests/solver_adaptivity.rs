@@ -78,6 +78,7 @@ fn region_params<const D: usize>(lo: [f64; D], hi: [f64; D], finest: f64) -> Par
     Params {
         trigger: sphmoments::case::Trigger::Region,
         every: 1,
+        refined_fraction: 0.0,
         region: Some((lo, hi)),
         base_mass: 1000.0 * dx.powi(D as i32),
         finest_mass: finest * 1000.0 * dx.powi(D as i32),

@@ -4,7 +4,9 @@
 //! ```toml
 //! [adaptivity]
 //! version = 1                 # format of this section
-//! trigger = "region"          # "region", "criterion", "region-or-criterion", "region-and-criterion"
+//! trigger = "region"          # "region", "criterion", "region-or-criterion", "region-and-criterion",
+//!                             # or the controls "surface-band" and "random" (with refined_fraction)
+//! refined_fraction = 0.05     # controls: fraction of the fluid mass to refine
 //! every = 10                  # adapt every K steps
 //! region_min = [0.0, 0.0]     # m: refinement box (needed by the region triggers)
 //! region_max = [0.6, 0.3]     # m
@@ -36,17 +38,31 @@ pub enum Trigger {
     RegionOrCriterion,
     /// Inside the box and flagged.
     RegionAndCriterion,
+    /// Control (no physics): the fraction `refined_fraction` of the fluid mass nearest to the
+    /// free surface that the criterion detects, the geometric band a user would pick first.
+    SurfaceBand,
+    /// Control: a fixed random fraction `refined_fraction` of the fluid mass (each set-up
+    /// particle and its descendants are drawn once, by a hash of the set-up particle's id).
+    Random,
 }
 
 impl Trigger {
     /// True when the trigger needs a region.
     pub fn uses_region(self) -> bool {
-        self != Trigger::Criterion
+        matches!(
+            self,
+            Trigger::Region | Trigger::RegionOrCriterion | Trigger::RegionAndCriterion
+        )
     }
 
     /// True when the trigger needs the criterion's flags.
     pub fn uses_criterion(self) -> bool {
-        self != Trigger::Region
+        !matches!(self, Trigger::Region | Trigger::Random)
+    }
+
+    /// True for the two controls, which need `refined_fraction`.
+    pub fn is_control(self) -> bool {
+        matches!(self, Trigger::SurfaceBand | Trigger::Random)
     }
 }
 
@@ -74,6 +90,9 @@ pub struct AdaptivitySpec {
     /// Adapt every `every` steps (≥ 1).
     #[serde(default = "default_every")]
     pub every: u64,
+    /// The controls' budget: fraction of the fluid mass to refine, in (0, 1].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub refined_fraction: Option<f64>,
     /// Lower corner of the refinement box (m).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub region_min: Option<Vec<f64>>,
@@ -199,6 +218,20 @@ impl AdaptivitySpec {
             (None, None) => {}
             _ => return Err("`adaptivity.region_min` and `region_max` come together".into()),
         }
+        match self.refined_fraction {
+            Some(f) if !(f.is_finite() && f > 0.0 && f <= 1.0) => {
+                return Err(format!(
+                    "`adaptivity.refined_fraction` must lie in (0, 1], got {f}"
+                ));
+            }
+            None if self.trigger.is_control() => {
+                return Err(format!(
+                    "`adaptivity.trigger` = \"{}\" needs `refined_fraction`",
+                    trigger_name(self.trigger)
+                ));
+            }
+            _ => {}
+        }
         if !(self.finest_mass > 0.0 && self.finest_mass < 1.0) {
             return Err(format!(
                 "`adaptivity.finest_mass` must lie in (0, 1) (a fraction of the base mass), got {}",
@@ -275,5 +308,7 @@ fn trigger_name(t: Trigger) -> &'static str {
         Trigger::Criterion => "criterion",
         Trigger::RegionOrCriterion => "region-or-criterion",
         Trigger::RegionAndCriterion => "region-and-criterion",
+        Trigger::SurfaceBand => "surface-band",
+        Trigger::Random => "random",
     }
 }

@@ -1,4 +1,6 @@
-//! `sphmoments study`: the paper's analysis on built-in particle sets, Figs. 1–4 and tables.
+//! `sphmoments study`: the paper's analysis on built-in particle sets, Figs. 1–4 and tables;
+//! `sphmoments study adaptivity`: the criterion-driven refinement of the bursting dam measured
+//! against uniform runs and controls.
 
 use crate::study::{StudyOptions, run as run_study};
 use std::path::PathBuf;
@@ -6,7 +8,10 @@ use std::time::Instant;
 
 /// Arguments of `sphmoments study`.
 #[derive(clap::Args, Debug)]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct Args {
+    #[command(subcommand)]
+    command: Option<StudyCommand>,
     /// Output directory for figures (PNG + SVG) and report.md (created if missing).
     #[arg(long, default_value = "out/study")]
     out: PathBuf,
@@ -19,7 +24,71 @@ pub struct Args {
     no_criterion: bool,
 }
 
+#[derive(clap::Subcommand, Debug)]
+enum StudyCommand {
+    /// Criterion-driven refinement of the bursting dam against uniform runs (base, 2x, 4x =
+    /// reference), a uniform run of equal cost and two controls; runs are reused when their
+    /// directory holds the same completed case (an interrupted study continues).
+    Adaptivity(AdaptivityArgs),
+}
+
+/// Arguments of `sphmoments study adaptivity`.
+#[derive(clap::Args, Debug)]
+struct AdaptivityArgs {
+    /// Output directory: one directory per run, figures, report.md.
+    #[arg(long, default_value = "out/study_adaptivity")]
+    out: PathBuf,
+    /// Reduced size: base H/dx = 10 (reference 40) instead of 25 (reference 100).
+    #[arg(long)]
+    quick: bool,
+    /// The bursting dam: `colagrossi` (fronts and P1, to T = 6) or `koshizuka` (fronts against
+    /// Koshizuka & Oka).
+    #[arg(long, default_value = "colagrossi", value_parser = ["colagrossi", "koshizuka"])]
+    case: String,
+    /// Base resolution H/dx (overrides --quick's and the default 25).
+    #[arg(long, value_name = "H/dx")]
+    resolution: Option<f64>,
+    /// End time in the case's dimensionless T (Colagrossi: 5.5; Koshizuka: the case's 3.25).
+    #[arg(long, value_name = "T")]
+    end_time: Option<f64>,
+}
+
+fn run_adaptivity(args: AdaptivityArgs) -> anyhow::Result<()> {
+    use crate::study::adaptivity::{Flow, Options, run_and_report};
+    let start = Instant::now();
+    let flow = if args.case == "koshizuka" {
+        Flow::Koshizuka
+    } else {
+        Flow::Colagrossi
+    };
+    let mut options = Options::new(flow, args.quick);
+    if let Some(r) = args.resolution {
+        if !(r.is_finite() && r >= 4.0) {
+            return Err(super::usage("--resolution must be at least 4"));
+        }
+        options.base_resolution = r;
+    }
+    if let Some(t) = args.end_time {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(super::usage("--end-time must be positive"));
+        }
+        options.end_time = Some(t);
+    }
+    let section = run_and_report(&args.out, &options)?;
+    println!("{}", section.markdown);
+    println!(
+        "wrote {} figures and {} ({:.1} s)",
+        section.figures.len(),
+        args.out.join("report.md").display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if let Some(StudyCommand::Adaptivity(a)) = args.command {
+        return run_adaptivity(a);
+    }
     let start = Instant::now();
     let options = StudyOptions {
         progress: true,

@@ -39,9 +39,11 @@
 
 pub mod marrone;
 pub mod paper;
+mod scale;
 mod stats;
 mod table;
 
+pub use scale::Scale;
 pub use stats::RobustStat;
 pub use table::ColumnValues;
 
@@ -236,6 +238,45 @@ pub fn classify<const D: usize>(
     h: f64,
     params: &Params,
 ) -> Result<Classification, Error> {
+    classify_scaled(positions, diag, Scale::Uniform(h), params)
+}
+
+/// [`classify`] for a set of mixed resolution: a support radius h_a (length) and a volume V_a
+/// (length^d) per particle, diagnostics from [`crate::moments::compute_variable`]. Neighbour
+/// counts are compared per support volume and uniformity by the volume-weighted mean offset
+/// ([`Scale`]), so that the edge between two resolutions is not itself flagged. With every h_a
+/// equal and no [`Diagnostics::mean_offset`] this is [`classify`] with that h, bit for bit.
+/// The paper's surface detector only: Marrone's scan region takes one h (an error otherwise).
+pub fn classify_variable<const D: usize>(
+    positions: &[[f64; D]],
+    diag: &Diagnostics,
+    support: &[f64],
+    volume: &[f64],
+    params: &Params,
+) -> Result<Classification, Error> {
+    let scale = Scale::Variable { support, volume };
+    scale.validate(positions.len())?;
+    if diag.mean_offset.is_none()
+        && support.windows(2).all(|w| w[0] == w[1])
+        && let Some(&h) = support.first()
+    {
+        return classify(positions, diag, h, params);
+    }
+    if params.surface_method != SurfaceMethod::Paper {
+        return Err(Error::InvalidInput(format!(
+            "the {} surface detector takes one support radius; with per-particle radii use `paper`",
+            params.surface_method.name()
+        )));
+    }
+    classify_scaled(positions, diag, scale, params)
+}
+
+fn classify_scaled<const D: usize>(
+    positions: &[[f64; D]],
+    diag: &Diagnostics,
+    scale: Scale,
+    params: &Params,
+) -> Result<Classification, Error> {
     params.validate()?;
     if diag.dim != D || diag.len() != positions.len() {
         return Err(Error::InvalidInput(format!(
@@ -245,15 +286,16 @@ pub fn classify<const D: usize>(
             positions.len()
         )));
     }
-    if !(h.is_finite() && h > 0.0) {
-        return Err(Error::InvalidInput(format!(
-            "support radius h must be positive, got {h}"
-        )));
-    }
+    scale.validate(positions.len())?;
+    // Marrone's detector runs on uniform sets only (classify_variable refuses it otherwise)
+    let h = match scale {
+        Scale::Uniform(h) => h,
+        Scale::Variable { .. } => f64::NAN,
+    };
     let (paper, diagonal) = match params.surface_method {
         SurfaceMethod::Marrone => (None, None),
         _ => {
-            let (r, s) = paper::surface(diag, h, params.surface_drop, params.surface_imbalance);
+            let (r, s) = paper::surface(diag, scale, params.surface_drop, params.surface_imbalance);
             (Some(r), Some(s))
         }
     };
@@ -271,7 +313,7 @@ pub fn classify<const D: usize>(
         (None, None) => unreachable!("at least one method runs"),
     };
     let diagonal = diagonal.unwrap_or_else(|| paper::diagonal_stat(diag, &free_surface));
-    let bulk = paper::bulk(diag, h, &free_surface, params);
+    let bulk = paper::bulk(diag, scale, &free_surface, params);
     let refine = (0..diag.len())
         .map(|a| (bulk.low_resolution[a] || bulk.nonuniform[a]) && !free_surface[a])
         .collect();

@@ -25,7 +25,7 @@
 //!   x_a − x_ref < m·(x_cut − x_ref), x_cut = max(floor, x_ref + k·spread) the non-uniformity
 //!   threshold and m = `coarsen_margin` (see the [criterion](super) docs).
 
-use super::{Params, RobustStat, SurfaceResult};
+use super::{Params, RobustStat, Scale, SurfaceResult};
 use crate::moments::Diagnostics;
 
 /// D_a = min_i M_a[1+i][1+i] of every particle.
@@ -42,9 +42,9 @@ pub fn min_diagonal(diag: &Diagnostics) -> Vec<f64> {
 /// The paper's surface detector with relative threshold `drop` on D and the one-sidedness
 /// condition e_a > `min_imbalance` (support radius `h`); returns the flags/scores and the bulk
 /// statistics of D.
-pub fn surface(
+pub fn surface<'a>(
     diag: &Diagnostics,
-    h: f64,
+    h: impl Into<Scale<'a>>,
     drop: f64,
     min_imbalance: f64,
 ) -> (SurfaceResult, RobustStat) {
@@ -70,14 +70,10 @@ pub fn diagonal_stat(diag: &Diagnostics, surface: &[bool]) -> RobustStat {
 }
 
 /// e_a = ‖Σ r_ab‖ (d+1)/(d h n_h) (1, fully one-sided, for a particle without neighbours).
-pub fn imbalance(diag: &Diagnostics, h: f64) -> Vec<f64> {
-    let d = diag.dim as f64;
-    (0..diag.len())
-        .map(|a| match diag.n_h[a] {
-            0 => 1.0,
-            n => diag.sum_r[a] * (d + 1.0) / (d * h * n as f64),
-        })
-        .collect()
+/// With per-particle scales, e_a from the volume-weighted mean offset ([`Scale`]).
+pub fn imbalance<'a>(diag: &Diagnostics, h: impl Into<Scale<'a>>) -> Vec<f64> {
+    let scale = h.into();
+    (0..diag.len()).map(|a| scale.imbalance(diag, a)).collect()
 }
 
 /// Imbalance e of a uniform ball neighbourhood cut by a plane that removes the fraction `f` of
@@ -119,13 +115,15 @@ pub fn cut_imbalance(f: f64, dim: usize) -> f64 {
     moment / remaining * (d + 1.0) / d
 }
 
-/// x_a = e_a − e_cut(1 − n_h,a/n_ref): the imbalance not explained by a planar cut.
-pub fn excess_imbalance(diag: &Diagnostics, h: f64, n_ref: f64) -> Vec<f64> {
-    let e = imbalance(diag, h);
+/// x_a = e_a − e_cut(1 − n_h,a/n_ref): the imbalance not explained by a planar cut (with
+/// per-particle scales n̂_a for n_h,a, [`Scale`]).
+pub fn excess_imbalance<'a>(diag: &Diagnostics, h: impl Into<Scale<'a>>, n_ref: f64) -> Vec<f64> {
+    let scale = h.into();
+    let e = imbalance(diag, scale);
     (0..diag.len())
         .map(|a| {
             let f = if n_ref > 0.0 {
-                1.0 - diag.n_h[a] as f64 / n_ref
+                1.0 - scale.count(diag, a) / n_ref
             } else {
                 0.0
             };
@@ -148,10 +146,10 @@ pub(super) struct Bulk {
 
 /// Judge resolution and uniformity of the particles with `surface` false, against their
 /// statistics.
-pub(super) fn bulk(diag: &Diagnostics, h: f64, surface: &[bool], p: &Params) -> Bulk {
+pub(super) fn bulk(diag: &Diagnostics, h: Scale, surface: &[bool], p: &Params) -> Bulk {
     let n = diag.len();
     let m00: Vec<f64> = (0..n).map(|a| diag.m(a, 0, 0)).collect();
-    let n_h: Vec<f64> = diag.n_h.iter().map(|&k| k as f64).collect();
+    let n_h: Vec<f64> = (0..n).map(|a| h.count(diag, a)).collect();
     let inside = |a: usize| !surface[a];
     let m00_ref = RobustStat::of(&m00, inside, 1.0);
     let nh_ref = RobustStat::of(&n_h, inside, 0.0);

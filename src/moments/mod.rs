@@ -65,6 +65,13 @@ pub struct Diagnostics {
     pub lambda_min: Vec<f64>,
     /// |det M_con − 1| of the cheap matrix, when requested.
     pub det_err_con: Option<Vec<f64>>,
+    /// ‖Σ_{b≠a} V_b r_ab‖ / Σ_{b≠a} V_b (length), the volume-weighted mean neighbour offset;
+    /// computed only with a support radius per particle ([`compute_variable`] with unequal
+    /// radii), where neighbours of another spacing bias the unweighted `sum_r` (a coarse
+    /// particle beside a refined region has four times as many neighbours on that side). It is
+    /// what the variable-resolution criterion measures uniformity with
+    /// ([`crate::criterion::classify_variable`]); 0 without neighbours.
+    pub mean_offset: Option<Vec<f64>>,
 }
 
 impl Diagnostics {
@@ -107,6 +114,9 @@ impl Diagnostics {
         if let Some(c) = &mut self.det_err_con {
             c.truncate(n);
         }
+        if let Some(o) = &mut self.mean_offset {
+            o.truncate(n);
+        }
     }
 
     /// Names of the moments columns `m00, m01, …` in DESIGN.md §3 order.
@@ -123,6 +133,9 @@ struct Acc<const D: usize> {
     s2: [f64; 9],
     sum_r: [f64; D],
     n_h: u32,
+    /// Σ V_b r_ab and Σ V_b (variable support only).
+    vsum_r: [f64; D],
+    vsum: f64,
 }
 
 /// Compute the diagnostics of every particle.
@@ -204,6 +217,11 @@ fn compute_impl<const D: usize>(
         (slot, true) => *slot = Some(vec![0.0; n]),
         (slot, false) => *slot = None,
     }
+    match (&mut out.mean_offset, support.is_some()) {
+        (Some(o), true) => o.resize(n, 0.0),
+        (slot, true) => *slot = Some(vec![0.0; n]),
+        (slot, false) => *slot = None,
+    }
     let job = Job {
         cells,
         vol: &vol_sorted,
@@ -274,6 +292,11 @@ fn run_job<const D: usize, K: PairKernel>(
         Some(con) => con.chunks_mut(CHUNK).collect(),
         None => (0..n.div_ceil(CHUNK)).map(|_| &mut [][..]).collect(),
     };
+    let offsets = out.mean_offset.is_some();
+    let offset_chunks: Vec<&mut [f64]> = match &mut out.mean_offset {
+        Some(o) => o.chunks_mut(CHUNK).collect(),
+        None => (0..n.div_ceil(CHUNK)).map(|_| &mut [][..]).collect(),
+    };
     out.m
         .par_chunks_mut(nn * CHUNK)
         .zip(out.det_err.par_chunks_mut(CHUNK))
@@ -281,9 +304,10 @@ fn run_job<const D: usize, K: PairKernel>(
         .zip(out.n_h.par_chunks_mut(CHUNK))
         .zip(out.lambda_min.par_chunks_mut(CHUNK))
         .zip(con_chunks)
+        .zip(offset_chunks)
         .enumerate()
         .for_each(
-            |(chunk, (((((m, det_err), sum_r), n_h), lambda_min), con))| {
+            |(chunk, ((((((m, det_err), sum_r), n_h), lambda_min), con), offset))| {
                 for k in 0..det_err.len() {
                     let s = rank[chunk * CHUNK + k] as usize;
                     let acc = accumulate(cells, vol, kernel, s, cheap);
@@ -302,6 +326,13 @@ fn run_job<const D: usize, K: PairKernel>(
                     if cheap {
                         con[k] =
                             (dim::det(&cheap_matrix::<D>(&acc, kernel.c(s)), side) - 1.0).abs();
+                    }
+                    if offsets {
+                        offset[k] = if acc.vsum > 0.0 {
+                            acc.vsum_r.iter().map(|x| x * x).sum::<f64>().sqrt() / acc.vsum
+                        } else {
+                            0.0
+                        };
                     }
                 }
             },
@@ -339,6 +370,8 @@ fn accumulate<const D: usize, K: PairKernel>(
     let mut block = [[0.0; D]; D]; // −Σ V r^j ∂_i W
     let mut s2 = [[0.0; D]; D]; // Σ V W r^i r^j (cheap matrix)
     let mut sum_r = [0.0; D];
+    let mut vsum_r = [0.0; D];
+    let mut vsum = 0.0;
     let mut n_h = 0u32;
     cells.for_each_neighbor(s, |t, r, r2| {
         let Some((w, gs)) = kernel.pair(s, t, r2) else {
@@ -351,6 +384,12 @@ fn accumulate<const D: usize, K: PairKernel>(
         for j in 0..D {
             first[j] -= vw * r[j];
             sum_r[j] += r[j];
+        }
+        if K::WEIGHTED_OFFSET {
+            for j in 0..D {
+                vsum_r[j] += vb * r[j];
+            }
+            vsum += vb;
         }
         for i in 0..D {
             let gi = g * r[i]; // V_b ∂_i W_ab
@@ -374,6 +413,8 @@ fn accumulate<const D: usize, K: PairKernel>(
         s2: [0.0; 9],
         sum_r,
         n_h,
+        vsum_r,
+        vsum,
     };
     acc.m[0] = m00;
     for i in 0..D {

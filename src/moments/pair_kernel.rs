@@ -51,6 +51,8 @@ pub fn compute_variable<const D: usize>(
 
 /// Kernel values of the pairs of one particle set: one h, or h_ab = (h_a + h_b)/2.
 pub(super) trait PairKernel: Sync {
+    /// Accumulate the volume-weighted offset Σ V_b r_ab, Σ V_b ([`super::Diagnostics::mean_offset`]).
+    const WEIGHTED_OFFSET: bool = false;
     /// (W, s) with ∇_a W = s r_ab for the pair (s, t) of sorted indices, `None` when
     /// |r_ab| ≥ h_ab.
     fn pair(&self, s: usize, t: usize, r2: f64) -> Option<(f64, f64)>;
@@ -87,6 +89,7 @@ pub(super) struct Variable<'a, const D: usize, S: Shape> {
 }
 
 impl<const D: usize, S: Shape> PairKernel for Variable<'_, D, S> {
+    const WEIGHTED_OFFSET: bool = true;
     #[inline(always)]
     fn pair(&self, s: usize, t: usize, r2: f64) -> Option<(f64, f64)> {
         let h_ab = 0.5 * (self.h[s] + self.h[t]);

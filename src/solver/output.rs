@@ -46,7 +46,9 @@ pub fn diagnostics<const D: usize>(
 
 /// The run-time criterion: [`crate::criterion::classify`] with its default parameters (the
 /// paper's Sec. III-D), applied to the fluid rows of `diag` (computed over fluid and walls, so
-/// the walls complete the support); `h` is the support radius (m).
+/// the walls complete the support); `h` is the support radius (m). With mixed resolution
+/// (diagnostics carrying the volume-weighted offsets), [`crate::criterion::classify_variable`]
+/// with each particle's h_a and V_a = m_a/ρ_a.
 pub fn criterion_flags<const D: usize>(
     p: &Particles<D>,
     diag: &Diagnostics,
@@ -65,9 +67,20 @@ pub fn criterion_flags<const D: usize>(
         n_h: fluid.iter().map(|&a| diag.n_h[a]).collect(),
         lambda_min: fluid.iter().map(|&a| diag.lambda_min[a]).collect(),
         det_err_con: None,
+        mean_offset: diag
+            .mean_offset
+            .as_ref()
+            .map(|o| fluid.iter().map(|&a| o[a]).collect()),
     };
     let positions: Vec<[f64; D]> = fluid.iter().map(|&a| p.position[a]).collect();
-    let c = crate::criterion::classify(&positions, &sub, h, &crate::criterion::Params::default())?;
+    let params = crate::criterion::Params::default();
+    let c = if sub.mean_offset.is_some() {
+        let support: Vec<f64> = fluid.iter().map(|&a| p.support_radius[a]).collect();
+        let volume: Vec<f64> = fluid.iter().map(|&a| p.mass[a] / p.density[a]).collect();
+        crate::criterion::classify_variable(&positions, &sub, &support, &volume, &params)?
+    } else {
+        crate::criterion::classify(&positions, &sub, h, &params)?
+    };
     let mut flags = Flags {
         surface: vec![0; p.len()],
         refine: vec![0; p.len()],

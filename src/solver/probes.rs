@@ -1,8 +1,10 @@
 //! Observables sampled during a run: surge front, water height at the left wall, pressure at
 //! probe points.
 //!
-//! * front: x_front = max_fluid x + dx/2 (the edge of the outermost particle's cell, so the
-//!   undisturbed column gives exactly its width);
+//! * front: x_front = max_fluid x_a + Δx_a/2 (the edge of the outermost particle's cell, so the
+//!   undisturbed column gives exactly its width), Δx_a the particle's own spacing: dx for the
+//!   base particles, (m_a/ρ_a)^{1/D} for split ones (a refined particle at the front reaches
+//!   Δx_a/2, not dx/2, beyond its centre);
 //! * height at the left wall: max y + dx/2 over the fluid particles of the first lattice column
 //!   (x < dx);
 //! * pressure at a point x: Shepard interpolation over fluid particles,
@@ -12,13 +14,20 @@
 use super::particles::Particles;
 use crate::kernel::Kernel;
 
-/// Surge-front position (m) along the first axis.
+/// Surge-front position (m) along the first axis; `dx` (m) is the base spacing.
 pub fn front<const D: usize>(p: &Particles<D>, dx: f64) -> f64 {
-    let x = (0..p.len())
+    let Some(a) = (0..p.len())
         .filter(|&a| !p.is_wall[a])
-        .map(|a| p.position[a][0])
-        .fold(f64::NEG_INFINITY, f64::max);
-    x + 0.5 * dx
+        .max_by(|&a, &b| p.position[a][0].total_cmp(&p.position[b][0]))
+    else {
+        return f64::NEG_INFINITY;
+    };
+    let spacing = if p.refinement[a].level == 0 {
+        dx
+    } else {
+        (p.mass[a] / p.density[a]).powf(1.0 / D as f64)
+    };
+    p.position[a][0] + 0.5 * spacing
 }
 
 /// Water height (m) at the left wall: top of the first particle column (x < dx).

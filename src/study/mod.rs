@@ -20,6 +20,7 @@
 //! println!("{}", section.to_markdown());
 //! ```
 
+pub mod adaptivity;
 pub mod cases;
 pub mod criterion_evaluation;
 pub mod figures;

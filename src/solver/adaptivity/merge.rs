@@ -11,18 +11,22 @@
 //!
 //! A group G becomes one particle with m = Σ m_k, x = Σ m_k x_k / m, v = Σ m_k v_k / m (so mass
 //! and linear momentum are conserved to rounding), the mass-weighted acceleration, the density
-//! of the summed volume ρ = m / Σ (m_k/ρ_k), and the support radius from density matching at x
-//! (re-derived, not copied):
+//! of the summed volume ρ = m / Σ (m_k/ρ_k), and the support radius of the splitting law
+//! continued to any mass ratio:
 //!
-//! m W(0, h) = Σ_k m_k W(|x − x_k|, h_k),  W(0, h) = α_d f(0) / h^d
-//! ⇒ h = [ m α_d f(0) / Σ_k m_k W(|x − x_k|, h_k) ]^{1/d},
+//! h = h̄ (m / m̄)^e,  e = ln(1/α) / ln n,
 //!
-//! clamped to [min_k h_k, h₀] (no particle coarser than the base resolution, whose h the walls
-//! keep). (pysph's 2D cubic-spline form writes 7π/10 where α₂ f(0) = 10/(7π) belongs: inverted.)
+//! with h̄ the members' mass-weighted mean h, m̄ = m/k their mean mass (k members), α and n the
+//! stencil's support ratio and daughter count, capped at h₀ (no particle coarser than the base
+//! resolution, whose h the walls keep). A split multiplies h by α = (1/n)^e as it divides the
+//! mass by n, so along any history of splits and merges h stays h₀ (m/m_base)^e: a family gets
+//! its parent's h back (h̄/α), and no cycle of splits and merges ratchets h down. (Density
+//! matching, m W(0, h) = Σ_k m_k W(|x − x_k|, h_k) clamped to [min_k h_k, h₀], was used before:
+//! it returns about min_k h_k, and repeated split–merge cycles shrank h by α each time, down to
+//! supports of a few neighbours and a collapse of the density.)
 
 use super::{NewParticle, Params, State, mass_level};
 use crate::error::Error;
-use crate::kernel::{Kernel, KernelKind};
 use crate::solver::Solver;
 use crate::solver::particles::{NO_FAMILY, Particles, Refinement};
 use std::collections::BTreeMap;
@@ -176,16 +180,15 @@ pub fn apply<const D: usize>(
     state: &mut State,
     steps: u64,
     h0: f64,
-    kind: KernelKind,
     keep: &mut [bool],
     added: &mut Vec<(NewParticle<D>, [f64; D])>,
 ) -> Result<(), Error> {
-    let w0_unit = Kernel::<D>::new(kind, 1.0)?.value(0.0); // α_d f(0)
+    let alpha = params.stencil.support_ratio;
+    let exponent = (1.0 / alpha).ln() / (params.stencil.len() as f64).ln();
     for g in &plan.groups {
         let (x, m) = centre(p, &g.members);
         let (mut v, mut a_m, mut vol, mut pres) = ([0.0; D], [0.0; D], 0.0, 0.0);
-        let mut matched = 0.0;
-        let mut h_min = f64::INFINITY;
+        let mut h_mean = 0.0;
         for &k in &g.members {
             for d in 0..D {
                 v[d] += p.mass[k] * p.velocity[k][d];
@@ -193,19 +196,11 @@ pub fn apply<const D: usize>(
             }
             vol += p.mass[k] / p.density[k];
             pres += p.mass[k] * p.pressure[k];
-            let r: f64 = (0..D)
-                .map(|d| (x[d] - p.position[k][d]).powi(2))
-                .sum::<f64>()
-                .sqrt();
-            matched += p.mass[k] * Kernel::<D>::new(kind, p.support_radius[k])?.value(r);
-            h_min = h_min.min(p.support_radius[k]);
+            h_mean += p.mass[k] * p.support_radius[k];
             keep[k] = false;
         }
-        let h = if matched > 0.0 {
-            (m * w0_unit / matched).powf(1.0 / D as f64)
-        } else {
-            h0
-        };
+        let k = g.members.len() as f64;
+        let h = (h_mean / m * k.powf(exponent)).min(h0);
         let (id, refinement) = match g.family {
             Some(parent) => (
                 parent,
@@ -233,7 +228,7 @@ pub fn apply<const D: usize>(
                 density: m / vol,
                 pressure: pres / m,
                 mass: m,
-                support_radius: h.clamp(h_min, h0.max(h_min)),
+                support_radius: h,
                 id,
                 refinement,
             },

@@ -20,6 +20,7 @@
 //! rebuilt for the new set ([`super::Solver::refresh`]). Nothing changes, and the run stays bitwise
 //! that of a uniform run, when no particle is split, merged or shifted.
 
+pub mod controls;
 pub mod merge;
 pub mod resolution;
 pub mod shifting;
@@ -40,6 +41,8 @@ pub struct Params<const D: usize> {
     pub trigger: Trigger,
     /// Adapt every `every` steps.
     pub every: u64,
+    /// The controls' budget: fraction of the fluid mass to refine (0 for other triggers).
+    pub refined_fraction: f64,
     /// Refinement box (m), lower and upper corners.
     pub region: Option<([f64; D], [f64; D])>,
     /// Base particle mass m₀ = ρ₀ dx^D (kg per m^{3−D}).
@@ -75,6 +78,7 @@ impl<const D: usize> Params<D> {
         Self {
             trigger: spec.trigger,
             every: spec.every,
+            refined_fraction: spec.refined_fraction.unwrap_or(0.0),
             region,
             base_mass,
             finest_mass: spec.finest_mass * base_mass,
@@ -166,6 +170,20 @@ pub fn adapt<const D: usize>(
     } else {
         None
     };
+    let control = match (params.trigger, &flags) {
+        (Trigger::SurfaceBand, Some(f)) => Some(controls::surface_band(
+            &solver.particles,
+            &f.surface,
+            params.refined_fraction,
+            solver.params.support_radius,
+        )),
+        (Trigger::Random, _) => Some(controls::random(
+            &solver.particles,
+            state,
+            params.refined_fraction,
+        )),
+        _ => None,
+    };
     let p = &mut solver.particles;
     let mut triggered = vec![false; n];
     for a in 0..n {
@@ -192,6 +210,10 @@ pub fn adapt<const D: usize>(
                 in_box(0.0) && flagged,
                 in_box(params.merge_margin) && !coarsen,
             ),
+            Trigger::SurfaceBand | Trigger::Random => {
+                let chosen = control.as_ref().is_some_and(|c| c[a]);
+                (chosen, chosen)
+            }
         };
         triggered[a] = now;
         let r = &mut p.refinement[a];
@@ -210,12 +232,11 @@ pub fn adapt<const D: usize>(
         && resolution::relax(solver, &params.relaxation, params.base_mass);
     if outcome_merges > 0 || outcome_splits > 0 {
         let h0 = solver.params.support_radius;
-        let kind = solver.params.kernel;
         let (p, acc) = solver.state_mut();
         let mut keep = vec![true; p.len()];
         let mut added = Vec::new();
         merge::apply(
-            p, acc, &merged, params, state, steps, h0, kind, &mut keep, &mut added,
+            p, acc, &merged, params, state, steps, h0, &mut keep, &mut added,
         )?;
         split::apply(
             p, acc, &splits, &gradients, params, state, steps, &mut keep, &mut added,

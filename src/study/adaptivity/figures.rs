@@ -1,0 +1,208 @@
+//! Figures of `study adaptivity`: error against cost (one marker per run), the P1 and front
+//! series of every run over each other, and snapshots of the adaptive run and the controls
+//! coloured by refinement level (where did the criterion put resolution?).
+
+use super::measures::series;
+use super::table::{label, mean_error};
+use super::{Flow, Role, Study};
+use crate::error::Error;
+use crate::plot::{Chart, LegendPosition, Series, Style, save_grid};
+use crate::solver::figures::{BUCHNER, KOSHIZUKA_OKA, parse_data};
+use std::path::{Path, PathBuf};
+
+/// Snapshot times (case T scaling) of the level figures.
+pub fn snapshot_times(flow: Flow) -> [f64; 2] {
+    match flow {
+        Flow::Colagrossi => [2.0, 5.5],
+        Flow::Koshizuka => [1.5, 3.0],
+    }
+}
+
+/// Write every figure into `out`; returns (PNG path, caption) pairs.
+pub fn write_all(study: &Study, out: &Path) -> Result<Vec<(PathBuf, String)>, Error> {
+    let mut figs = Vec::new();
+    let reference = study.reference();
+    // Pareto: mean gated error against particle-steps
+    let mut pareto = Chart::new(
+        "Error against cost",
+        "log₁₀ particle-steps",
+        "mean error of the gated measures (%)",
+    );
+    for (k, run) in study.runs.iter().enumerate() {
+        if std::ptr::eq(run, reference) {
+            continue;
+        }
+        if let Some(e) = mean_error(run, reference) {
+            pareto.series.push(
+                Series::points(
+                    label(run, study.base),
+                    vec![(run.measures.particle_steps.log10(), 100.0 * e)],
+                )
+                .with_color(k)
+                .with_style(Style::Points(6)),
+            );
+        }
+    }
+    let path = out.join("adaptivity_pareto");
+    pareto.save(&path)?;
+    figs.push((
+        path.with_extension("png"),
+        "Mean error of the gated measures (fronts, P1 impact) against the reference, against the cost in particle-steps".into(),
+    ));
+    // overlays
+    let scale = match study.flow {
+        Flow::Colagrossi => "T = t·√(g/H)",
+        Flow::Koshizuka => "T = t·√(2g/L)",
+    };
+    let mut front = Chart::new("Surge front", scale, "Z = x_front / L");
+    front.legend_position = LegendPosition::LowerRight;
+    let mut p1 = Chart::new("Pressure at P1", scale, "P = p / (ρ g H)");
+    p1.legend_position = LegendPosition::UpperLeft;
+    for (k, run) in study.runs.iter().enumerate() {
+        let style = if matches!(run.role, Role::Adaptive) {
+            Style::Line
+        } else {
+            Style::ThinLine
+        };
+        let z = series(&run.dir, "front_scaled")?;
+        front.series.push(
+            Series::line(label(run, study.base), z)
+                .with_color(k)
+                .with_style(style),
+        );
+        let p = series(&run.dir, "P_P1")?;
+        if !p.is_empty() {
+            p1.series.push(
+                Series::line(label(run, study.base), p)
+                    .with_color(k)
+                    .with_style(style),
+            );
+        }
+    }
+    if study.flow == Flow::Koshizuka {
+        front.series.push(
+            Series::points("Koshizuka & Oka 1996", parse_data(KOSHIZUKA_OKA))
+                .with_color(9)
+                .with_style(Style::Points(4)),
+        );
+    }
+    let path = out.join("adaptivity_front");
+    front.save(&path)?;
+    figs.push((
+        path.with_extension("png"),
+        "Surge front of every run".into(),
+    ));
+    if !p1.series.is_empty() {
+        let mut exp = parse_data(BUCHNER);
+        exp.sort_by(|a, b| a.0.total_cmp(&b.0));
+        p1.series.push(
+            Series::points("Buchner 2002", exp)
+                .with_color(9)
+                .with_style(Style::Points(2)),
+        );
+        let path = out.join("adaptivity_p1");
+        p1.save(&path)?;
+        figs.push((
+            path.with_extension("png"),
+            "Pressure at P1 of every run".into(),
+        ));
+    }
+    // snapshots by level
+    let mut charts = Vec::new();
+    let times = snapshot_times(study.flow);
+    for run in &study.runs {
+        let shown = match run.role {
+            Role::Adaptive => times.to_vec(),
+            Role::Band(_) | Role::Random(_) => vec![times[0]],
+            _ => vec![],
+        };
+        for t in shown {
+            if let Some(c) = level_chart(&run.dir, t, &label(run, study.base))? {
+                charts.push(c);
+            }
+        }
+    }
+    if !charts.is_empty() {
+        let path = out.join("adaptivity_levels");
+        save_grid(
+            &charts,
+            2,
+            "Fluid particles by refinement level (0: base mass m₀, 1: m₀/4, 2: m₀/16)",
+            &path,
+            (900, 520),
+        )?;
+        figs.push((
+            path.with_extension("png"),
+            "Where the resolution went: the adaptive run at two times and the controls".into(),
+        ));
+    }
+    Ok(figs)
+}
+
+/// The snapshot of `dir` nearest to T = `t` as a scatter chart by level; None without one.
+fn level_chart(dir: &Path, t: f64, what: &str) -> Result<Option<Chart>, Error> {
+    let pvd = dir.join("snapshots.pvd");
+    let Ok(text) = std::fs::read_to_string(&pvd) else {
+        return Ok(None);
+    };
+    let entries: Vec<(f64, String)> = text
+        .lines()
+        .filter_map(|l| {
+            let attr = |name: &str| {
+                let start = l.find(&format!("{name}=\""))? + name.len() + 2;
+                let end = start + l[start..].find('"')?;
+                Some(l[start..end].to_string())
+            };
+            Some((attr("timestep")?.parse().ok()?, attr("file")?))
+        })
+        .collect();
+    // T of the case: the probes give T against t
+    let tt = series(dir, "t")?;
+    let Some(&(t_last_scaled, t_last)) = tt.last() else {
+        return Ok(None);
+    };
+    let factor = if t_last > 0.0 {
+        t_last_scaled / t_last
+    } else {
+        1.0
+    };
+    let Some((time, file)) = entries.iter().min_by(|a, b| {
+        (a.0 * factor - t)
+            .abs()
+            .total_cmp(&(b.0 * factor - t).abs())
+    }) else {
+        return Ok(None);
+    };
+    let set = crate::io::vtk_xml::read(&dir.join(file))?;
+    let get = |name: &str| set.arrays.iter().find(|a| a.name == name);
+    let (Some(wall), Some(level)) = (get("wall"), get("level")) else {
+        return Ok(None);
+    };
+    let mut chart = Chart::new(
+        format!("{what}, T = {:.2}", time * factor),
+        "x (m)",
+        "y (m)",
+    );
+    chart.equal_aspect = true;
+    for l in 0..=2u32 {
+        let pts: Vec<(f64, f64)> = (0..set.points.len())
+            .filter(|&a| wall.values[a] == 0.0 && level.values[a] as u32 == l)
+            .map(|a| (set.points[a][0], set.points[a][1]))
+            .collect();
+        chart.series.push(
+            Series::points(format!("level {l} ({})", pts.len()), pts)
+                .with_color(l as usize)
+                .with_style(Style::Points(if l == 0 { 3 } else { 1 })),
+        );
+    }
+    let walls: Vec<(f64, f64)> = (0..set.points.len())
+        .filter(|&a| wall.values[a] != 0.0)
+        .map(|a| (set.points[a][0], set.points[a][1]))
+        .collect();
+    chart.series.push(
+        Series::points("", walls)
+            .with_color(7)
+            .with_style(Style::Points(1)),
+    );
+    Ok(Some(chart))
+}

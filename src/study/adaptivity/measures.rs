@@ -1,0 +1,175 @@
+//! What `study adaptivity` measures on each run (docs/adaptivity.md § Criterion-driven
+//! refinement): the surge front Z(T) at fixed times, the first impact and the plateau of the
+//! wall pressure P1, the mechanical energy, and the cost. Read from a run directory's
+//! `probes.csv`, `summary.json` and snapshots.
+
+use crate::error::Error;
+use crate::solver::figures::{
+    BUCHNER, IMPACT_THRESHOLD, KOSHIZUKA_OKA, PLATEAU, first_above, interpolate, mean_over,
+    parse_data,
+};
+use serde::Serialize;
+use std::path::Path;
+
+/// Times (in the case's T scaling) of the gated front measures: the front reaches the right
+/// wall of the Colagrossi tank at T ≈ 2.5, so later fronts say nothing.
+pub const FRONT_TIMES: [f64; 3] = [1.0, 1.5, 2.0];
+
+/// The measures of one run (dimensionless, in the case's scalings); `None` where the run has
+/// no such quantity (no probe, ended earlier).
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Measures {
+    /// Z = x_front/L at [`FRONT_TIMES`].
+    pub front: Vec<Option<f64>>,
+    /// Z at the Koshizuka–Oka times T ≥ 1 (cases in their scaling, T = t√(2g/L)), with the
+    /// experiment's Z beside it.
+    pub front_ko: Vec<(f64, Option<f64>, f64)>,
+    /// First T with P1 > [`IMPACT_THRESHOLD`].
+    pub impact: Option<f64>,
+    /// Mean of P1 over [`PLATEAU`].
+    pub plateau: Option<f64>,
+    /// ∫ P1 dT over [`PLATEAU`].
+    pub impulse: Option<f64>,
+    /// E(end)/E(0) − 1 of the fluid's mechanical energy Σ m (|v|²/2 + g y).
+    pub energy_change: Option<f64>,
+    /// Σ over steps of the particles (fluid and wall) in the step.
+    pub particle_steps: f64,
+    /// Σ over steps of the fluid particles.
+    pub fluid_particle_steps: f64,
+    /// Steps.
+    pub steps: f64,
+    /// Fluid particles at the start.
+    pub fluid_start: f64,
+    /// Largest fluid count.
+    pub fluid_max: f64,
+    /// Wall time of the run (s).
+    pub wall_time: f64,
+}
+
+/// The probes.csv series `name` against T.
+pub fn series(dir: &Path, name: &str) -> Result<Vec<(f64, f64)>, Error> {
+    let path = dir.join("probes.csv");
+    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n);
+    let (Some(t), Some(c)) = (col("T"), col(name)) else {
+        return Ok(vec![]);
+    };
+    Ok(lines
+        .filter_map(|l| {
+            let v: Vec<f64> = l.split(',').filter_map(|s| s.parse().ok()).collect();
+            Some((*v.get(t)?, *v.get(c)?))
+        })
+        .collect())
+}
+
+fn number(v: &serde_json::Value, path: &[&str]) -> f64 {
+    let mut v = v;
+    for k in path {
+        v = &v[*k];
+    }
+    v.as_f64().unwrap_or(f64::NAN)
+}
+
+/// Measure a completed run in `dir` (`ko`: compare the front with Koshizuka & Oka).
+pub fn measure(dir: &Path, gravity: f64, ko: bool) -> Result<Measures, Error> {
+    let front = series(dir, "front_scaled")?;
+    let p1 = series(dir, "P_P1")?;
+    let path = dir.join("summary.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    let s: serde_json::Value = serde_json::from_str(&text).map_err(|e| Error::Parse {
+        path: path.clone(),
+        line: 0,
+        column: String::new(),
+        message: e.to_string(),
+    })?;
+    let mut m = Measures {
+        front: FRONT_TIMES
+            .iter()
+            .map(|&t| interpolate(&front, t))
+            .collect(),
+        particle_steps: number(&s, &["particle_steps"]),
+        fluid_particle_steps: number(&s, &["fluid_particle_steps"]),
+        steps: number(&s, &["steps"]),
+        fluid_start: number(&s, &["fluid_count", "start"]),
+        fluid_max: number(&s, &["fluid_count", "max"]),
+        wall_time: number(&s, &["wall_time"]),
+        energy_change: energy_change(dir, gravity)?,
+        ..Default::default()
+    };
+    if ko {
+        m.front_ko = parse_data(KOSHIZUKA_OKA)
+            .into_iter()
+            .filter(|p| p.0 >= 1.0)
+            .map(|(t, z)| (t, interpolate(&front, t), z))
+            .collect();
+    }
+    if !p1.is_empty() {
+        m.impact = first_above(&p1, IMPACT_THRESHOLD);
+        m.plateau = mean_over(&p1, PLATEAU);
+        m.impulse = m.plateau.map(|p| p * (PLATEAU.1 - PLATEAU.0));
+    }
+    Ok(m)
+}
+
+/// The experiment's values of the P1 measures (Buchner 2002).
+pub fn experiment_p1() -> (Option<f64>, Option<f64>) {
+    let mut exp = parse_data(BUCHNER);
+    exp.sort_by(|a, b| a.0.total_cmp(&b.0));
+    (
+        first_above(&exp, IMPACT_THRESHOLD),
+        mean_over(&exp, PLATEAU),
+    )
+}
+
+/// Mechanical energy Σ m (|v|²/2 + g y) of the fluid in one snapshot (per unit depth in 2D).
+pub fn energy(path: &Path, gravity: f64) -> Result<f64, Error> {
+    let set = crate::io::vtk_xml::read(path)?;
+    let get = |name: &str| set.arrays.iter().find(|a| a.name == name);
+    let (Some(wall), Some(mass)) = (get("wall"), get("mass")) else {
+        return Err(Error::InvalidInput(format!(
+            "{}: no `wall`/`mass` arrays",
+            path.display()
+        )));
+    };
+    let vel: Vec<&crate::io::points::Array> =
+        ["vx", "vy", "vz"].iter().filter_map(|n| get(n)).collect();
+    let vertical = vel.len() - 1;
+    let mut e = 0.0;
+    for a in 0..set.points.len() {
+        if wall.values[a] != 0.0 {
+            continue;
+        }
+        let v2: f64 = vel.iter().map(|c| c.values[a] * c.values[a]).sum();
+        e += mass.values[a] * (0.5 * v2 + gravity * set.points[a][vertical]);
+    }
+    Ok(e)
+}
+
+/// Relative change of the mechanical energy between the first and the last snapshot.
+fn energy_change(dir: &Path, gravity: f64) -> Result<Option<f64>, Error> {
+    let mut snaps: Vec<_> = std::fs::read_dir(dir)
+        .map_err(|e| Error::io(dir, e))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("snapshot_0") && n.ends_with(".vtu"))
+        })
+        .collect();
+    snaps.sort();
+    let (Some(first), Some(last)) = (snaps.first(), snaps.last()) else {
+        return Ok(None);
+    };
+    let (e0, e1) = (energy(first, gravity)?, energy(last, gravity)?);
+    Ok(Some(e1 / e0 - 1.0))
+}
+
+/// |x − reference| / |reference|.
+pub fn relative_error(x: Option<f64>, reference: Option<f64>) -> Option<f64> {
+    match (x, reference) {
+        (Some(x), Some(r)) if r != 0.0 => Some((x - r).abs() / r.abs()),
+        _ => None,
+    }
+}

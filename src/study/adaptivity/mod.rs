@@ -1,0 +1,289 @@
+//! `sphmoments study adaptivity`: does criterion-driven refinement pay? The bursting dam at a
+//! base resolution with the moments criterion splitting particles down to m₀/16
+//! (`cases/dambreak_colagrossi_2d_adaptive.toml`), against uniform runs at the base, twice and
+//! four times its resolution (the last is the reference, the resolution of the finest
+//! particles), a uniform run of equal cost, and two controls at the adaptive run's budget
+//! (the band nearest to the free surface, a random set; [`crate::solver::adaptivity::controls`]).
+//!
+//! Every run writes into its own directory under the output directory together with the case it
+//! ran (`study_case.toml`); a directory whose case is unchanged and whose run completed is
+//! reused, so an interrupted study continues where it stopped. The measures and the cost
+//! ([`measures`]) go into a table, the figures ([`figures`]) and a report section.
+
+pub mod figures;
+pub mod measures;
+mod table;
+
+use crate::case::{AdaptivitySpec, Case, Trigger};
+use crate::error::Error;
+use crate::report::Section;
+use crate::solver::{RunOptions, run_case};
+use measures::Measures;
+use std::path::{Path, PathBuf};
+
+/// The adaptive Colagrossi case, compiled in.
+pub const COLAGROSSI_ADAPTIVE: &str =
+    include_str!("../../../cases/dambreak_colagrossi_2d_adaptive.toml");
+/// The adaptive Koshizuka–Oka case, compiled in.
+pub const KOSHIZUKA_ADAPTIVE: &str =
+    include_str!("../../../cases/dambreak_koshizuka_2d_adaptive.toml");
+
+/// Which bursting dam.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Flow {
+    /// Colagrossi & Landrini (2003), the paper's Sec. III-D: fronts and the pressure at P1.
+    Colagrossi,
+    /// Koshizuka & Oka (1996): fronts against the experiment.
+    Koshizuka,
+}
+
+/// Options of the study.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// The flow.
+    pub flow: Flow,
+    /// Base resolution H/dx (the case's 25 by default; 10 with `--quick`).
+    pub base_resolution: f64,
+    /// End time in the case's T scaling (Colagrossi: 5.5, past the plateau 3.2 ≤ T ≤ 5.3; the
+    /// uniform H/dx = 100 run loses a particle through the floor at T = 5.52, see
+    /// docs/adaptivity.md). None: the case's own end time.
+    pub end_time: Option<f64>,
+    /// Progress bars of the runs.
+    pub progress: bool,
+}
+
+impl Options {
+    /// Full size (base H/dx = 25, reference 100) or `quick` (base 10, reference 40).
+    pub fn new(flow: Flow, quick: bool) -> Self {
+        Self {
+            flow,
+            base_resolution: if quick { 10.0 } else { 25.0 },
+            end_time: (flow == Flow::Colagrossi).then_some(5.5),
+            progress: true,
+        }
+    }
+}
+
+/// What a run is, in the comparison.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Role {
+    /// Uniform at H/dx (the base, 2× and 4× base; 4× is the reference).
+    Uniform(f64),
+    /// Criterion-driven.
+    Adaptive,
+    /// Uniform with the adaptive run's particle-steps.
+    EqualCost(f64),
+    /// Band control with the refined mass fraction.
+    Band(f64),
+    /// Random control with the refined mass fraction.
+    Random(f64),
+}
+
+/// One finished run.
+#[derive(Clone, Debug)]
+pub struct Run {
+    /// Directory name.
+    pub name: String,
+    /// Its part in the comparison.
+    pub role: Role,
+    /// Output directory.
+    pub dir: PathBuf,
+    /// What was measured.
+    pub measures: Measures,
+}
+
+/// The study's runs, reference first.
+#[derive(Clone, Debug)]
+pub struct Study {
+    /// The flow.
+    pub flow: Flow,
+    /// Base resolution H/dx.
+    pub base: f64,
+    /// Runs: uniform base, 2× and 4× (reference), adaptive, equal cost, band, random.
+    pub runs: Vec<Run>,
+}
+
+impl Study {
+    /// The reference run (uniform at 4× base).
+    pub fn reference(&self) -> &Run {
+        self.find(|r| r == Role::Uniform(4.0 * self.base))
+            .expect("the reference is always run")
+    }
+
+    /// The first run whose role matches.
+    pub fn find(&self, f: impl Fn(Role) -> bool) -> Option<&Run> {
+        self.runs.iter().find(|r| f(r.role))
+    }
+}
+
+fn base_case(flow: Flow) -> Result<Case, Error> {
+    let (text, path) = match flow {
+        Flow::Colagrossi => (
+            COLAGROSSI_ADAPTIVE,
+            "cases/dambreak_colagrossi_2d_adaptive.toml",
+        ),
+        Flow::Koshizuka => (
+            KOSHIZUKA_ADAPTIVE,
+            "cases/dambreak_koshizuka_2d_adaptive.toml",
+        ),
+    };
+    Case::parse(text, Path::new(path))
+}
+
+/// The case of one run: the adaptive case at `resolution`, to the study's end time, with
+/// `adaptivity` (None: uniform).
+fn variant(
+    base: &Case,
+    options: &Options,
+    resolution: f64,
+    adaptivity: Option<AdaptivitySpec>,
+) -> Result<Case, Error> {
+    let f = &base.file;
+    let end = options
+        .end_time
+        .map(|t| t / (f.scaling.time_factor * f.fluid.gravity / f.scaling.length).sqrt());
+    let mut case = base.clone().with_overrides(Some(resolution), end, None)?;
+    if adaptivity.is_none() {
+        // the uniform runs are the plain case
+        case.file.name = case.file.name.trim_end_matches("_adaptive").to_string();
+    }
+    case.file.adaptivity = adaptivity;
+    Ok(case)
+}
+
+/// Run `case` into `out/name`, or reuse a completed run of the same case there.
+fn run_one(
+    out: &Path,
+    name: &str,
+    role: Role,
+    case: &Case,
+    options: &Options,
+) -> Result<Run, Error> {
+    let dir = out.join(name);
+    let key = dir.join("study_case.toml");
+    let text = case.to_toml();
+    let done = std::fs::read_to_string(&key).is_ok_and(|k| k == text)
+        && std::fs::read_to_string(dir.join("summary.json"))
+            .is_ok_and(|s| s.contains("\"status\": \"completed\""));
+    if done {
+        eprintln!("{name}: reusing the completed run in {}", dir.display());
+    } else {
+        eprintln!("{name}: running …");
+        let _ = std::fs::remove_file(&key);
+        let summary = run_case(
+            case,
+            &RunOptions {
+                out: dir.clone(),
+                progress: options.progress,
+                figures: false,
+                ..Default::default()
+            },
+        )?;
+        if summary.status != "completed" {
+            return Err(Error::Simulation(format!(
+                "{name} stopped at t = {} s ({})",
+                summary.time, summary.status
+            )));
+        }
+        crate::io::atomic_write(&key, |w| std::io::Write::write_all(w, text.as_bytes()))?;
+    }
+    let ko = case.file.scaling.time_factor == 2.0;
+    let measures = measures::measure(&dir, case.file.fluid.gravity, ko)?;
+    Ok(Run {
+        name: name.to_string(),
+        role,
+        dir,
+        measures,
+    })
+}
+
+/// Refined mass fraction f that gives the controls the adaptive run's mean fluid count, with
+/// every refined particle at the finest level: N̄/N₀ = 1 + (n − 1) f, n = m₀/m_finest.
+pub fn budget(adaptive: &Measures, finest_mass: f64) -> f64 {
+    let mean = adaptive.fluid_particle_steps / adaptive.steps.max(1.0);
+    let ratio = mean / adaptive.fluid_start.max(1.0);
+    ((ratio - 1.0) / (1.0 / finest_mass - 1.0)).clamp(1e-3, 1.0)
+}
+
+/// H/dx of the uniform run whose particle-steps match `target`, from the power law through
+/// the two uniform runs that bracket it (rounded to a whole H/dx).
+pub fn equal_cost_resolution(uniform: &[(f64, f64)], target: f64) -> f64 {
+    let mut pts = uniform.to_vec();
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let pair = pts
+        .windows(2)
+        .find(|w| target <= w[1].1)
+        .unwrap_or(&pts[pts.len() - 2..]);
+    let (r0, c0, r1, c1) = (pair[0].0, pair[0].1, pair[1].0, pair[1].1);
+    let slope = (c1 / c0).ln() / (r1 / r0).ln();
+    (r0 * (target / c0).powf(1.0 / slope)).round().max(1.0)
+}
+
+/// Run (or reuse) every run of the study into `out` and measure them.
+pub fn run(out: &Path, options: &Options) -> Result<Study, Error> {
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let base = base_case(options.flow)?;
+    let spec = base
+        .file
+        .adaptivity
+        .clone()
+        .ok_or_else(|| Error::InvalidInput("the adaptive case has no [adaptivity]".into()))?;
+    let r = options.base_resolution;
+    let mut runs = Vec::new();
+    for k in [1.0, 2.0, 4.0] {
+        let case = variant(&base, options, k * r, None)?;
+        let name = format!("uniform_{}", k * r);
+        runs.push(run_one(out, &name, Role::Uniform(k * r), &case, options)?);
+    }
+    let case = variant(&base, options, r, Some(spec.clone()))?;
+    let adaptive = run_one(out, "adaptive", Role::Adaptive, &case, options)?;
+    let f = budget(&adaptive.measures, spec.finest_mass);
+    let costs: Vec<(f64, f64)> = runs
+        .iter()
+        .map(|run| match run.role {
+            Role::Uniform(res) => (res, run.measures.particle_steps),
+            _ => unreachable!(),
+        })
+        .collect();
+    let r_eq = equal_cost_resolution(&costs, adaptive.measures.particle_steps);
+    runs.push(adaptive);
+    let case = variant(&base, options, r_eq, None)?;
+    let name = format!("equal_cost_{r_eq}");
+    runs.push(run_one(out, &name, Role::EqualCost(r_eq), &case, options)?);
+    for (trigger, name, role) in [
+        (Trigger::SurfaceBand, "control_band", Role::Band(f)),
+        (Trigger::Random, "control_random", Role::Random(f)),
+    ] {
+        let control = AdaptivitySpec {
+            trigger,
+            refined_fraction: Some(f),
+            ..spec.clone()
+        };
+        let case = variant(&base, options, r, Some(control))?;
+        runs.push(run_one(out, name, role, &case, options)?);
+    }
+    Ok(Study {
+        flow: options.flow,
+        base: r,
+        runs,
+    })
+}
+
+/// Run the study, draw its figures and write `report.md`/`report.html` into `out`; returns
+/// the report section.
+pub fn run_and_report(out: &Path, options: &Options) -> Result<Section, Error> {
+    let study = run(out, options)?;
+    let mut section = table::section(&study);
+    section.figures = figures::write_all(&study, out)?;
+    for (path, _) in &mut section.figures {
+        if let Ok(rel) = path.strip_prefix(out) {
+            *path = rel.to_path_buf();
+        }
+    }
+    crate::report::write(
+        out,
+        "sphmoments study adaptivity",
+        std::slice::from_ref(&section),
+    )?;
+    Ok(section)
+}
