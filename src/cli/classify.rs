@@ -62,12 +62,12 @@ fn run_dim<const D: usize>(args: &Args) -> anyhow::Result<()> {
     };
     let diag = input.diagnostics(false)?;
     let c = criterion::classify(
-        &input.positions,
+        &input.set.positions,
         &diag,
         input.kernel.support_radius(),
         &params,
     )?;
-    let mut table = diag.to_table(&input.positions);
+    let mut table = diag.to_table(&input.set.positions);
     for (name, values) in c.columns() {
         let column = match values {
             ColumnValues::Flag(v) => Column::U32(v.iter().map(|&b| u32::from(b)).collect()),

@@ -1,7 +1,7 @@
 //! `sphmoments generate`: a particle arrangement written as a CSV file with a `volume` column.
 
 use super::usage;
-use crate::generators::{Arrangement, FreeSurface, LatticeKind, ParticleSet, Spec};
+use crate::generators::{FreeSurface, Options, ParticleSet, Spec, options};
 use std::path::PathBuf;
 
 /// Arrangement names on the command line.
@@ -109,79 +109,37 @@ fn spec(a: &Args) -> anyhow::Result<Spec> {
             a.extent.len()
         )));
     }
+    if let Some(b) = &a.perturb_region
+        && b.len() != 2 * a.dim
+    {
+        return Err(usage(format!(
+            "--perturb-region needs {} values (two corners), got {}",
+            2 * a.dim,
+            b.len()
+        )));
+    }
     let arrangement = match a.arrangement {
-        ArrangementName::Cartesian => Arrangement::Lattice(LatticeKind::Cartesian),
-        ArrangementName::Hexagonal => Arrangement::Lattice(LatticeKind::Hexagonal),
-        ArrangementName::Fcc => Arrangement::Lattice(LatticeKind::Fcc),
-        ArrangementName::Jittered => Arrangement::Jittered { fraction: a.jitter },
-        ArrangementName::Poisson => Arrangement::Poisson {
-            min_dist: a.min_dist.unwrap_or(0.8 * a.dx),
-        },
+        ArrangementName::Cartesian => options::ArrangementName::Cartesian,
+        ArrangementName::Hexagonal => options::ArrangementName::Hexagonal,
+        ArrangementName::Fcc => options::ArrangementName::Fcc,
+        ArrangementName::Jittered => options::ArrangementName::Jittered,
+        ArrangementName::Poisson => options::ArrangementName::Poisson,
     };
-    let mut spec = Spec::new(arrangement, a.dx, a.extent.clone(), a.seed);
-    let min_dist = a.add_min_dist.unwrap_or(0.5 * a.dx);
-    spec.two_resolution = a.two_resolution;
-    spec.remove_fraction = a.remove_fraction;
-    spec.add_fraction = a.add_fraction.map(|f| (f, min_dist));
-    if let Some(b) = &a.perturb_region {
-        if b.len() != 2 * a.dim {
-            return Err(usage(format!(
-                "--perturb-region needs {} values (two corners), got {}",
-                2 * a.dim,
-                b.len()
-            )));
-        }
-        spec.perturb_region = Some((b[..a.dim].to_vec(), b[a.dim..].to_vec(), min_dist));
-    }
+    let mut free_surface = Vec::new();
     for s in &a.free_surface {
-        spec.free_surface.push(parse_free_surface(s)?);
+        free_surface.push(FreeSurface::parse(s).map_err(|e| usage(format!("--free-surface {e}")))?);
     }
-    Ok(spec)
-}
-
-/// Parse `kind:ARG[:ARG]` of --free-surface.
-fn parse_free_surface(s: &str) -> anyhow::Result<FreeSurface> {
-    let parts: Vec<&str> = s.split(':').collect();
-    let bad = || {
-        usage(format!(
-            "--free-surface `{s}`: expected plane:P:N, ball:C:R, hole:C:R, block:LO:HI or film:AXIS:LAYERS"
-        ))
+    let options = Options {
+        seed: a.seed,
+        jitter: a.jitter,
+        min_dist: a.min_dist,
+        two_resolution: a.two_resolution,
+        free_surface,
+        perturb_region: a.perturb_region.clone(),
+        remove_fraction: a.remove_fraction,
+        add_fraction: a.add_fraction,
+        add_min_dist: a.add_min_dist,
+        ..Options::new(arrangement, a.dim, a.dx, a.extent.clone())
     };
-    if parts.len() != 3 {
-        return Err(bad());
-    }
-    let list = |t: &str| -> anyhow::Result<Vec<f64>> {
-        t.split(',')
-            .map(|v| v.trim().parse::<f64>().map_err(|_| bad()))
-            .collect()
-    };
-    let number = |t: &str| t.trim().parse::<f64>().map_err(|_| bad());
-    Ok(match parts[0] {
-        "plane" => FreeSurface::Plane {
-            point: list(parts[1])?,
-            normal: list(parts[2])?,
-        },
-        "ball" => FreeSurface::Ball {
-            centre: list(parts[1])?,
-            radius: number(parts[2])?,
-        },
-        "hole" => FreeSurface::Hole {
-            centre: list(parts[1])?,
-            radius: number(parts[2])?,
-        },
-        "block" => FreeSurface::Block {
-            lo: list(parts[1])?,
-            hi: list(parts[2])?,
-        },
-        "film" => FreeSurface::Film {
-            axis: match parts[1] {
-                "x" => 0,
-                "y" => 1,
-                "z" => 2,
-                _ => return Err(bad()),
-            },
-            layers: parts[2].trim().parse().map_err(|_| bad())?,
-        },
-        _ => return Err(bad()),
-    })
+    Ok(options.spec()?)
 }

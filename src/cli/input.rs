@@ -3,6 +3,9 @@
 use super::usage;
 use crate::io::{self, Column, Table, TableView, VolumeSource};
 use crate::kernel::{Kernel, KernelKind};
+use crate::moments::MomentsInput;
+use crate::neighbors::periodic::{self, PeriodicAxis};
+use crate::neighbors::resolution::{self, Check};
 use std::path::{Path, PathBuf};
 
 /// Input file, dimension, kernel, support radius and volumes.
@@ -90,52 +93,20 @@ pub struct InputArgs {
     pub force: bool,
 }
 
-/// Largest estimated neighbour count per particle accepted without --force, per dimension.
-pub fn neighbour_limit(dim: usize) -> f64 {
-    if dim == 2 { 1e3 } else { 1e4 }
-}
-
 /// Particles loaded and checked.
 pub struct Loaded<const D: usize> {
-    pub positions: Vec<[f64; D]>,
-    pub volumes: Vec<f64>,
+    /// The main rows (output), the boundary particles and periodic images, the support radii.
+    pub set: MomentsInput<D>,
+    /// The main rows' carried-through columns.
     pub extra: Table,
+    /// The kernel with the set's (median) support radius.
     pub kernel: Kernel<D>,
-    /// Boundary particles (positions, volumes), appended after the main rows for the moments.
-    pub boundary: (Vec<[f64; D]>, Vec<f64>),
-    /// Support radius per particle (main rows, then boundary) with --smoothing-length-from.
-    pub support: Option<Vec<f64>>,
 }
 
 impl<const D: usize> Loaded<D> {
     /// Moments diagnostics of the main rows, with the boundary particles completing the supports.
     pub fn diagnostics(&self, cheap: bool) -> anyhow::Result<crate::moments::Diagnostics> {
-        if let Some(h) = &self.support {
-            let n = self.positions.len();
-            let mut pos = self.positions.clone();
-            pos.extend_from_slice(&self.boundary.0);
-            let mut vol = self.volumes.clone();
-            vol.extend_from_slice(&self.boundary.1);
-            let mut d = crate::moments::compute_variable(&pos, &vol, h, self.kernel.kind(), cheap)?;
-            d.truncate(n);
-            return Ok(d);
-        }
-        if self.boundary.0.is_empty() {
-            return Ok(crate::moments::compute(
-                &self.positions,
-                &self.volumes,
-                &self.kernel,
-                cheap,
-            )?);
-        }
-        let n = self.positions.len();
-        let mut pos = self.positions.clone();
-        pos.extend_from_slice(&self.boundary.0);
-        let mut vol = self.volumes.clone();
-        vol.extend_from_slice(&self.boundary.1);
-        let mut d = crate::moments::compute(&pos, &vol, &self.kernel, cheap)?;
-        d.truncate(n);
-        Ok(d)
+        Ok(self.set.diagnostics(cheap)?)
     }
 }
 
@@ -237,51 +208,22 @@ impl InputArgs {
             boundary.0.extend(b.positions);
             boundary.1.extend(v);
         }
-        let mut support = support.map(|mut h| {
-            h.extend(boundary_support);
-            h
-        });
-        self.add_periodic_images(
-            &positions,
-            &volumes,
-            &mut boundary,
-            &mut support,
-            kernel.support_radius(),
-        )?;
-        // the resolution check and the criterion use the median support radius
-        let kernel = match &support {
-            Some(h) => {
-                let mut sorted = h.clone();
-                sorted.sort_by(f64::total_cmp);
-                let median = sorted.get(sorted.len() / 2).copied().unwrap_or(1.0);
-                Kernel::<D>::new(self.kernel, median)?
-            }
-            None => kernel,
+        let mut set = match support {
+            Some(h) => MomentsInput::with_support(positions, volumes, kernel.kind(), h)?,
+            None => MomentsInput::new(positions, volumes, kernel.kind(), kernel.support_radius())?,
         };
-        self.check_resolution(&positions, kernel.support_radius())?;
-        Ok(Loaded {
-            positions,
-            volumes,
-            extra,
-            kernel,
-            boundary,
-            support,
-        })
+        let boundary_support = set.support.is_some().then_some(boundary_support.as_slice());
+        set.add_boundary(&boundary.0, &boundary.1, boundary_support)?;
+        set.add_periodic_images(&self.periodic_axes::<D>()?)
+            .map_err(|e| usage(format!("--periodic: {e}")))?;
+        // the resolution check and the criterion use the median support radius
+        let kernel = set.kernel()?;
+        self.check_resolution(&set.positions, kernel.support_radius())?;
+        Ok(Loaded { set, extra, kernel })
     }
 
-    /// Periodic images of the main and boundary particles within h of a periodic domain's ends,
-    /// appended to the boundary particles (so they complete the supports and are not output).
-    fn add_periodic_images<const D: usize>(
-        &self,
-        positions: &[[f64; D]],
-        volumes: &[f64],
-        boundary: &mut (Vec<[f64; D]>, Vec<f64>),
-        support: &mut Option<Vec<f64>>,
-        h: f64,
-    ) -> anyhow::Result<()> {
-        if self.periodic.is_empty() && self.domain.is_empty() {
-            return Ok(());
-        }
+    /// The --periodic axes with their --domain.
+    fn periodic_axes<const D: usize>(&self) -> anyhow::Result<Vec<PeriodicAxis>> {
         if self.periodic.len() != self.domain.len() {
             return Err(usage(format!(
                 "--periodic names {} axes but {} --domain MIN,MAX were given (one per axis)",
@@ -291,17 +233,8 @@ impl InputArgs {
         }
         let mut axes = Vec::new();
         for (axis, range) in self.periodic.iter().zip(&self.domain) {
-            let k = match axis.trim() {
-                "x" => 0,
-                "y" => 1,
-                "z" if D == 3 => 2,
-                other => {
-                    return Err(usage(format!(
-                        "--periodic: `{other}` is not an axis of {D}D data (x, y{})",
-                        if D == 3 { ", z" } else { "" }
-                    )));
-                }
-            };
+            let axis =
+                periodic::axis_index::<D>(axis).map_err(|e| usage(format!("--periodic: {e}")))?;
             let bounds: Vec<f64> = range
                 .split(',')
                 .map(|v| v.trim().parse::<f64>())
@@ -310,24 +243,9 @@ impl InputArgs {
             let [min, max] = bounds[..] else {
                 return Err(usage(format!("--domain needs MIN,MAX, got `{range}`")));
             };
-            axes.push(crate::neighbors::periodic::PeriodicAxis { axis: k, min, max });
+            axes.push(PeriodicAxis { axis, min, max });
         }
-        let pos: Vec<[f64; D]> = positions.iter().chain(&boundary.0).copied().collect();
-        let vol: Vec<f64> = volumes.iter().chain(&boundary.1).copied().collect();
-        let reach = support
-            .as_ref()
-            .map_or(h, |v| v.iter().copied().fold(h, f64::max));
-        let images = crate::neighbors::periodic::images(&pos, &axes, reach)
-            .map_err(|e| usage(format!("--periodic: {e}")))?;
-        for (src, x) in images {
-            boundary.0.push(x);
-            boundary.1.push(vol[src]);
-            if let Some(v) = support.as_mut() {
-                let hs = v[src];
-                v.push(hs);
-            }
-        }
-        Ok(())
+        Ok(axes)
     }
 
     /// h_a = F·h_s,a from the --smoothing-length-from array of a file (None without the flag).
@@ -383,26 +301,16 @@ impl InputArgs {
         positions: &[[f64; D]],
         h: f64,
     ) -> anyhow::Result<()> {
-        let Some(r) = crate::neighbors::resolution::estimate(positions, h)? else {
-            return Ok(());
-        };
-        let what = format!(
-            "h = {h} with a particle spacing of about {:.4}: {:.0} spacings per support, about \
-             {:.2e} neighbours per particle (SPH uses 2–4 spacings, 10–300 neighbours)",
-            r.spacing, r.spacings_per_support, r.neighbours
-        );
-        if r.neighbours > neighbour_limit(D) && !self.force {
-            let hint = if r.spacings_per_support > 300.0 {
-                "; is h in mm (or the positions in m)?"
-            } else {
-                "; is h in the unit of the positions?"
-            };
-            return Err(usage(format!("{what}{hint} Pass --force to run anyway")));
+        match resolution::check(positions, h)? {
+            Some(Check::TooMany(m)) if !self.force => {
+                Err(usage(format!("{m} Pass --force to run anyway")))
+            }
+            Some(Check::TooFew(m)) => {
+                eprintln!("warning: {m}");
+                Ok(())
+            }
+            _ => Ok(()),
         }
-        if r.neighbours < 4.0 {
-            eprintln!("warning: {what}; the moments will be far from the identity");
-        }
-        Ok(())
     }
 }
 
@@ -417,33 +325,28 @@ pub fn write_output_view<'a, const D: usize>(
     check_extension(path)?;
     table.extend_from(extra);
     let skipped = io::write_view(path, positions, &table)?;
-    if !skipped.is_empty() {
-        eprintln!(
-            "note: text columns left out of {} (not numbers): {}",
-            path.display(),
-            skipped.join(", ")
-        );
-    }
+    note_skipped(path, &skipped);
     Ok(())
 }
 
 /// Append the carried-through columns and write `table` to `path` (format by extension); the
 /// positions for .vtu are taken from the table's x, y[, z] columns.
 pub fn write_output(path: &Path, table: Table, extra: Table) -> anyhow::Result<()> {
-    let axis = |name: &str| match table.get(name) {
-        Some(Column::F64(v)) => Some(v.as_slice()),
-        _ => None,
-    };
-    match (axis("x"), axis("y"), axis("z")) {
-        (Some(x), Some(y), Some(z)) => {
-            let pos: Vec<[f64; 3]> = (0..x.len()).map(|i| [x[i], y[i], z[i]]).collect();
-            write_output_view(path, &pos, table.view(), &extra)
-        }
-        (Some(x), Some(y), None) => {
-            let pos: Vec<[f64; 2]> = x.iter().zip(y).map(|(&x, &y)| [x, y]).collect();
-            write_output_view(path, &pos, table.view(), &extra)
-        }
-        _ => write_output_view::<3>(path, &[], table.view(), &extra),
+    check_extension(path)?;
+    let mut view = table.view();
+    view.extend_from(&extra);
+    let skipped = io::write_table(path, &view)?;
+    note_skipped(path, &skipped);
+    Ok(())
+}
+
+fn note_skipped(path: &Path, skipped: &[String]) {
+    if !skipped.is_empty() {
+        eprintln!(
+            "note: text columns left out of {} (not numbers): {}",
+            path.display(),
+            skipped.join(", ")
+        );
     }
 }
 

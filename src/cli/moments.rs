@@ -27,8 +27,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 fn run_dim<const D: usize>(args: &Args) -> anyhow::Result<()> {
     let input = args.input.load::<D>()?;
     let diag = input.diagnostics(args.cheap)?;
-    let table = diag.table_view(&input.positions);
-    write_output_view(&args.output, &input.positions, table, &input.extra)?;
+    let table = diag.table_view(&input.set.positions);
+    write_output_view(&args.output, &input.set.positions, table, &input.extra)?;
     eprintln!("{} particles -> {}", diag.len(), args.output.display());
     Ok(())
 }

@@ -22,11 +22,13 @@
 
 mod lattice;
 mod modify;
+pub mod options;
 mod poisson;
 mod shape;
 mod spec;
 
 pub use lattice::{LatticeKind, cartesian, jitter, jittered, lattice, two_resolution};
+pub use options::{ArrangementName, Options};
 pub use poisson::poisson_disk;
 pub use shape::{Region, Shape};
 pub use spec::{Arrangement, FreeSurface, Spec};

@@ -10,12 +10,14 @@ pub mod csv;
 pub mod npz;
 pub mod points;
 pub mod progress;
+pub mod table;
 pub mod view;
 pub mod vtk_legacy;
 pub mod vtk_xml;
 pub mod vtu;
 
 pub use points::VolumeSource;
+pub use table::read_table;
 pub use view::{ColumnView, TableView};
 
 use crate::error::Error;
@@ -361,4 +363,31 @@ pub fn write_view<const D: usize>(
         }
     }
     Ok(skipped)
+}
+
+/// Write a table to `.csv`, `.vtu` or `.npz` by the file extension, atomically, taking the
+/// points of a `.vtu` from the table's float columns `x`, `y`[, `z`] (a table without them gets
+/// no points). Returns the names of text columns left out of `.vtu`/`.npz`.
+pub fn write_table(path: &Path, table: &TableView) -> Result<Vec<String>, Error> {
+    let axis = |name: &str| {
+        let i = table.names.iter().position(|n| n == name)?;
+        match table.columns[i] {
+            c @ (ColumnView::F64(_) | ColumnView::Strided { .. }) => Some(c),
+            _ => None,
+        }
+    };
+    let n = table.n_rows();
+    match (axis("x"), axis("y"), axis("z")) {
+        (Some(x), Some(y), Some(z)) => {
+            let pos: Vec<[f64; 3]> = (0..n)
+                .map(|i| [x.f64_at(i), y.f64_at(i), z.f64_at(i)])
+                .collect();
+            write_view(path, &pos, table)
+        }
+        (Some(x), Some(y), None) => {
+            let pos: Vec<[f64; 2]> = (0..n).map(|i| [x.f64_at(i), y.f64_at(i)]).collect();
+            write_view(path, &pos, table)
+        }
+        _ => write_view::<3>(path, &[], table),
+    }
 }

@@ -36,9 +36,11 @@
 //! assert_eq!(d.n_h[c], 24); // lattice points with i² + j² < 9
 //! ```
 
+pub mod input;
 mod pair_kernel;
 mod table;
 
+pub use input::MomentsInput;
 pub use pair_kernel::compute_variable;
 use pair_kernel::{PairKernel, Uniform, Variable};
 

@@ -14,6 +14,19 @@ pub struct PeriodicAxis {
     pub max: f64,
 }
 
+/// The index of an axis named `x`, `y` or (in 3D) `z`.
+pub fn axis_index<const D: usize>(name: &str) -> Result<usize, Error> {
+    match name.trim() {
+        "x" => Ok(0),
+        "y" => Ok(1),
+        "z" if D == 3 => Ok(2),
+        other => Err(Error::InvalidInput(format!(
+            "`{other}` is not an axis of {D}D data (x, y{})",
+            if D == 3 { ", z" } else { "" }
+        ))),
+    }
+}
+
 /// The images of `positions` (length) within `reach` (length, the largest support radius)
 /// outside the domain of every axis, axes in turn (so corners and edges get their images too).
 /// Returns (index of the original particle, image position). Errors when a particle lies outside

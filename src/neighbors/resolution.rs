@@ -79,6 +79,58 @@ pub fn estimate<const D: usize>(
     }))
 }
 
+/// Largest estimated neighbour count per particle accepted without forcing, per dimension
+/// (10³ in 2D, 10⁴ in 3D: more usually means h or the positions are in the wrong unit).
+pub fn neighbour_limit(dim: usize) -> f64 {
+    if dim == 2 { 1e3 } else { 1e4 }
+}
+
+/// What [`check`] found about a support radius.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Check {
+    /// Far more neighbours than SPH uses (above [`neighbour_limit`]): usually a unit mistake.
+    TooMany(String),
+    /// Fewer than 4 neighbours: the moments will be far from the identity.
+    TooFew(String),
+}
+
+impl Check {
+    /// The message, one line.
+    pub fn message(&self) -> &str {
+        match self {
+            Check::TooMany(m) | Check::TooFew(m) => m,
+        }
+    }
+}
+
+/// Compare the support radius `h` (length) with the estimated spacing of `positions` (length):
+/// `None` when h gives between 4 and [`neighbour_limit`] neighbours per particle (or the set has
+/// fewer than two distinct particles).
+pub fn check<const D: usize>(positions: &[[f64; D]], h: f64) -> Result<Option<Check>, Error> {
+    let Some(r) = estimate(positions, h)? else {
+        return Ok(None);
+    };
+    let what = format!(
+        "h = {h} with a particle spacing of about {:.4}: {:.0} spacings per support, about \
+         {:.2e} neighbours per particle (SPH uses 2–4 spacings, 10–300 neighbours)",
+        r.spacing, r.spacings_per_support, r.neighbours
+    );
+    if r.neighbours > neighbour_limit(D) {
+        let hint = if r.spacings_per_support > 300.0 {
+            "; is h in mm (or the positions in m)?"
+        } else {
+            "; is h in the unit of the positions?"
+        };
+        return Ok(Some(Check::TooMany(format!("{what}{hint}"))));
+    }
+    if r.neighbours < 4.0 {
+        return Ok(Some(Check::TooFew(format!(
+            "{what}; the moments will be far from the identity"
+        ))));
+    }
+    Ok(None)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
