@@ -1,0 +1,57 @@
+"""sphmoments: SPH interpolation moments matrix diagnostics and the adaptivity criterion.
+
+The functions call the sphmoments library (Rust) that the ``sphmoments`` command line calls,
+so their results equal the command line's output bit for bit.
+
+Conventions (see docs/python.md):
+
+* ``h`` is the kernel **support radius** (W = 0 for r >= h); a code whose support is F times
+  its smoothing length h_s passes ``smoothing_length=h_s, support_factor=F``.
+* All quantities are in one consistent unit system: positions and h in a length unit L,
+  volumes V = m/rho in L^d; the moments matrix is dimensionless.
+* Results are dicts of NumPy arrays named like the command line's CSV columns.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from . import _sphmoments
+from ._sphmoments import __version__, classify, generate, kernels, moments
+
+__all__ = ["classify", "generate", "kernels", "moments", "read", "write", "__version__"]
+
+
+def read(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
+    """Read the columns of a particle file, chosen by extension.
+
+    ``.csv``: one array per header field (float64 when every cell is a number, else str).
+    ``.vtu``/``.vtp``/``.vtk``: the points as ``x, y, z``, then every point-data array
+    (``NAME_0, NAME_1, ...`` for several components); a file whose arrays hold ``x`` and ``y``
+    already (sphmoments' own ``.vtu`` output) gets no separate point columns.
+    ``.npz``: every array, as ``numpy.load`` gives it.
+
+    Values are in the file's own units. Raises ``ValueError`` for a malformed file,
+    ``FileNotFoundError`` for a missing one.
+    """
+    if os.fspath(path).lower().endswith(".npz"):
+        if not os.path.exists(path):
+            raise FileNotFoundError(f"{os.fspath(path)}: No such file or directory")
+        with np.load(path) as archive:
+            return {name: archive[name] for name in archive.files}
+    return _sphmoments.read(os.fspath(path))
+
+
+def write(path: str | os.PathLike[str], columns: dict[str, object]) -> list[str]:
+    """Write columns to ``.csv``, ``.vtu`` (ParaView) or ``.npz`` by the extension, atomically.
+
+    ``columns`` maps names to 1-D arrays of equal length (integer and bool dtypes are written
+    as unsigned 32-bit counts, floats as float64 in shortest round-trip form, strings as text);
+    the ``matrix`` entry of a ``moments``/``classify`` result is left out (the ``m{i}{j}``
+    columns hold its entries). The points of a ``.vtu`` are the ``x, y[, z]`` columns, in the
+    length unit of the data. Returns the names of text columns left out of ``.vtu``/``.npz``
+    because they are not numbers.
+    """
+    return _sphmoments.write(os.fspath(path), dict(columns))

@@ -1,0 +1,73 @@
+"""Type stubs of sphmoments (the native functions live in sphmoments._sphmoments)."""
+
+import os
+from collections.abc import Mapping, Sequence
+from typing import Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+ArrayLike = npt.ArrayLike
+PathLike = Union[str, os.PathLike[str]]
+Boundary = Union[
+    Mapping[str, ArrayLike],
+    tuple[ArrayLike, ArrayLike],
+    tuple[ArrayLike, ArrayLike, ArrayLike],
+]
+
+def moments(
+    positions: ArrayLike,
+    volumes: Union[float, ArrayLike],
+    h: Union[float, ArrayLike, None] = None,
+    *,
+    kernel: str = "wendland-c2",
+    cheap: bool = False,
+    boundary: Boundary | None = None,
+    smoothing_length: Union[float, ArrayLike, None] = None,
+    support_factor: float | None = None,
+    periodic: Union[str, Sequence[str], None] = None,
+    domain: Sequence[tuple[float, float]] | None = None,
+    force: bool = False,
+    threads: int | None = None,
+) -> dict[str, np.ndarray]: ...
+def classify(
+    positions: ArrayLike,
+    volumes: Union[float, ArrayLike],
+    h: Union[float, ArrayLike, None] = None,
+    *,
+    kernel: str = "wendland-c2",
+    boundary: Boundary | None = None,
+    smoothing_length: Union[float, ArrayLike, None] = None,
+    support_factor: float | None = None,
+    periodic: Union[str, Sequence[str], None] = None,
+    domain: Sequence[tuple[float, float]] | None = None,
+    force: bool = False,
+    threads: int | None = None,
+    surface_method: str = "paper",
+    surface_drop: float | None = 0.2,
+    lambda_candidate: float | None = 0.8,
+    lambda_isolated: float | None = 0.2,
+    resolution_drop: float | None = 0.5,
+    coarsen_margin: float | None = 0.5,
+) -> dict[str, np.ndarray]: ...
+def kernels(dim: int = 2) -> dict[str, Union[list[str], np.ndarray]]: ...
+def generate(
+    arrangement: str,
+    dim: int,
+    dx: float,
+    extent: Sequence[float],
+    *,
+    seed: int = 1,
+    jitter: float = 0.25,
+    min_dist: float | None = None,
+    two_resolution: float | None = None,
+    free_surface: Sequence[str] = (),
+    perturb_region: Sequence[float] | None = None,
+    remove_fraction: float = 0.0,
+    add_fraction: float | None = None,
+    add_min_dist: float | None = None,
+) -> dict[str, np.ndarray]: ...
+def read(path: PathLike) -> dict[str, np.ndarray]: ...
+def write(path: PathLike, columns: Mapping[str, ArrayLike]) -> list[str]: ...

@@ -1,0 +1,88 @@
+//! `read` and `write`: particle files (CSV, VTK) as dicts of NumPy arrays.
+
+use crate::convert::table_to_dict;
+use crate::{to_py, value_error};
+use numpy::{AllowTypeChange, PyArrayLike1};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use sphmoments::io::{self, Column, Table};
+use std::path::PathBuf;
+
+/// The columns of a `.csv`, `.vtu`, `.vtp` or legacy `.vtk` file (`.npz` is read by the
+/// Python wrapper with `numpy.load`), see `sphmoments.read`.
+#[pyfunction]
+pub fn read(py: Python<'_>, path: PathBuf) -> PyResult<Bound<'_, PyDict>> {
+    let table = py.detach(|| io::read_table(&path)).map_err(to_py)?;
+    table_to_dict(py, table)
+}
+
+/// One 1-D column from an array-like: integer and bool dtypes as uint32, floats as float64,
+/// strings as text.
+fn column(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Column> {
+    let np = value.py().import("numpy")?;
+    let array = np.call_method1("asarray", (value,))?;
+    let ndim: usize = array.getattr("ndim")?.extract()?;
+    if ndim != 1 {
+        return Err(value_error(format!(
+            "column `{name}` must be a 1-D array, got {ndim} dimensions"
+        )));
+    }
+    let kind: String = array.getattr("dtype")?.getattr("kind")?.extract()?;
+    match kind.as_str() {
+        "b" | "i" | "u" => {
+            let a: PyArrayLike1<'_, i64, AllowTypeChange> = array.extract()?;
+            let v = a.as_array();
+            let mut out = Vec::with_capacity(v.len());
+            for &x in v.iter() {
+                out.push(u32::try_from(x).map_err(|_| {
+                    value_error(format!(
+                        "column `{name}`: {x} does not fit an unsigned 32-bit count"
+                    ))
+                })?);
+            }
+            Ok(Column::U32(out))
+        }
+        "f" => {
+            let a: PyArrayLike1<'_, f64, AllowTypeChange> = array.extract()?;
+            Ok(Column::F64(a.as_array().iter().copied().collect()))
+        }
+        _ => {
+            let items: Vec<Bound<'_, PyAny>> = array.call_method0("tolist")?.extract()?;
+            let text = items
+                .iter()
+                .map(|x| x.str().map(|s| s.to_string()))
+                .collect::<PyResult<Vec<String>>>()?;
+            Ok(Column::Text(text))
+        }
+    }
+}
+
+/// Write columns to `.csv`, `.vtu` or `.npz` by the extension, see `sphmoments.write`.
+#[pyfunction]
+pub fn write(py: Python<'_>, path: PathBuf, columns: &Bound<'_, PyDict>) -> PyResult<Vec<String>> {
+    let mut table = Table::default();
+    for (key, value) in columns.iter() {
+        let name: String = key
+            .extract()
+            .map_err(|_| value_error("column names must be strings"))?;
+        if name == "matrix" {
+            continue; // the m{i}{j} columns hold the same entries
+        }
+        let c = column(&name, &value)?;
+        if let Some(n) = table.columns.first().map(Column::len)
+            && c.len() != n
+        {
+            return Err(value_error(format!(
+                "column `{name}` has {} rows, `{}` has {n}",
+                c.len(),
+                table.names[0]
+            )));
+        }
+        table.push(name, c);
+    }
+    if table.columns.is_empty() {
+        return Err(value_error("no columns to write"));
+    }
+    py.detach(|| io::write_table(&path, &table.view()))
+        .map_err(to_py)
+}
