@@ -64,8 +64,22 @@ export SPHMOMENTS_BIN="$bin"
 snapshot="$work/run/snapshot_0002.vtu"
 
 QT_QPA_PLATFORM=offscreen pvpython python/tests_paraview/test_filters.py "$snapshot" "$work/cli"
-xvfb-run -a pvbatch python/tests_paraview/render.py "$snapshot" \
-    "$work/sph_classify_det_err.png" "$work/sph_classify_refine.png"
+# pvbatch under Xvfb sometimes fails to open the display here ("bad X server connection",
+# also with a trivial script and a long-running Xvfb): try up to 5 times on that error only
+for attempt in 1 2 3 4 5; do
+    if xvfb-run -a -s "-screen 0 1600x1200x24" pvbatch python/tests_paraview/render.py \
+        "$snapshot" "$work/sph_classify_det_err.png" "$work/sph_classify_refine.png" \
+        > "$work/render.log" 2>&1; then
+        grep -v '^ *[0-9]* *0x' "$work/render.log" | grep -v '^$' || true
+        break
+    fi
+    if ! grep -q "bad X server connection" "$work/render.log" || [ "$attempt" = 5 ]; then
+        cat "$work/render.log" >&2
+        echo "ci.sh: rendering failed (attempt $attempt)" >&2
+        exit 1
+    fi
+    echo "ci.sh: pvbatch could not open the Xvfb display, retrying ($attempt)"
+done
 
 echo "python/tests_paraview/ci.sh: done in $(( $(date +%s) - start )) s;" \
     "screenshots $work/sph_classify_det_err.png, $work/sph_classify_refine.png"

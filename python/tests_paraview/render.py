@@ -3,8 +3,9 @@
     xvfb-run -a pvbatch render.py SNAPSHOT.vtu DET_ERR.png REFINE.png
 
 DET_ERR.png: the particles coloured by det_err (log scale; walls, which get no diagnostics,
-in grey); REFINE.png: coloured by the refine flag (1 red, 0 blue), free-surface particles
-larger. Each image must show more than a handful of colours (checked here).
+in grey); REFINE.png: walls grey, fluid coloured by free_surface (0 blue, 1 orange), the
+particles with refine = 1 drawn larger in red on top. Each image must show more than a
+handful of colours (checked here).
 """
 
 import os
@@ -19,6 +20,8 @@ from paraview.simple import (
     Render,
     SaveScreenshot,
     Show,
+    Text,
+    Threshold,
     XMLUnstructuredGridReader,
 )
 
@@ -56,11 +59,23 @@ def view_of(source, array, title, log, rng, size):
     bar.TitleColor = bar.LabelColor = [0.0, 0.0, 0.0]
     bar.Visibility = 1
     d.SetScalarBarVisibility(view, True)
-    view.InteractionMode = "2D"
-    view.ResetCamera(False)
-    view.CameraParallelProjection = 1
+    Render(view)  # the first render resets the camera: frame afterwards
+    frame(view, source, size)
     Render(view)
-    return view
+    return view, d
+
+
+def frame(view, source, size):
+    """Parallel projection onto the x-y plane, the data's bounds filling the view."""
+    b = source.GetDataInformation().GetBounds()
+    cx, cy = (b[0] + b[1]) / 2, (b[2] + b[3]) / 2
+    view.InteractionMode = "2D"
+    view.CameraParallelProjection = 1
+    view.CameraPosition = [cx, cy, 10.0]
+    view.CameraFocalPoint = [cx, cy, 0.0]
+    view.CameraViewUp = [0.0, 1.0, 0.0]
+    aspect = size[0] / size[1]
+    view.CameraParallelScale = 1.08 * max((b[3] - b[2]) / 2, (b[1] - b[0]) / 2 / aspect)
 
 
 def distinct_colours(png):
@@ -86,9 +101,30 @@ def main():
     )
     c.UpdatePipeline()
     size = [1400, 700]
-    v1 = view_of(c, "det_err", "det_err = |det M - 1|", True, (1e-4, 1.0), size)
+    v1, _ = view_of(c, "det_err", "det_err", True, (1e-4, 1.0), size)
     SaveScreenshot(det_png, v1, ImageResolution=size)
-    v2 = view_of(c, "refine", "refine", False, (0.0, 1.0), size)
+
+    fluid = Threshold(Input=c, Scalars=["POINTS", "wall"], LowerThreshold=0, UpperThreshold=0)
+    walls = Threshold(Input=c, Scalars=["POINTS", "wall"], LowerThreshold=1, UpperThreshold=1)
+    refine = Threshold(Input=c, Scalars=["POINTS", "refine"], LowerThreshold=1, UpperThreshold=1)
+    v2, d = view_of(fluid, "free_surface", "free_surface", False, (0.0, 1.0), size)
+    lut = GetColorTransferFunction("free_surface")
+    lut.RGBPoints = [0.0, 0.23, 0.45, 0.85, 1.0, 1.0, 0.55, 0.0]
+    w = Show(walls, v2)
+    ColorBy(w, None)
+    w.SetRepresentationType("Points")
+    w.PointSize, w.RenderPointsAsSpheres, w.AmbientColor = 4.0, 1, [0.6, 0.6, 0.6]
+    w.DiffuseColor = [0.6, 0.6, 0.6]
+    r = Show(refine, v2)
+    ColorBy(r, None)
+    r.SetRepresentationType("Points")
+    r.PointSize, r.RenderPointsAsSpheres = 12.0, 1
+    r.AmbientColor = r.DiffuseColor = [0.85, 0.0, 0.0]
+    label = Text(Text="refine = 1: %d particles (red)" % refine.GetDataInformation().GetNumberOfPoints())
+    t = Show(label, v2)
+    t.Color, t.FontSize, t.WindowLocation = [0.0, 0.0, 0.0], 22, "Upper Left Corner"
+    frame(v2, c, size)
+    Render(v2)
     SaveScreenshot(refine_png, v2, ImageResolution=size)
     for png in (det_png, refine_png):
         n = distinct_colours(png)

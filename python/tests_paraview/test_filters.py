@@ -36,6 +36,12 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 PLUGIN = os.path.join(HERE, "..", "sphmoments", "paraview", "sphmoments_filters.py")
 BIN = os.environ.get("SPHMOMENTS_BIN", "sphmoments")
 
+COMPUTED = {"n_h", "sum_r", "det_err", "lambda_min", "det_err_con"} | {
+    "m%d%d" % (i, j) for i in range(4) for j in range(4)
+} | {"free_surface", "low_resolution", "nonuniform", "refine", "coarsen", "surface_score",
+     "low_resolution_score", "nonuniform_score", "free_surface_paper", "free_surface_marrone",
+     "surface_score_paper", "surface_score_marrone"}
+INPUT_ONLY = set()
 FAILURES = []
 CHECKS = [0]
 
@@ -84,8 +90,9 @@ def same(a, b):
     return bool(np.array_equal(a, b))
 
 
-def compare(label, got, expected, rows, n, skip=("id", "x", "y", "z")):
-    """Every command-line column equals the filter's array on `rows`; NaN/0 elsewhere."""
+def compare(label, got, expected, rows, n, skip=("id", "x", "y", "z"), carried=()):
+    """Every command-line column equals the filter's array on `rows`; the computed ones (not
+    in `carried`, the input's arrays that both carry through) are NaN/0 elsewhere."""
     other = np.setdiff1d(np.arange(n), rows)
     names = [k for k in expected if k not in skip]
     for name in names:
@@ -102,7 +109,7 @@ def compare(label, got, expected, rows, n, skip=("id", "x", "y", "z")):
             check(False, "%s: `%s` differs from the command line (max |diff| %g)" % (label, name, d))
         else:
             check(True, "")
-        if other.size:
+        if other.size and name not in carried:
             fill = g[other]
             expect_fill = np.isnan(fill).all() if g.dtype.kind == "f" else (fill == 0).all()
             check(expect_fill, "%s: `%s` is not NaN/0 on the boundary rows" % (label, name))
@@ -111,7 +118,8 @@ def compare(label, got, expected, rows, n, skip=("id", "x", "y", "z")):
                 g.dtype == np.uint32,
                 "%s: `%s` is %s, expected uint32 (as the command line's .vtu)" % (label, name, g.dtype),
             )
-    print("%s: %d arrays equal to the command line" % (label, len(names)), flush=True)
+    print("%s: %d arrays equal to the command line (%d of them computed)"
+          % (label, len(names), len([k for k in names if k not in carried])), flush=True)
     return names
 
 
@@ -122,6 +130,7 @@ def polydata_from_vtu(path):
     r.Update()
     ug = r.GetOutput()
     pts = vtkPoints()
+    pts.SetDataType(ug.GetPoints().GetDataType())  # DeepCopy into float32 points would round
     pts.DeepCopy(ug.GetPoints())
     pd = vtkPolyData()
     pd.SetPoints(pts)
@@ -150,6 +159,10 @@ def main():
     h = float(support[0])
     print("snapshot: %d particles (%d fluid, %d wall), h = %r" % (n, fluid.size, n - fluid.size, h))
     check(np.all(support == h), "the snapshot has one support radius")
+    # the snapshot's arrays that the filters do not compute (kept on every row)
+    global INPUT_ONLY
+    pd = raw.GetPointData()
+    INPUT_ONLY = {pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays())} - COMPUTED
 
     common = dict(Dimension=2, Kernel="wendland-c2", BoundaryTagArray="wall", BoundaryTagValues="1")
     hx = repr(h)
@@ -161,7 +174,8 @@ def main():
     cli("moments", "-i", snapshot, "--dim", "2", "--kernel", "wendland-c2", "--h", hx,
         "--boundary-where", "wall=1", "--cheap", "-o", os.path.join(work, "moments.npz"))
     exp = load_npz(os.path.join(work, "moments.npz"))
-    names = compare("moments (tag array)", got, exp, fluid, n)
+    carried = INPUT_ONLY
+    names = compare("moments (tag array)", got, exp, fluid, n, carried=carried)
     want = ["n_h", "sum_r", "det_err", "lambda_min"] + ["m%d%d" % (i, j) for i in range(3) for j in range(3)] + ["det_err_con"]
     check(all(w in names for w in want), "moments: the command line wrote %s" % names)
     for k in ("pressure", "vx", "wall"):  # the input's arrays are kept
@@ -173,7 +187,7 @@ def main():
     cli("classify", "-i", snapshot, "--dim", "2", "--kernel", "wendland-c2", "--h", hx,
         "--boundary-where", "wall=1", "-o", os.path.join(work, "classify.npz"))
     exp_c = load_npz(os.path.join(work, "classify.npz"))
-    names = compare("classify (tag array)", got_c, exp_c, fluid, n)
+    names = compare("classify (tag array)", got_c, exp_c, fluid, n, carried=carried)
     for w in ("free_surface", "low_resolution", "nonuniform", "refine", "coarsen",
               "surface_score", "low_resolution_score", "nonuniform_score"):
         check(w in names, "classify: column `%s` compared" % w)
@@ -190,7 +204,7 @@ def main():
     got_c2, _ = arrays(c2)
     nf = fluid.size
     check(len(got_c2["det_err"]) == nf, "two inputs: %d output points" % len(got_c2["det_err"]))
-    compare("classify (second input)", got_c2, exp_c, np.arange(nf), nf)
+    compare("classify (second input)", got_c2, exp_c, np.arange(nf), nf, carried=carried)
 
     # 4. Smoothing-length array + support factor, Marrone and both surface methods
     c3 = SPHClassify(Input=reader, SmoothingLengthArray="support_radius", SupportFactor=1.0,
@@ -200,7 +214,8 @@ def main():
         "--support-factor", "1", "--boundary-where", "wall=1", "--surface-method", "both",
         "-o", os.path.join(work, "classify_both.npz"))
     exp_c3 = load_npz(os.path.join(work, "classify_both.npz"))
-    names = compare("classify (h_s array, both methods)", got_c3, exp_c3, fluid, n)
+    names = compare("classify (h_s array, both methods)", got_c3, exp_c3, fluid, n,
+                    carried=carried)
     check("free_surface_marrone" in names, "classify both: free_surface_marrone compared")
 
     # non-default thresholds and kernel
@@ -212,7 +227,8 @@ def main():
         "--boundary-where", "wall=1", "--surface-method", "marrone", "--lambda-candidate", "0.75",
         "--resolution-drop", "0.4", "--coarsen-margin", "0.3",
         "-o", os.path.join(work, "classify_marrone.npz"))
-    compare("classify (marrone, quintic)", got_c4, load_npz(os.path.join(work, "classify_marrone.npz")), fluid, n)
+    compare("classify (marrone, quintic)", got_c4, load_npz(os.path.join(work, "classify_marrone.npz")), fluid, n,
+            carried=carried)
 
     # 5. 3D, vtkPolyData input, recognised `volume` array, no boundary
     g3 = os.path.join(work, "jittered3d.vtu")
@@ -231,7 +247,33 @@ def main():
                     skip=("id", "x", "y", "z", "spacing", "boundary_distance"))
     check("m33" in names, "moments 3D: the 4x4 matrix is compared")
 
-    # 6. errors name the property to change (the algorithm called directly)
+    # 6. a time series (.pvd): the filter follows the time steps
+    pvd = os.path.join(os.path.dirname(snapshot), "snapshots.pvd")
+    if os.path.exists(pvd):
+        from paraview.simple import PVDReader
+
+        series = PVDReader(FileName=pvd)
+        times = list(series.TimestepValues)
+        check(len(times) >= 2, "the .pvd has %d time steps" % len(times))
+        ms = SPHMoments(Input=series, SupportRadius=h, **common)
+        first = None
+        for k, t in enumerate(times):
+            ms.UpdatePipeline(t)
+            d = servermanager.Fetch(ms)
+            det = numpy_support.vtk_to_numpy(d.GetPointData().GetArray("det_err")).copy()
+            if first is None:
+                first = det
+            name = os.path.join(os.path.dirname(snapshot), "snapshot_%04d.vtu" % k)
+            if k == len(times) - 1 and os.path.exists(name):
+                cli("moments", "-i", name, "--dim", "2", "--h", hx, "--boundary-where", "wall=1",
+                    "-o", os.path.join(work, "moments_last.npz"))
+                last = load_npz(os.path.join(work, "moments_last.npz"))["det_err"]
+                wl = numpy_support.vtk_to_numpy(d.GetPointData().GetArray("wall"))
+                check(same(det[wl == 0], last), "time series: det_err at t = %g equals the command line" % t)
+        check(not same(first, det), "time series: det_err changes between the time steps")
+        print("time series: %d steps" % len(times))
+
+    # 7. errors name the property to change (the algorithm called directly)
     import sphmoments_filters as sf
 
     def error_of(**options):
