@@ -41,7 +41,11 @@ pub enum PerParticle {
 impl PerParticle {
     /// Read a float, or a 1-D array-like of floats.
     pub fn from_py(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Self> {
-        if let Ok(v) = obj.extract::<f64>() {
+        let is_array = match obj.getattr("ndim") {
+            Ok(ndim) => ndim.extract::<usize>().is_ok_and(|n| n > 0),
+            Err(_) => false,
+        };
+        if !is_array && let Ok(v) = obj.extract::<f64>() {
             return Ok(PerParticle::Scalar(v));
         }
         let a: PyArrayLike1<'_, f64, AllowTypeChange> = obj.extract().map_err(|e: PyErr| {

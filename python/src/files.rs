@@ -30,6 +30,7 @@ fn column(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Column> {
     let kind: String = array.getattr("dtype")?.getattr("kind")?.extract()?;
     match kind.as_str() {
         "b" | "i" | "u" => {
+            let array = array.call_method1("astype", ("int64",))?;
             let a: PyArrayLike1<'_, i64, AllowTypeChange> = array.extract()?;
             let v = a.as_array();
             let mut out = Vec::with_capacity(v.len());
@@ -43,6 +44,7 @@ fn column(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Column> {
             Ok(Column::U32(out))
         }
         "f" => {
+            let array = array.call_method1("astype", ("float64",))?;
             let a: PyArrayLike1<'_, f64, AllowTypeChange> = array.extract()?;
             Ok(Column::F64(a.as_array().iter().copied().collect()))
         }

@@ -58,3 +58,34 @@ def test_result_types():
     k = sphmoments.kernels(3)
     assert len(k["kernel"]) == 7 and k["c_k"].shape == (7,)
     assert sphmoments.__version__
+
+
+def test_the_gil_is_released_during_the_computation():
+    import threading
+    import time
+
+    n = 400
+    pos = np.array([[i, j] for i in range(n) for j in range(n)], dtype=np.float64) * 0.01
+    stamps, done = [], threading.Event()
+
+    def work():
+        t0 = time.perf_counter()
+        sphmoments.moments(pos, 1e-4, 0.031, cheap=True, threads=1)
+        stamps.append(time.perf_counter() - t0)
+        done.set()
+
+    worker = threading.Thread(target=work)
+    ticks = []
+    worker.start()
+    while not done.is_set():
+        ticks.append(time.perf_counter())
+        time.sleep(0.001)
+    worker.join()
+    gaps = np.diff(ticks)
+    # with the GIL held the main thread would stall for the whole call
+    assert len(ticks) > 3 and gaps.max() < 0.5 * stamps[0], (gaps.max(), stamps[0])
+
+
+def test_a_one_element_array_is_per_particle():
+    r = sphmoments.moments([[0.0, 0.0]], np.array([0.5]), np.array([1.0]))
+    assert r["m00"][0] == 0.5 * 7.0 / np.pi
