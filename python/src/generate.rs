@@ -37,10 +37,20 @@ pub fn kernels(py: Python<'_>, dim: usize) -> PyResult<Bound<'_, PyDict>> {
 /// `extent` (dim values, particles fill [0, L) per axis) in length L. Returns a dict with
 /// `x, y[, z]` (L), `volume` (L^d), `spacing` (L) and `boundary_distance` (L, the signed
 /// distance to the free boundary).
+///
+/// Options (lengths in L): `seed` of every random step; `jitter` amplitude as a fraction of dx
+/// (jittered); `min_dist` for poisson (default 0.8·dx); `two_resolution` spacing of the right
+/// half; `free_surface` cuts as the command's strings (`plane:P:N`, `ball:C:R`, `hole:C:R`,
+/// `block:LO:HI`, `film:AXIS:LAYERS`); `perturb_region` [x0, y0[, z0], x1, y1[, z1]] rearranged
+/// at random; `remove_fraction`, `add_fraction` (0 ≤ F < 1); `add_min_dist` of inserted and
+/// rearranged particles (default 0.5·dx).
 #[pyfunction]
 #[pyo3(signature = (arrangement, dim, dx, extent, *, seed=1, jitter=0.25, min_dist=None,
     two_resolution=None, free_surface=Vec::new(), perturb_region=None, remove_fraction=0.0,
-    add_fraction=None, add_min_dist=None))]
+    add_fraction=None, add_min_dist=None),
+    text_signature = "(arrangement, dim, dx, extent, *, seed=1, jitter=0.25, min_dist=None, \
+    two_resolution=None, free_surface=(), perturb_region=None, remove_fraction=0.0, \
+    add_fraction=None, add_min_dist=None)")]
 #[allow(clippy::too_many_arguments)]
 pub fn generate<'py>(
     py: Python<'py>,

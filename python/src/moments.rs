@@ -15,11 +15,11 @@ use sphmoments::neighbors::periodic::{self, PeriodicAxis};
 use sphmoments::neighbors::resolution::{self, Check};
 
 /// The arguments `moments` and `classify` share.
-struct SetArgs<'py> {
+struct SetArgs<'py, 'k> {
     positions: Bound<'py, PyAny>,
     volumes: Bound<'py, PyAny>,
     h: Option<Bound<'py, PyAny>>,
-    kernel: String,
+    kernel: &'k str,
     boundary: Option<Bound<'py, PyAny>>,
     smoothing_length: Option<Bound<'py, PyAny>>,
     support_factor: Option<f64>,
@@ -117,7 +117,7 @@ fn periodic_axes<const D: usize>(
 
 /// Assemble the library input: particles, boundary, periodic images.
 fn assemble<const D: usize>(
-    a: &SetArgs<'_>,
+    a: &SetArgs<'_, '_>,
     flat: &[f64],
     kind: KernelKind,
 ) -> PyResult<MomentsInput<D>> {
@@ -227,20 +227,36 @@ fn moments_dict<'py, const D: usize>(
     Ok(dict)
 }
 
-fn dim_of(a: &SetArgs<'_>) -> PyResult<(Vec<f64>, usize, KernelKind)> {
+fn dim_of(a: &SetArgs<'_, '_>) -> PyResult<(Vec<f64>, usize, KernelKind)> {
     let (flat, d) = convert::positions(&a.positions, "positions")?;
-    let kind = KernelKind::from_name(&a.kernel).map_err(to_py)?;
+    let kind = KernelKind::from_name(a.kernel).map_err(to_py)?;
     Ok((flat, d, kind))
 }
 
-/// Per-particle moments matrix M_a and diagnostics (DESIGN.md §2).
+/// Per-particle moments matrix M_a and diagnostics, as `sphmoments moments`.
 ///
-/// Returns a dict of NumPy arrays named like the columns of `sphmoments moments`:
-/// `id, x, y[, z], n_h, sum_r, det_err, lambda_min, m00 … m{d}{d}` (row-major entries of M),
-/// `det_err_con` with `cheap=True`, and `matrix`, the same M as an (N, d+1, d+1) array.
-/// Units: positions and h in one length unit L, volumes L^d, `sum_r` L, M dimensionless.
+/// M_a = [[Σ V_b W_ab, −Σ V_b r_abᵀ W_ab], [Σ V_b ∇_a W_ab, −Σ V_b ∇_a W_ab ⊗ r_ab]] over the
+/// neighbours b with |r_ab| < h (b = a included), r_ab = r_a − r_b; ideal value: the identity.
+///
+/// Parameters: `positions` (N, 2) or (N, 3) in a length unit L; `volumes` V = m/ρ in L^d, a
+/// scalar or (N,); `h` the kernel support radius in L (W = 0 for r ≥ h), a scalar or (N,)
+/// (pairs then use (h_a + h_b)/2), or else `smoothing_length` (L, scalar or (N,)) with
+/// `support_factor` F (dimensionless, h = F·h_s); `kernel` wendland-c2, wendland-c4,
+/// wendland-c6, poly6, cubic-spline, quintic-spline or gaussian; `cheap` also computes
+/// det_err_con of the cheap matrix (∇W ≈ −(c_K/h²) r W); `boundary` particles that complete
+/// the supports but are not output: a dict {"positions", "volumes"[, "h" or
+/// "smoothing_length"]} or a tuple (positions, volumes[, h]); `periodic` axes ("x,y" or
+/// ["x", "y"]) with `domain`, one (min, max) pair in L per axis; `force` runs even when h
+/// gives more than 10³ (2D) / 10⁴ (3D) neighbours; `threads` the size of a rayon pool for
+/// this call (None: the global pool). The GIL is released while computing.
+///
+/// Returns a dict of NumPy arrays named like the command's CSV columns: `id`, `x, y[, z]` (L),
+/// `n_h` (neighbours b ≠ a), `sum_r` (‖Σ r_ab‖, L), `det_err` (|det M − 1|), `lambda_min`
+/// (smallest eigenvalue of the lower-right d×d block), `m00 … m{d}{d}` (row-major entries of
+/// M, dimensionless), `det_err_con` with `cheap=True`, and `matrix`, the same M as an
+/// (N, d+1, d+1) array. Raises ValueError on bad input, with the command's message.
 #[pyfunction]
-#[pyo3(signature = (positions, volumes, h=None, *, kernel="wendland-c2".to_string(), cheap=false,
+#[pyo3(signature = (positions, volumes, h=None, *, kernel="wendland-c2", cheap=false,
     boundary=None, smoothing_length=None, support_factor=None, periodic=None, domain=None,
     force=false, threads=None))]
 #[allow(clippy::too_many_arguments)]
@@ -249,7 +265,7 @@ pub fn moments<'py>(
     positions: Bound<'py, PyAny>,
     volumes: Bound<'py, PyAny>,
     h: Option<Bound<'py, PyAny>>,
-    kernel: String,
+    kernel: &str,
     cheap: bool,
     boundary: Option<Bound<'py, PyAny>>,
     smoothing_length: Option<Bound<'py, PyAny>>,
@@ -273,7 +289,7 @@ pub fn moments<'py>(
     let (flat, d, kind) = dim_of(&a)?;
     fn run<'py, const D: usize>(
         py: Python<'py>,
-        a: &SetArgs<'py>,
+        a: &SetArgs<'py, '_>,
         flat: &[f64],
         kind: KernelKind,
         cheap: bool,
@@ -290,17 +306,26 @@ pub fn moments<'py>(
     }
 }
 
-/// The adaptivity criterion: per-particle flags and scores (docs/criterion.md).
+/// The adaptivity criterion: per-particle flags and scores, as `sphmoments classify`.
 ///
-/// Returns the columns of `sphmoments classify`: the moments columns, then the flags
-/// `free_surface, low_resolution, nonuniform, refine, coarsen` (uint32 0/1), the scores
-/// `surface_score, low_resolution_score, nonuniform_score` (dimensionless), with
-/// `surface_method="both"` also `free_surface_paper, free_surface_marrone,
-/// surface_score_paper, surface_score_marrone`; and `matrix` (N, d+1, d+1).
+/// Takes the parameters of `moments` (without `cheap`) and the criterion's thresholds, all
+/// dimensionless, None meaning the default: `surface_method` "paper" (first-order diagonal
+/// against its set median), "marrone" (Marrone et al. 2010, λ_min and scan region) or "both";
+/// `surface_drop` (0.2: surface when min_i M[1+i][1+i] < (1 − drop)·median);
+/// `lambda_candidate` (0.8) and `lambda_isolated` (0.2), Marrone's λ_min thresholds;
+/// `resolution_drop` (0.5: low resolution when the truncation-corrected neighbour ratio is
+/// below 1 − drop); `coarsen_margin` (0.5, in [0, 1]). With h per particle the thresholds use
+/// the median h.
+///
+/// Returns the moments columns, then the flags `free_surface, low_resolution, nonuniform,
+/// refine, coarsen` (uint32 0/1), the scores `surface_score, low_resolution_score,
+/// nonuniform_score` (dimensionless), with `surface_method="both"` also `free_surface_paper,
+/// free_surface_marrone, surface_score_paper, surface_score_marrone`, and `matrix`
+/// (N, d+1, d+1).
 #[pyfunction]
-#[pyo3(signature = (positions, volumes, h=None, *, kernel="wendland-c2".to_string(),
+#[pyo3(signature = (positions, volumes, h=None, *, kernel="wendland-c2",
     boundary=None, smoothing_length=None, support_factor=None, periodic=None, domain=None,
-    force=false, threads=None, surface_method="paper".to_string(), surface_drop=None,
+    force=false, threads=None, surface_method="paper", surface_drop=None,
     lambda_candidate=None, lambda_isolated=None, resolution_drop=None, coarsen_margin=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn classify<'py>(
@@ -308,7 +333,7 @@ pub fn classify<'py>(
     positions: Bound<'py, PyAny>,
     volumes: Bound<'py, PyAny>,
     h: Option<Bound<'py, PyAny>>,
-    kernel: String,
+    kernel: &str,
     boundary: Option<Bound<'py, PyAny>>,
     smoothing_length: Option<Bound<'py, PyAny>>,
     support_factor: Option<f64>,
@@ -316,7 +341,7 @@ pub fn classify<'py>(
     domain: Option<Vec<(f64, f64)>>,
     force: bool,
     threads: Option<usize>,
-    surface_method: String,
+    surface_method: &str,
     surface_drop: Option<f64>,
     lambda_candidate: Option<f64>,
     lambda_isolated: Option<f64>,
@@ -336,7 +361,7 @@ pub fn classify<'py>(
     };
     let defaults = Params::default();
     let params = Params {
-        surface_method: SurfaceMethod::from_name(&surface_method).map_err(to_py)?,
+        surface_method: SurfaceMethod::from_name(surface_method).map_err(to_py)?,
         surface_drop: surface_drop.unwrap_or(defaults.surface_drop),
         marrone_lambda_candidate: lambda_candidate.unwrap_or(defaults.marrone_lambda_candidate),
         marrone_lambda_isolated: lambda_isolated.unwrap_or(defaults.marrone_lambda_isolated),
@@ -348,7 +373,7 @@ pub fn classify<'py>(
     let (flat, d, kind) = dim_of(&a)?;
     fn run<'py, const D: usize>(
         py: Python<'py>,
-        a: &SetArgs<'py>,
+        a: &SetArgs<'py, '_>,
         flat: &[f64],
         kind: KernelKind,
         params: &Params,
