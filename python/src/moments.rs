@@ -381,11 +381,8 @@ pub fn classify<'py>(
         threads: Option<usize>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let set = assemble::<D>(a, flat, kind)?;
-        let (diag, h) = diagnostics(py, &set, false, force, threads)?;
-        let c = run_detached(py, threads, || {
-            criterion::classify(&set.positions, &diag, h, params)
-        })?
-        .map_err(to_py)?;
+        let (diag, _) = diagnostics(py, &set, false, force, threads)?;
+        let c = run_detached(py, threads, || set.classify(&diag, params))?.map_err(to_py)?;
         let columns = c
             .columns()
             .into_iter()

@@ -73,10 +73,16 @@ for attempt in 1 2 3 4 5; do
         grep -v '^ *[0-9]* *0x' "$work/render.log" | grep -v '^$' || true
         break
     fi
-    if ! grep -q "bad X server connection" "$work/render.log" || [ "$attempt" = 5 ]; then
+    if ! grep -q "bad X server connection" "$work/render.log"; then
         cat "$work/render.log" >&2
         echo "ci.sh: rendering failed (attempt $attempt)" >&2
         exit 1
+    fi
+    if [ "$attempt" = 5 ]; then
+        # the filters were tested above; only the display for the screenshots is missing
+        echo "ci.sh: WARNING: pvbatch could not open the Xvfb display in 5 attempts;" \
+            "no screenshots this time" >&2
+        break
     fi
     echo "ci.sh: pvbatch could not open the Xvfb display, retrying ($attempt)"
 done

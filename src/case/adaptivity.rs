@@ -5,7 +5,8 @@
 //! [adaptivity]
 //! version = 1                 # format of this section
 //! trigger = "region"          # "region", "criterion", "region-or-criterion", "region-and-criterion",
-//!                             # or the controls "surface-band" and "random" (with refined_fraction)
+//!                             # "criterion-or-surface", or the controls "surface-band" and
+//!                             # "random" (with refined_fraction)
 //! refined_fraction = 0.05     # controls: fraction of the fluid mass to refine
 //! every = 10                  # adapt every K steps
 //! region_min = [0.0, 0.0]     # m: refinement box (needed by the region triggers)
@@ -38,6 +39,10 @@ pub enum Trigger {
     RegionOrCriterion,
     /// Inside the box and flagged.
     RegionAndCriterion,
+    /// The criterion's `refine` flag or its `free_surface` flag: the paper's criterion leaves
+    /// surface particles alone (their truncated support is not a resolution defect), which
+    /// leaves the surge front at the base resolution; this variant refines them too.
+    CriterionOrSurface,
     /// Control (no physics): the fraction `refined_fraction` of the fluid mass nearest to the
     /// free surface that the criterion detects, the geometric band a user would pick first.
     SurfaceBand,
@@ -308,6 +313,7 @@ fn trigger_name(t: Trigger) -> &'static str {
         Trigger::Criterion => "criterion",
         Trigger::RegionOrCriterion => "region-or-criterion",
         Trigger::RegionAndCriterion => "region-and-criterion",
+        Trigger::CriterionOrSurface => "criterion-or-surface",
         Trigger::SurfaceBand => "surface-band",
         Trigger::Random => "random",
     }

@@ -1,7 +1,7 @@
 //! `sphmoments classify`: moments diagnostics plus the adaptivity criterion's flags.
 
 use super::input::{InputArgs, write_output};
-use crate::criterion::{self, ColumnValues, Params, SurfaceMethod};
+use crate::criterion::{ColumnValues, Params, SurfaceMethod};
 use crate::io::Column;
 use std::path::PathBuf;
 
@@ -61,12 +61,7 @@ fn run_dim<const D: usize>(args: &Args) -> anyhow::Result<()> {
         ..Params::default()
     };
     let diag = input.diagnostics(false)?;
-    let c = criterion::classify(
-        &input.set.positions,
-        &diag,
-        input.kernel.support_radius(),
-        &params,
-    )?;
+    let c = input.set.classify(&diag, &params)?;
     let mut table = diag.to_table(&input.set.positions);
     for (name, values) in c.columns() {
         let column = match values {

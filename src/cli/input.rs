@@ -99,8 +99,6 @@ pub struct Loaded<const D: usize> {
     pub set: MomentsInput<D>,
     /// The main rows' carried-through columns.
     pub extra: Table,
-    /// The kernel with the set's (median) support radius.
-    pub kernel: Kernel<D>,
 }
 
 impl<const D: usize> Loaded<D> {
@@ -219,7 +217,7 @@ impl InputArgs {
         // the resolution check and the criterion use the median support radius
         let kernel = set.kernel()?;
         self.check_resolution(&set.positions, kernel.support_radius())?;
-        Ok(Loaded { set, extra, kernel })
+        Ok(Loaded { set, extra })
     }
 
     /// The --periodic axes with their --domain.

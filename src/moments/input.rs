@@ -184,6 +184,42 @@ impl<const D: usize> MomentsInput<D> {
     }
 }
 
+impl<const D: usize> MomentsInput<D> {
+    /// The criterion's flags of the particles of interest from their `diag` (from
+    /// [`Self::diagnostics`]): with unequal support radii and the paper's surface detector,
+    /// [`crate::criterion::classify_variable`] (each particle's h_a and V_a, so that an edge
+    /// between two resolutions is not flagged); otherwise [`crate::criterion::classify`] with
+    /// [`Self::kernel`]'s h (Marrone's scan region takes one h: the median of per-particle
+    /// radii).
+    pub fn classify(
+        &self,
+        diag: &Diagnostics,
+        params: &crate::criterion::Params,
+    ) -> Result<crate::criterion::Classification, Error> {
+        let n = self.positions.len();
+        match &self.support {
+            Some(h)
+                if diag.mean_offset.is_some()
+                    && params.surface_method == crate::criterion::SurfaceMethod::Paper =>
+            {
+                crate::criterion::classify_variable(
+                    &self.positions,
+                    diag,
+                    &h[..n],
+                    &self.volumes,
+                    params,
+                )
+            }
+            _ => crate::criterion::classify(
+                &self.positions,
+                diag,
+                self.kernel()?.support_radius(),
+                params,
+            ),
+        }
+    }
+}
+
 fn check_lengths(n: usize, m: usize, what: &str) -> Result<(), Error> {
     if n == m {
         return Ok(());

@@ -210,6 +210,10 @@ pub fn adapt<const D: usize>(
                 in_box(0.0) && flagged,
                 in_box(params.merge_margin) && !coarsen,
             ),
+            Trigger::CriterionOrSurface => {
+                let surface = flags.as_ref().is_some_and(|f| f.surface[a] != 0);
+                (flagged || surface, !coarsen)
+            }
             Trigger::SurfaceBand | Trigger::Random => {
                 let chosen = control.as_ref().is_some_and(|c| c[a]);
                 (chosen, chosen)

@@ -71,6 +71,8 @@ pub enum Role {
     Uniform(f64),
     /// Criterion-driven.
     Adaptive,
+    /// Criterion-driven, free-surface particles refined too (`criterion-or-surface`).
+    AdaptiveSurface,
     /// Uniform with the adaptive run's particle-steps.
     EqualCost(f64),
     /// Band control with the refined mass fraction.
@@ -99,7 +101,8 @@ pub struct Study {
     pub flow: Flow,
     /// Base resolution H/dx.
     pub base: f64,
-    /// Runs: uniform base, 2× and 4× (reference), adaptive, equal cost, band, random.
+    /// Runs: uniform base, 2× and 4× (reference), adaptive, adaptive with the surface, equal
+    /// cost, band, random.
     pub runs: Vec<Run>,
 }
 
@@ -247,6 +250,18 @@ pub fn run(out: &Path, options: &Options) -> Result<Study, Error> {
         .collect();
     let r_eq = equal_cost_resolution(&costs, adaptive.measures.particle_steps);
     runs.push(adaptive);
+    let surface = AdaptivitySpec {
+        trigger: Trigger::CriterionOrSurface,
+        ..spec.clone()
+    };
+    let case = variant(&base, options, r, Some(surface))?;
+    runs.push(run_one(
+        out,
+        "adaptive_surface",
+        Role::AdaptiveSurface,
+        &case,
+        options,
+    )?);
     let case = variant(&base, options, r_eq, None)?;
     let name = format!("equal_cost_{r_eq}");
     runs.push(run_one(out, &name, Role::EqualCost(r_eq), &case, options)?);

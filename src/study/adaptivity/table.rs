@@ -11,6 +11,7 @@ pub fn label(run: &Run, base: f64) -> String {
         Role::Uniform(r) if r == 4.0 * base => format!("uniform H/dx = {r} (reference)"),
         Role::Uniform(r) => format!("uniform H/dx = {r}"),
         Role::Adaptive => format!("criterion-driven, {base} → {}", 4.0 * base),
+        Role::AdaptiveSurface => format!("criterion ∨ surface, {base} → {}", 4.0 * base),
         Role::EqualCost(r) => format!("uniform H/dx = {r} (equal cost)"),
         Role::Band(f) => format!("control: surface band, f = {:.3}", f),
         Role::Random(f) => format!("control: random, f = {:.3}", f),
@@ -125,12 +126,24 @@ pub fn section(study: &Study) -> Section {
     Section::with_markdown("Criterion-driven refinement of the bursting dam", md)
 }
 
-/// The two goals, checked on the numbers.
+/// The two goals, checked on the numbers, for each criterion-driven run.
 pub fn verdict(study: &Study) -> String {
+    let mut md = String::from(
+        "\nGoals (error ratios adaptive / other, per gated measure in the table's order; the \
+         equal-cost run and the controls have the budget of the criterion-driven run):\n\n",
+    );
+    for role in [Role::Adaptive, Role::AdaptiveSurface] {
+        if let Some(run) = study.find(|r| r == role) {
+            md.push_str(&goals(study, run));
+        }
+    }
+    md
+}
+
+fn goals(study: &Study, adaptive: &Run) -> String {
     let reference = study.reference();
     let get = |f: &dyn Fn(Role) -> bool| study.find(f);
-    let (Some(adaptive), Some(base), Some(equal), Some(band), Some(random)) = (
-        get(&|r| r == Role::Adaptive),
+    let (Some(base), Some(equal), Some(band), Some(random)) = (
         get(&|r| r == Role::Uniform(study.base)),
         get(&|r| matches!(r, Role::EqualCost(_))),
         get(&|r| matches!(r, Role::Band(_))),
@@ -159,9 +172,7 @@ pub fn verdict(study: &Study) -> String {
     };
     let (r_base, r_eq, r_band, r_rand) = (ratio(base), ratio(equal), ratio(band), ratio(random));
     let yes = |b: bool| if b { "**met**" } else { "**missed**" };
-    let mut md = String::from(
-        "\nGoals (error ratios, adaptive / other, per gated measure in the table's order):\n\n",
-    );
+    let mut md = format!("{}:\n\n", label(adaptive, study.base));
     let _ = writeln!(
         md,
         "* closes the gap cheaply (ratio to the base run ≤ 0.5 on each, cost ≤ 40 % of the reference): ratios {}; cost {:.1} % — {}",
@@ -171,7 +182,7 @@ pub fn verdict(study: &Study) -> String {
     );
     let _ = writeln!(
         md,
-        "* beats uniform at equal cost (≤ 0.5 on each) and both controls (< 1 on each): equal cost {}; band {}; random {} — {}",
+        "* beats uniform at equal cost (≤ 0.5 on each) and both controls (< 1 on each): equal cost {}; band {}; random {} — {}\n",
         fmt(&r_eq),
         fmt(&r_band),
         fmt(&r_rand),
