@@ -130,6 +130,8 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
     let mut fluid_now = solver.particles.n_fluid() as u64;
     let mut status = "completed";
     let timings0 = solver.timings;
+    // a failed step: its message, and the time of the last good state
+    let mut failure: Option<(String, f64)> = None;
     loop {
         let t = solver.time;
         if t >= run.next_probe as f64 * o.probe_interval - 1e-9 * o.probe_interval {
@@ -169,11 +171,17 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
                 &last_good.position,
                 &output::snapshot_table(&last_good, None),
             )?;
-            bar.finish_and_clear();
-            return Err(Error::Simulation(format!(
-                "{e}; last good state written to {}",
-                stem.with_extension("vtu").display()
-            )));
+            failure = Some((
+                format!(
+                    "{e}; last good state written to {}",
+                    stem.with_extension("vtu").display()
+                ),
+                t,
+            ));
+            // the summary describes the last good state; probes up to it are kept
+            solver.particles = last_good.clone();
+            status = "failed";
+            break;
         }
         if land {
             solver.time = target;
@@ -227,7 +235,7 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
         n_wall: p.len() - n_fluid,
         steps: solver.steps,
         steps_this_run,
-        time: solver.time,
+        time: failure.as_ref().map_or(solver.time, |f| f.1),
         wall_time: start.elapsed().as_secs_f64(),
         particle_steps_per_second: (run.totals.particle_steps - particle_steps0) as f64
             / loop_time.max(1e-12),
@@ -248,6 +256,7 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
             p.fluid_momentum().to_vec(),
         ],
         particles_outside: outside,
+        failure: failure.as_ref().map(|f| f.0.clone()),
         validation,
     };
     let json =
@@ -256,7 +265,10 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
         use std::io::Write;
         w.write_all(json.as_bytes())
     })?;
-    Ok(summary)
+    match failure {
+        Some((message, _)) => Err(Error::Simulation(message)),
+        None => Ok(summary),
+    }
 }
 
 fn progress_bar(show: bool, end: f64, t: f64) -> indicatif::ProgressBar {

@@ -24,7 +24,8 @@ pub struct PhaseTimes {
 pub struct RunSummary {
     /// Case name.
     pub case: String,
-    /// `completed` or `interrupted`.
+    /// `completed`, `interrupted` (Ctrl-C, with a checkpoint) or `failed` (a step failed; the
+    /// summary describes the last good state).
     pub status: String,
     /// Dimension.
     pub dimension: usize,
@@ -69,6 +70,9 @@ pub struct RunSummary {
     pub momentum: [Vec<f64>; 2],
     /// Fluid particles outside the tank's bounding box (walls extended to infinity upward).
     pub particles_outside: usize,
+    /// Why the run failed (status `failed`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failure: Option<String>,
     /// Comparison with experiments, when the case has reference data.
     pub validation: super::figures::Validation,
 }

@@ -92,6 +92,8 @@ pub struct Run {
     pub dir: PathBuf,
     /// What was measured.
     pub measures: Measures,
+    /// Where and why the run stopped early (a failed step), with the last good T.
+    pub failure: Option<(f64, String)>,
 }
 
 /// The study's runs, reference first.
@@ -154,7 +156,9 @@ fn variant(
     Ok(case)
 }
 
-/// Run `case` into `out/name`, or reuse a completed run of the same case there.
+/// Run `case` into `out/name`, or reuse a finished run of the same case there. A run whose step
+/// fails (the solver's density check) is kept as it is, measured up to its last good state and
+/// marked: the study goes on with the others.
 fn run_one(
     out: &Path,
     name: &str,
@@ -165,15 +169,17 @@ fn run_one(
     let dir = out.join(name);
     let key = dir.join("study_case.toml");
     let text = case.to_toml();
-    let done = std::fs::read_to_string(&key).is_ok_and(|k| k == text)
-        && std::fs::read_to_string(dir.join("summary.json"))
-            .is_ok_and(|s| s.contains("\"status\": \"completed\""));
+    let summary = || std::fs::read_to_string(dir.join("summary.json")).unwrap_or_default();
+    let finished =
+        |s: &str| s.contains("\"status\": \"completed\"") || s.contains("\"status\": \"failed\"");
+    let done = std::fs::read_to_string(&key).is_ok_and(|k| k == text) && finished(&summary());
     if done {
-        eprintln!("{name}: reusing the completed run in {}", dir.display());
+        eprintln!("{name}: reusing the finished run in {}", dir.display());
     } else {
         eprintln!("{name}: running …");
         let _ = std::fs::remove_file(&key);
-        let summary = run_case(
+        let _ = std::fs::remove_file(dir.join("summary.json"));
+        let result = run_case(
             case,
             &RunOptions {
                 out: dir.clone(),
@@ -181,22 +187,41 @@ fn run_one(
                 figures: false,
                 ..Default::default()
             },
-        )?;
-        if summary.status != "completed" {
-            return Err(Error::Simulation(format!(
-                "{name} stopped at t = {} s ({})",
-                summary.time, summary.status
-            )));
+        );
+        match result {
+            Ok(s) if s.status == "completed" => {}
+            Ok(s) => {
+                return Err(Error::Simulation(format!(
+                    "{name} stopped at t = {} s ({})",
+                    s.time, s.status
+                )));
+            }
+            Err(Error::Simulation(m)) if finished(&summary()) => {
+                eprintln!("{name}: {m}");
+            }
+            Err(e) => return Err(e),
         }
         crate::io::atomic_write(&key, |w| std::io::Write::write_all(w, text.as_bytes()))?;
     }
     let ko = case.file.scaling.time_factor == 2.0;
-    let measures = measures::measure(&dir, case.file.fluid.gravity, ko)?;
+    let mut measures = measures::measure(&dir, case.file.fluid.gravity, ko)?;
+    let json: serde_json::Value = serde_json::from_str(&summary()).unwrap_or_default();
+    let failure = json["failure"].as_str().map(|m| {
+        let f = &case.file;
+        let t = json["time"].as_f64().unwrap_or(f64::NAN);
+        let scale = (f.scaling.time_factor * f.fluid.gravity / f.scaling.length).sqrt();
+        (t * scale, m.to_string())
+    });
+    if failure.is_some() {
+        // the last snapshot is not at the end time: no energy balance
+        measures.energy_change = None;
+    }
     Ok(Run {
         name: name.to_string(),
         role,
         dir,
         measures,
+        failure,
     })
 }
 

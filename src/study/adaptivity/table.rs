@@ -7,6 +7,14 @@ use std::fmt::Write as _;
 
 /// Label of a run in tables and legends.
 pub fn label(run: &Run, base: f64) -> String {
+    let name = role_label(run, base);
+    match &run.failure {
+        Some((t, _)) => format!("{name} (stopped at T = {t:.2})"),
+        None => name,
+    }
+}
+
+fn role_label(run: &Run, base: f64) -> String {
     match run.role {
         Role::Uniform(r) if r == 4.0 * base => format!("uniform H/dx = {r} (reference)"),
         Role::Uniform(r) => format!("uniform H/dx = {r}"),
@@ -120,6 +128,11 @@ pub fn section(study: &Study) -> Section {
                 pct(relative_error(m.impulse, reference.measures.impulse)),
                 pct(m.energy_change)
             );
+        }
+    }
+    for run in study.runs.iter().filter(|r| r.failure.is_some()) {
+        if let Some((t, m)) = &run.failure {
+            let _ = writeln!(md, "\n{} stopped at T = {t:.3}: {m}", run.name);
         }
     }
     md.push_str(&verdict(study));
