@@ -218,3 +218,52 @@ fn bad_scales_are_errors() {
         .unwrap_err();
     assert!(e.to_string().contains("one support radius"), "{e}");
 }
+
+#[test]
+fn classify_with_per_particle_smoothing_lengths_does_not_flag_the_interface() {
+    let s = block(40, 40, (14, 26), (14, 26));
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("two_level.csv");
+    let mut text = String::from("x,y,volume,hs\n");
+    for a in 0..s.positions.len() {
+        let [x, y] = s.positions[a];
+        text.push_str(&format!(
+            "{x},{y},{},{}\n",
+            s.volumes[a],
+            s.support[a] / 2.0
+        ));
+    }
+    std::fs::write(&input, text).unwrap();
+    let out = dir.path().join("flags.csv");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_sphmoments"))
+        .args(["classify", "--dim", "2", "--smoothing-length-from", "hs"])
+        .args(["--support-factor", "2", "-i"])
+        .arg(&input)
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(&out).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
+    let (x, y, refine) = (col("x"), col("y"), col("refine"));
+    let mut interior = 0;
+    for l in lines {
+        let v: Vec<f64> = l.split(',').map(|s| s.parse().unwrap()).collect();
+        if interior_point(v[x], v[y]) {
+            interior += 1;
+            assert_eq!(
+                v[refine], 0.0,
+                "interior particle at ({}, {}) refined",
+                v[x], v[y]
+            );
+        }
+    }
+    assert!(interior > 1000);
+}
+
+fn interior_point(x: f64, y: f64) -> bool {
+    interior(&[x, y], 0.4, 0.4, 0.035)
+}

@@ -20,6 +20,8 @@ fn reproduce_writes_a_self_contained_report() {
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(md.contains("](grids_det_err.png)"));
+    assert!(md.contains("Criterion-driven refinement of the bursting dam (reduced size)"));
+    assert!(md.contains("](adaptivity/adaptivity_pareto.png)"));
     // every image is embedded; the embedded bytes are the PNG written next to it
     let srcs: Vec<&str> = html.split("<img ").skip(1).collect();
     assert_eq!(srcs.len(), md.matches("![").count());

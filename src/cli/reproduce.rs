@@ -79,6 +79,19 @@ fn steps() -> Vec<Step> {
                 )?)
             },
         },
+        Step {
+            title: "Criterion-driven refinement of the bursting dam (reduced size: H/dx = 10 to 40)",
+            run: |out| {
+                use crate::study::adaptivity::{Flow, Options, run_and_report};
+                let dir = out.join("adaptivity");
+                let mut section = run_and_report(&dir, &Options::new(Flow::Colagrossi, true))?;
+                for (path, _) in &mut section.figures {
+                    *path = Path::new("adaptivity").join(&*path);
+                }
+                section.title = format!("{} (reduced size)", section.title);
+                Ok(section)
+            },
+        },
     ]
 }
 
