@@ -139,8 +139,8 @@ pub fn write_all(study: &Study, out: &Path) -> Result<Vec<(PathBuf, String)>, Er
     Ok(figs)
 }
 
-/// The snapshot of `dir` nearest to T = `t` as a scatter chart by level; None without one.
-fn level_chart(dir: &Path, t: f64, what: &str) -> Result<Option<Chart>, Error> {
+/// The snapshot of `dir` nearest to T = `t`: (its T, its path); None without snapshots.
+pub fn snapshot_near(dir: &Path, t: f64) -> Result<Option<(f64, PathBuf)>, Error> {
     let pvd = dir.join("snapshots.pvd");
     let Ok(text) = std::fs::read_to_string(&pvd) else {
         return Ok(None);
@@ -166,23 +166,27 @@ fn level_chart(dir: &Path, t: f64, what: &str) -> Result<Option<Chart>, Error> {
     } else {
         1.0
     };
-    let Some((time, file)) = entries.iter().min_by(|a, b| {
-        (a.0 * factor - t)
-            .abs()
-            .total_cmp(&(b.0 * factor - t).abs())
-    }) else {
+    Ok(entries
+        .iter()
+        .min_by(|a, b| {
+            (a.0 * factor - t)
+                .abs()
+                .total_cmp(&(b.0 * factor - t).abs())
+        })
+        .map(|(time, file)| (time * factor, dir.join(file))))
+}
+
+/// The snapshot of `dir` nearest to T = `t` as a scatter chart by level; None without one.
+fn level_chart(dir: &Path, t: f64, what: &str) -> Result<Option<Chart>, Error> {
+    let Some((time, file)) = snapshot_near(dir, t)? else {
         return Ok(None);
     };
-    let set = crate::io::vtk_xml::read(&dir.join(file))?;
+    let set = crate::io::vtk_xml::read(&file)?;
     let get = |name: &str| set.arrays.iter().find(|a| a.name == name);
     let (Some(wall), Some(level)) = (get("wall"), get("level")) else {
         return Ok(None);
     };
-    let mut chart = Chart::new(
-        format!("{what}, T = {:.2}", time * factor),
-        "x (m)",
-        "y (m)",
-    );
+    let mut chart = Chart::new(format!("{what}, T = {time:.2}"), "x (m)", "y (m)");
     chart.equal_aspect = true;
     for l in 0..=2u32 {
         let pts: Vec<(f64, f64)> = (0..set.points.len())

@@ -44,6 +44,8 @@ pub struct Measures {
     pub fluid_max: f64,
     /// Wall time of the run (s).
     pub wall_time: f64,
+    /// Support radius h₀ of the run's base particles (m).
+    pub support_radius: f64,
 }
 
 /// The probes.csv series `name` against T.
@@ -95,6 +97,7 @@ pub fn measure(dir: &Path, gravity: f64, ko: bool) -> Result<Measures, Error> {
         fluid_start: number(&s, &["fluid_count", "start"]),
         fluid_max: number(&s, &["fluid_count", "max"]),
         wall_time: number(&s, &["wall_time"]),
+        support_radius: number(&s, &["support_radius"]),
         energy_change: energy_change(dir, gravity)?,
         ..Default::default()
     };
@@ -172,4 +175,46 @@ pub fn relative_error(x: Option<f64>, reference: Option<f64>) -> Option<f64> {
         (Some(x), Some(r)) if r != 0.0 => Some((x - r).abs() / r.abs()),
         _ => None,
     }
+}
+
+/// Where a run's refined fluid particles (level > 0) are in one snapshot, as fractions of them:
+/// within `reach` (m) of a wall particle, else within `reach` of a particle the criterion flags
+/// as free surface (the snapshot's `surface` column), else inside the fluid; with their number.
+/// `None` without refined particles or without the columns.
+pub fn placement(snapshot: &Path, reach: f64) -> Result<Option<([f64; 3], usize)>, Error> {
+    let set = crate::io::vtk_xml::read(snapshot)?;
+    let get = |name: &str| set.arrays.iter().find(|a| a.name == name);
+    let (Some(wall), Some(level), Some(surface)) = (get("wall"), get("level"), get("surface"))
+    else {
+        return Ok(None);
+    };
+    let pts = |f: &dyn Fn(usize) -> bool| -> Vec<[f64; 3]> {
+        (0..set.points.len())
+            .filter(|&a| f(a))
+            .map(|a| set.points[a])
+            .collect()
+    };
+    let walls = pts(&|a| wall.values[a] != 0.0);
+    let surf = pts(&|a| wall.values[a] == 0.0 && surface.values[a] != 0.0);
+    let refined = pts(&|a| wall.values[a] == 0.0 && level.values[a] > 0.0);
+    if refined.is_empty() {
+        return Ok(None);
+    }
+    let near = |x: &[f64; 3], set: &[[f64; 3]]| {
+        set.iter()
+            .any(|y| (0..3).map(|k| (x[k] - y[k]).powi(2)).sum::<f64>() < reach * reach)
+    };
+    let mut counts = [0.0; 3];
+    for x in &refined {
+        let k = if near(x, &walls) {
+            0
+        } else if near(x, &surf) {
+            1
+        } else {
+            2
+        };
+        counts[k] += 1.0;
+    }
+    let n = refined.len() as f64;
+    Ok(Some((counts.map(|c| c / n), refined.len())))
 }

@@ -273,7 +273,14 @@ pub fn run(out: &Path, options: &Options) -> Result<Study, Error> {
             _ => unreachable!(),
         })
         .collect();
-    let r_eq = equal_cost_resolution(&costs, adaptive.measures.particle_steps);
+    // a run that stopped early is charged for the whole time at its mean rate
+    let mut cost = adaptive.measures.particle_steps;
+    if let (Some((t_stop, _)), Some(t_end)) = (&adaptive.failure, options.end_time)
+        && *t_stop > 0.0
+    {
+        cost *= t_end / t_stop;
+    }
+    let r_eq = equal_cost_resolution(&costs, cost);
     runs.push(adaptive);
     let surface = AdaptivitySpec {
         trigger: Trigger::CriterionOrSurface,

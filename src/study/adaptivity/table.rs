@@ -130,6 +130,7 @@ pub fn section(study: &Study) -> Section {
             );
         }
     }
+    md.push_str(&placements(study));
     for run in study.runs.iter().filter(|r| r.failure.is_some()) {
         if let Some((t, m)) = &run.failure {
             let _ = writeln!(md, "\n{} stopped at T = {t:.3}: {m}", run.name);
@@ -137,6 +138,43 @@ pub fn section(study: &Study) -> Section {
     }
     md.push_str(&verdict(study));
     Section::with_markdown("Criterion-driven refinement of the bursting dam", md)
+}
+
+/// Where each refining run put its refined particles (level > 0) at the figure times.
+fn placements(study: &Study) -> String {
+    let Some(reach) = study
+        .find(|r| r == Role::Adaptive)
+        .map(|r| r.measures.support_radius)
+    else {
+        return String::new();
+    };
+    let mut md = format!(
+        "\nWhere the refined particles are (fractions of the level > 0 fluid particles: within \
+         h₀ = {reach:.4} m of a wall particle; else within h₀ of a free-surface particle; else \
+         inside):\n\n| run | T | refined | near a wall | near the surface | inside |\n|---|---|---|---|---|---|\n"
+    );
+    for run in &study.runs {
+        if matches!(run.role, Role::Uniform(_) | Role::EqualCost(_)) {
+            continue;
+        }
+        for t in super::figures::snapshot_times(study.flow) {
+            let Ok(Some((time, path))) = super::figures::snapshot_near(&run.dir, t) else {
+                continue;
+            };
+            let Ok(Some((f, n))) = super::measures::placement(&path, reach) else {
+                continue;
+            };
+            let _ = writeln!(
+                md,
+                "| {} | {time:.2} | {n} | {:.0} % | {:.0} % | {:.0} % |",
+                label(run, study.base),
+                100.0 * f[0],
+                100.0 * f[1],
+                100.0 * f[2]
+            );
+        }
+    }
+    md
 }
 
 /// The two goals, checked on the numbers, for each criterion-driven run.
