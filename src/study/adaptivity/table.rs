@@ -101,6 +101,25 @@ pub fn section(study: &Study) -> Section {
         }
         let _ = writeln!(md);
     }
+    if study.flow == Flow::Koshizuka {
+        let _ = writeln!(
+            md,
+            "\nAgainst the experiment (Koshizuka & Oka 1996), |Z − Z_exp| / Z_exp at its times T ≥ 1:\n"
+        );
+        let times: Vec<f64> = reference.measures.front_ko.iter().map(|p| p.0).collect();
+        let _ = write!(md, "| run |");
+        for t in &times {
+            let _ = write!(md, " T = {t} |");
+        }
+        let _ = writeln!(md, "\n|---|{}", "---|".repeat(times.len()));
+        for run in &study.runs {
+            let _ = write!(md, "| {} |", label(run, study.base));
+            for (_, z, z_exp) in &run.measures.front_ko {
+                let _ = write!(md, " {} |", pct(relative_error(*z, Some(*z_exp))));
+            }
+            let _ = writeln!(md);
+        }
+    }
     if study.flow == Flow::Colagrossi {
         let (impact_exp, plateau_exp) = experiment_p1();
         let _ = writeln!(
