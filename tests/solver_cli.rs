@@ -167,6 +167,19 @@ fn diverging_run_stops_naming_step_time_and_particle() {
     }
     assert!(out.join("snapshot_last_good.vtu").exists());
     assert!(out.join("snapshot_0000.vtu").exists());
+    // the summary describes the last good state and says why the run stopped
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "failed");
+    assert!(summary["failure"].as_str().unwrap().contains("particle "));
+    let probes = std::fs::read_to_string(out.join("probes.csv")).unwrap();
+    let last_t: f64 = probes
+        .lines()
+        .last()
+        .and_then(|l| l.split(',').next())
+        .and_then(|t| t.parse().ok())
+        .unwrap();
+    assert!(last_t <= summary["time"].as_f64().unwrap());
 }
 
 #[test]
