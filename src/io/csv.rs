@@ -235,17 +235,8 @@ pub fn write_table(path: &Path, table: &Table) -> Result<(), Error> {
     atomic_write(path, |w| write_table_to(w, table))
 }
 
-/// Write a table as CSV to any writer.
-pub fn write_table_to(w: &mut impl Write, table: &Table) -> std::io::Result<()> {
-    writeln!(w, "{}", table.names.join(","))?;
-    for i in 0..table.n_rows() {
-        for (k, c) in table.columns.iter().enumerate() {
-            if k > 0 {
-                w.write_all(b",")?;
-            }
-            c.write_cell(i, w)?;
-        }
-        w.write_all(b"\n")?;
-    }
-    Ok(())
+/// Write a table as CSV to any writer (the same bytes as [`super::view::write_csv_to`], without a
+/// progress bar).
+pub fn write_table_to(w: &mut (impl Write + Send), table: &Table) -> std::io::Result<()> {
+    super::view::write_csv_rows(w, &table.view(), |_| {})
 }

@@ -8,6 +8,7 @@
 
 pub mod csv;
 pub mod npz;
+pub mod numfmt;
 pub mod points;
 pub mod progress;
 pub mod table;

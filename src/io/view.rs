@@ -4,7 +4,7 @@
 //! a diagnostics struct, interleaved matrix entries, the components of `[f64; D]` positions), so
 //! writers can stream 10⁷-particle outputs without first copying every column.
 
-use super::{Column, Table};
+use super::{Column, Table, numfmt};
 use std::io::Write;
 
 /// One column, borrowed.
@@ -91,11 +91,20 @@ impl ColumnView<'_> {
 
     /// Write row `i` as CSV text (floats in shortest round-trip form).
     pub fn write_cell(&self, i: usize, out: &mut impl Write) -> std::io::Result<()> {
+        let mut text = Vec::with_capacity(32);
+        self.push_cell(i, &mut text);
+        out.write_all(&text)
+    }
+
+    /// Append row `i` as CSV text to `out`: the bytes `format!("{}", value)` writes (floats in
+    /// shortest round-trip form).
+    #[inline]
+    pub fn push_cell(&self, i: usize, out: &mut Vec<u8>) {
         match *self {
-            ColumnView::U32(v) => write!(out, "{}", v[i]),
-            ColumnView::Index(_) => write!(out, "{i}"),
-            ColumnView::Text(v) => out.write_all(v[i].as_bytes()),
-            _ => write!(out, "{}", self.f64_at(i)),
+            ColumnView::U32(v) => numfmt::push_u64(out, u64::from(v[i])),
+            ColumnView::Index(_) => numfmt::push_u64(out, i as u64),
+            ColumnView::Text(v) => out.extend_from_slice(v[i].as_bytes()),
+            _ => numfmt::push_f64(out, self.f64_at(i)),
         }
     }
 }
@@ -173,23 +182,71 @@ pub fn component<const D: usize>(positions: &[[f64; D]], k: usize) -> ColumnView
     }
 }
 
+/// Rows formatted per task of the CSV writer (about 0.3 MB of text for a 2D moments table).
+const CSV_ROWS_PER_PIECE: usize = 1024;
+
 /// Write a view as CSV (header, one row per particle) to any writer.
-pub fn write_csv_to(w: &mut impl Write, table: &TableView) -> std::io::Result<()> {
+///
+/// Rows are formatted in parallel, in pieces of [`CSV_ROWS_PER_PIECE`] rows, each into its own
+/// buffer; the pieces of one batch are written in order while the next batch is formatted, so
+/// the bytes are those of a row-by-row writer and only two batches of text are held at a time.
+pub fn write_csv_to(w: &mut (impl Write + Send), table: &TableView) -> std::io::Result<()> {
+    let bar = super::progress::rows(table.n_rows() as u64, "writing CSV");
+    write_csv_rows(w, table, |rows| bar.set_position(rows as u64))?;
+    bar.finish_and_clear();
+    Ok(())
+}
+
+/// The CSV writer of [`write_csv_to`]; `progress` is told the rows written so far.
+pub(crate) fn write_csv_rows(
+    w: &mut (impl Write + Send),
+    table: &TableView,
+    progress: impl Fn(usize),
+) -> std::io::Result<()> {
+    use rayon::prelude::*;
     writeln!(w, "{}", table.names.join(","))?;
     let n = table.n_rows();
-    let bar = super::progress::rows(n as u64, "writing CSV");
-    for i in 0..n {
-        for (k, c) in table.columns.iter().enumerate() {
-            if k > 0 {
-                w.write_all(b",")?;
+    let pieces = n.div_ceil(CSV_ROWS_PER_PIECE);
+    let batch = 2 * rayon::current_num_threads().max(1);
+    let format = |piece: usize, buf: &mut Vec<u8>| {
+        buf.clear();
+        let start = piece * CSV_ROWS_PER_PIECE;
+        for i in start..(start + CSV_ROWS_PER_PIECE).min(n) {
+            for (k, c) in table.columns.iter().enumerate() {
+                if k > 0 {
+                    buf.push(b',');
+                }
+                c.push_cell(i, buf);
             }
-            c.write_cell(i, w)?;
+            buf.push(b'\n');
         }
-        w.write_all(b"\n")?;
-        if i % super::progress::STEP == 0 {
-            bar.set_position(i as u64);
-        }
+    };
+    let format_batch = |first: usize, bufs: &mut Vec<Vec<u8>>| {
+        let count = batch.min(pieces - first);
+        bufs.resize_with(count, Vec::new);
+        bufs.par_iter_mut()
+            .enumerate()
+            .for_each(|(j, buf)| format(first + j, buf));
+    };
+    let (mut current, mut next) = (Vec::new(), Vec::new());
+    let mut first = 0;
+    format_batch(first, &mut current);
+    while first < pieces {
+        let after = first + current.len();
+        let (written, ()) = rayon::join(
+            || current.iter().try_for_each(|b| w.write_all(b)),
+            || {
+                if after < pieces {
+                    format_batch(after, &mut next);
+                } else {
+                    next.clear();
+                }
+            },
+        );
+        written?;
+        progress((after * CSV_ROWS_PER_PIECE).min(n));
+        std::mem::swap(&mut current, &mut next);
+        first = after;
     }
-    bar.finish_and_clear();
     Ok(())
 }
