@@ -71,18 +71,35 @@ fn float_text_equals_display_on_edge_cases() {
     ];
     for e in -325..=308 {
         let p = 10f64.powi(e);
-        cases.extend([p, -p, p * 1.5, p * 9.999999999999999, p * 1.2345678901234567]);
-        cases.extend([f64::from_bits(p.to_bits() + 1), f64::from_bits(p.to_bits() - 1)]);
+        cases.extend([
+            p,
+            -p,
+            p * 1.5,
+            p * 9.999999999999999,
+            p * 1.2345678901234567,
+        ]);
+        cases.extend([
+            f64::from_bits(p.to_bits() + 1),
+            f64::from_bits(p.to_bits() - 1),
+        ]);
     }
     for k in 0..2000u64 {
-        cases.extend([k as f64, -(k as f64), k as f64 / 1000.0, (1u64 << 53) as f64 - k as f64]);
+        cases.extend([
+            k as f64,
+            -(k as f64),
+            k as f64 / 1000.0,
+            (1u64 << 53) as f64 - k as f64,
+        ]);
     }
     for e in 0..64 {
         let p = 2f64.powi(e);
         cases.extend([p, 1.0 / p, p - 1.0, p + 1.0]);
     }
     for bits in 0..5000u64 {
-        cases.extend([f64::from_bits(bits), f64::from_bits(0x000f_ffff_ffff_ffff - bits)]);
+        cases.extend([
+            f64::from_bits(bits),
+            f64::from_bits(0x000f_ffff_ffff_ffff - bits),
+        ]);
         cases.extend([f64::from_bits(0x7fef_ffff_ffff_ffff - bits)]);
     }
     for x in cases {

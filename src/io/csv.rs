@@ -47,15 +47,36 @@ pub fn read_particles<const D: usize>(path: &Path) -> Result<ParticleFile<D>, Er
     read_particles_from(std::io::BufReader::with_capacity(1 << 20, file), path)
 }
 
+/// Bytes of rows parsed per task by [`read_particles_from`].
+const BLOCK_BYTES: usize = 1 << 20;
+
 /// Read a particle CSV from any reader; `path` is only used in messages.
+///
+/// The rows are parsed in parallel, in blocks of whole lines; the result, and the error for the
+/// first bad line, are those of reading line by line.
 pub fn read_particles_from<const D: usize>(
     reader: impl BufRead,
     path: &Path,
 ) -> Result<ParticleFile<D>, Error> {
-    let mut lines = reader.lines().enumerate().map(|(i, l)| (i + 1, l));
+    read_particles_in_blocks(reader, path, BLOCK_BYTES)
+}
+
+/// [`read_particles_from`] with blocks of about `block_bytes` bytes (for tests of the block
+/// boundaries).
+#[doc(hidden)]
+pub fn read_particles_in_blocks<const D: usize>(
+    mut reader: impl BufRead,
+    path: &Path,
+    block_bytes: usize,
+) -> Result<ParticleFile<D>, Error> {
+    use rayon::prelude::*;
+    let mut n = 0;
+    let mut text = String::new();
     let (header_line, header) = loop {
-        match lines.next() {
-            None => {
+        text.clear();
+        n += 1;
+        match reader.read_line(&mut text) {
+            Ok(0) => {
                 return Err(parse_err(
                     path,
                     0,
@@ -63,13 +84,13 @@ pub fn read_particles_from<const D: usize>(
                     "the file is empty (expected a header line)",
                 ));
             }
-            Some((n, l)) => {
-                let l = l.map_err(|e| parse_err(path, n, "", e.to_string()))?;
-                let t = l.trim();
+            Ok(_) => {
+                let t = text.trim();
                 if !t.is_empty() && !t.starts_with('#') {
                     break (n, t.to_string());
                 }
             }
+            Err(e) => return Err(parse_err(path, n, "", e.to_string())),
         }
     };
     let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
@@ -132,16 +153,161 @@ pub fn read_particles_from<const D: usize>(
     }
     let extra_cols: Vec<usize> = (0..names.len()).filter(|i| !numeric.contains(i)).collect();
 
+    let schema = Schema {
+        names: &names,
+        axis_cols: &axis_cols,
+        vol_col,
+        mass_col,
+        dens_col,
+        extra_cols: &extra_cols,
+    };
+
     let mut positions = Vec::new();
     let mut volumes = Vec::new();
     let mut extra: Vec<Vec<String>> = vec![Vec::new(); extra_cols.len()];
-    for (n, line) in lines {
-        let line = line.map_err(|e| parse_err(path, n, "", e.to_string()))?;
+    let mut lines_before = header_line;
+    let batch = 2 * rayon::current_num_threads().max(1);
+    let mut blocks: Vec<Vec<u8>> = Vec::new();
+    loop {
+        // whole lines, up to `batch` blocks of them
+        let mut failure = None;
+        let mut used = 0;
+        while used < batch && failure.is_none() {
+            if blocks.len() == used {
+                blocks.push(Vec::with_capacity(block_bytes + 256));
+            }
+            let block = &mut blocks[used];
+            block.clear();
+            match read_block(&mut reader, block, block_bytes) {
+                Ok(()) if block.is_empty() => break,
+                Ok(()) => used += 1,
+                Err(e) => {
+                    // the lines read in full before the error are parsed first
+                    let whole = block.iter().rposition(|&c| c == b'\n').map_or(0, |i| i + 1);
+                    block.truncate(whole);
+                    used += 1;
+                    failure = Some(e);
+                }
+            }
+        }
+        let parsed: Vec<Result<Rows<D>, Error>> = blocks[..used]
+            .par_iter()
+            .map(|block| parse_rows(block, &schema, path))
+            .collect();
+        for rows in parsed {
+            let mut rows = rows.map_err(|mut e| {
+                if let Error::Parse { line, .. } = &mut e {
+                    *line += lines_before;
+                }
+                e
+            })?;
+            lines_before += rows.lines;
+            positions.extend_from_slice(&rows.positions);
+            volumes.extend_from_slice(&rows.volumes);
+            for (e, r) in extra.iter_mut().zip(&mut rows.extra) {
+                e.append(r);
+            }
+        }
+        if let Some(e) = failure {
+            return Err(parse_err(path, lines_before + 1, "", e.to_string()));
+        }
+        if used < batch {
+            break;
+        }
+    }
+    if positions.is_empty() {
+        return Err(parse_err(
+            path,
+            header_line,
+            "",
+            "the file has a header but no particles",
+        ));
+    }
+    let mut table = Table::default();
+    for (col, &c) in extra.into_iter().zip(&extra_cols) {
+        table.push(names[c].clone(), Column::Text(col));
+    }
+    let has_vol = vol_col.is_some() || (mass_col.is_some() && dens_col.is_some());
+    Ok(ParticleFile {
+        positions,
+        volumes: has_vol.then_some(volumes),
+        extra: table,
+    })
+}
+
+/// Where the columns of a particle CSV are.
+struct Schema<'a> {
+    names: &'a [String],
+    axis_cols: &'a [usize],
+    vol_col: Option<usize>,
+    mass_col: Option<usize>,
+    dens_col: Option<usize>,
+    extra_cols: &'a [usize],
+}
+
+/// The rows of one block of lines.
+struct Rows<const D: usize> {
+    /// Lines in the block (counting blank and comment lines).
+    lines: usize,
+    positions: Vec<[f64; D]>,
+    volumes: Vec<f64>,
+    extra: Vec<Vec<String>>,
+}
+
+/// Append whole lines of about `block_bytes` bytes to `block` (the last line of the input may
+/// lack its newline); nothing at the end of the input.
+fn read_block(
+    reader: &mut impl BufRead,
+    block: &mut Vec<u8>,
+    block_bytes: usize,
+) -> std::io::Result<()> {
+    use std::io::Read;
+    let got = reader
+        .by_ref()
+        .take(block_bytes as u64)
+        .read_to_end(block)?;
+    if got == block_bytes && block.last() != Some(&b'\n') {
+        reader.read_until(b'\n', block)?;
+    }
+    Ok(())
+}
+
+/// Parse a block of lines; line numbers in errors count from 1 at the block's first line.
+fn parse_rows<const D: usize>(
+    block: &[u8],
+    schema: &Schema,
+    path: &Path,
+) -> Result<Rows<D>, Error> {
+    let names = schema.names;
+    let mut rows = Rows {
+        lines: 0,
+        positions: Vec::with_capacity(block.len() / 32),
+        volumes: Vec::with_capacity(if schema.vol_col.is_some() || schema.mass_col.is_some() {
+            block.len() / 32
+        } else {
+            0
+        }),
+        extra: vec![Vec::new(); schema.extra_cols.len()],
+    };
+    let mut fields: Vec<&str> = Vec::with_capacity(names.len());
+    let mut rest = block;
+    while !rest.is_empty() {
+        let (line, next) = match memchr::memchr(b'\n', rest) {
+            Some(i) => (&rest[..i], &rest[i + 1..]),
+            None => (rest, &rest[rest.len()..]),
+        };
+        rest = next;
+        rows.lines += 1;
+        let n = rows.lines;
+        let Ok(line) = std::str::from_utf8(line) else {
+            return Err(parse_err(path, n, "", UTF8_ERROR));
+        };
         let t = line.trim();
         if t.is_empty() || t.starts_with('#') {
             continue;
         }
-        let fields: Vec<&str> = t.split(',').map(str::trim).collect();
+        fields.clear();
+        fields.extend(t.split(',').map(str::trim));
         if fields.len() != names.len() {
             return Err(parse_err(
                 path,
@@ -171,10 +337,10 @@ pub fn read_particles_from<const D: usize>(
         };
         let mut p = [0.0; D];
         for k in 0..D {
-            p[k] = num(axis_cols[k])?;
+            p[k] = num(schema.axis_cols[k])?;
         }
-        positions.push(p);
-        if let Some(c) = vol_col {
+        rows.positions.push(p);
+        if let Some(c) = schema.vol_col {
             let v = num(c)?;
             if v <= 0.0 {
                 return Err(parse_err(
@@ -184,8 +350,8 @@ pub fn read_particles_from<const D: usize>(
                     format!("volume must be positive, got {v}"),
                 ));
             }
-            volumes.push(v);
-        } else if let (Some(mc), Some(dc)) = (mass_col, dens_col) {
+            rows.volumes.push(v);
+        } else if let (Some(mc), Some(dc)) = (schema.mass_col, schema.dens_col) {
             let (m, rho) = (num(mc)?, num(dc)?);
             if m <= 0.0 {
                 return Err(parse_err(
@@ -203,31 +369,17 @@ pub fn read_particles_from<const D: usize>(
                     format!("density must be positive, got {rho}"),
                 ));
             }
-            volumes.push(m / rho);
+            rows.volumes.push(m / rho);
         }
-        for (e, &c) in extra.iter_mut().zip(&extra_cols) {
+        for (e, &c) in rows.extra.iter_mut().zip(schema.extra_cols) {
             e.push(fields[c].to_string());
         }
     }
-    if positions.is_empty() {
-        return Err(parse_err(
-            path,
-            header_line,
-            "",
-            "the file has a header but no particles",
-        ));
-    }
-    let mut table = Table::default();
-    for (col, &c) in extra.into_iter().zip(&extra_cols) {
-        table.push(names[c].clone(), Column::Text(col));
-    }
-    let has_vol = vol_col.is_some() || (mass_col.is_some() && dens_col.is_some());
-    Ok(ParticleFile {
-        positions,
-        volumes: has_vol.then_some(volumes),
-        extra: table,
-    })
+    Ok(rows)
 }
+
+/// The message of `BufRead::lines` for a line that is not UTF-8.
+const UTF8_ERROR: &str = "stream did not contain valid UTF-8";
 
 /// Write a table as CSV (header, one row per particle, floats in shortest round-trip form),
 /// atomically.

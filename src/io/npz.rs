@@ -7,7 +7,11 @@ use super::view::TableView;
 use super::{Table, atomic_write, progress};
 use crate::error::Error;
 use npyz::WriterBuilder;
+use std::io::Write;
 use std::path::Path;
+
+/// Rows of one column converted to bytes at a time.
+const BLOCK_ROWS: usize = 1 << 16;
 
 /// Write every numeric column of `table` as an array of a `.npz` archive, atomically.
 pub fn write_npz(path: &Path, table: &Table) -> Result<(), Error> {
@@ -23,31 +27,28 @@ pub fn write_npz_view(path: &Path, table: &TableView) -> Result<(), Error> {
             .compression_method(npyz::zip::CompressionMethod::Stored)
             .large_file(n as u64 * 8 > u32::MAX as u64 / 2);
         let bar = progress::rows((n * table.columns.len()) as u64, "writing NPZ");
+        let mut buf = Vec::with_capacity(BLOCK_ROWS * 8);
         for (k, (name, c)) in table.names.iter().zip(&table.columns).enumerate() {
             if !c.is_numeric() {
                 continue;
             }
             let shape = [n as u64];
-            if c.is_integer() {
-                let mut a = npz
-                    .array::<u32>(name, options)?
+            // the header through npyz, the values in large blocks (the bytes npyz writes)
+            let z = if c.is_integer() {
+                npz.array::<u32>(name, options)?
                     .default_dtype()
                     .shape(&shape)
-                    .begin_nd()?;
-                for i in 0..n {
-                    a.push(&c.u32_at(i))?;
-                }
-                a.finish()?;
+                    .write_header_only()?
             } else {
-                let mut a = npz
-                    .array::<f64>(name, options)?
+                npz.array::<f64>(name, options)?
                     .default_dtype()
                     .shape(&shape)
-                    .begin_nd()?;
-                for i in 0..n {
-                    a.push(&c.f64_at(i))?;
-                }
-                a.finish()?;
+                    .write_header_only()?
+            };
+            for start in (0..n).step_by(BLOCK_ROWS) {
+                buf.clear();
+                c.extend_le_bytes(start..(start + BLOCK_ROWS).min(n), &mut buf);
+                z.write_all(&buf)?;
             }
             bar.set_position(((k + 1) * n) as u64);
         }

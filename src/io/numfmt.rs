@@ -15,16 +15,23 @@ use std::io::Write;
 #[inline]
 pub fn push_f64(out: &mut Vec<u8>, x: f64) {
     if !x.is_finite() || x == 0.0 || may_tie(x) {
-        let _ = write!(out, "{x}"); // writing to a Vec cannot fail
-        return;
+        return display(out, x);
     }
     let mut buffer = zmij::Buffer::new();
     let text = buffer.format_finite(x).as_bytes();
-    match text.iter().position(|&c| c == b'e') {
+    // an exponent, `e-5` to `e+308`, is within the last 5 bytes
+    let tail = text.len().saturating_sub(5);
+    match text[tail..].iter().position(|&c| c == b'e') {
         // `ddd.ddd`, `0.000ddd` or `ddd.0`: Display's form, less the `.0` of integers
         None => out.extend_from_slice(text.strip_suffix(b".0").unwrap_or(text)),
-        Some(at) => scientific(out, &text[..at], &text[at + 1..]),
+        Some(at) => scientific(out, &text[..tail + at], &text[tail + at + 1..]),
     }
+}
+
+/// `format!("{}", x)` itself.
+#[cold]
+fn display(out: &mut Vec<u8>, x: f64) {
+    let _ = write!(out, "{x}"); // writing to a Vec cannot fail
 }
 
 /// Lay out `zmij`'s `[-]d[.ddd]` × 10^`exp` (`exp` as `[+-]dd`) as `Display` does.

@@ -89,6 +89,31 @@ impl ColumnView<'_> {
         }
     }
 
+    /// Append the little-endian bytes of `rows` to `out`: `u32` for integer columns, `f64` for
+    /// the others (NaN for text cells that are not numbers).
+    pub fn extend_le_bytes(&self, rows: std::ops::Range<usize>, out: &mut Vec<u8>) {
+        out.reserve(rows.len() * if self.is_integer() { 4 } else { 8 });
+        match *self {
+            ColumnView::F64(v) => v[rows]
+                .iter()
+                .for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
+            ColumnView::U32(v) => v[rows]
+                .iter()
+                .for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
+            ColumnView::Index(_) => {
+                rows.for_each(|i| out.extend_from_slice(&(i as u32).to_le_bytes()))
+            }
+            ColumnView::Strided {
+                data,
+                offset,
+                stride,
+            } => rows.for_each(|i| out.extend_from_slice(&data[offset + i * stride].to_le_bytes())),
+            ColumnView::Text(_) => {
+                rows.for_each(|i| out.extend_from_slice(&self.f64_at(i).to_le_bytes()))
+            }
+        }
+    }
+
     /// Write row `i` as CSV text (floats in shortest round-trip form).
     pub fn write_cell(&self, i: usize, out: &mut impl Write) -> std::io::Result<()> {
         let mut text = Vec::with_capacity(32);

@@ -79,26 +79,30 @@ impl Array<'_> {
 
     /// Write the little-endian values of rows 0..n (components interleaved).
     fn write_values(&self, n: usize, w: &mut impl Write) -> std::io::Result<()> {
+        const BLOCK_ROWS: usize = 1 << 15;
         let bar = progress::rows(n as u64, "writing VTU");
-        let mut buf = Vec::with_capacity(1 << 16);
-        for i in 0..n {
-            for c in &self.columns {
-                if self.integer {
-                    buf.extend_from_slice(&c.u32_at(i).to_le_bytes());
-                } else {
-                    buf.extend_from_slice(&c.f64_at(i).to_le_bytes());
+        let mut buf = Vec::with_capacity(BLOCK_ROWS * self.components * 8);
+        for start in (0..n).step_by(BLOCK_ROWS) {
+            let rows = start..(start + BLOCK_ROWS).min(n);
+            buf.clear();
+            if let [c] = self.columns.as_slice() {
+                c.extend_le_bytes(rows, &mut buf);
+            } else {
+                for i in rows {
+                    for c in &self.columns {
+                        if self.integer {
+                            buf.extend_from_slice(&c.u32_at(i).to_le_bytes());
+                        } else {
+                            buf.extend_from_slice(&c.f64_at(i).to_le_bytes());
+                        }
+                    }
                 }
             }
-            if buf.len() >= 1 << 16 {
-                w.write_all(&buf)?;
-                buf.clear();
-            }
-            if i % progress::STEP == 0 {
-                bar.set_position(i as u64);
-            }
+            w.write_all(&buf)?;
+            bar.set_position(start as u64);
         }
         bar.finish_and_clear();
-        w.write_all(&buf)
+        Ok(())
     }
 }
 
@@ -230,19 +234,20 @@ fn cell_bytes(ty: &str, n: usize) -> u64 {
 
 /// connectivity = 0..n, offsets = 1..=n, types = 1 (VTK_VERTEX).
 fn write_cells(w: &mut impl Write, a: &Array, ty: &str, n: usize) -> std::io::Result<()> {
-    let mut buf = Vec::with_capacity(1 << 16);
-    for i in 0..n as u64 {
-        match (a.name.as_str(), ty) {
-            (_, "UInt8") => buf.push(1u8),
-            ("offsets", _) => buf.extend_from_slice(&(i + 1).to_le_bytes()),
-            _ => buf.extend_from_slice(&i.to_le_bytes()),
+    const BLOCK_ROWS: u64 = 1 << 15;
+    let mut buf = Vec::with_capacity(BLOCK_ROWS as usize * 8);
+    let shift = u64::from(a.name == "offsets");
+    for start in (0..n as u64).step_by(BLOCK_ROWS as usize) {
+        let rows = start..(start + BLOCK_ROWS).min(n as u64);
+        buf.clear();
+        if ty == "UInt8" {
+            buf.resize(rows.count(), 1u8);
+        } else {
+            rows.for_each(|i| buf.extend_from_slice(&(i + shift).to_le_bytes()));
         }
-        if buf.len() >= 1 << 16 {
-            w.write_all(&buf)?;
-            buf.clear();
-        }
+        w.write_all(&buf)?;
     }
-    w.write_all(&buf)
+    Ok(())
 }
 
 /// For base64 encoding: header and values as one base64 stream, as VTK writes uncompressed data.
