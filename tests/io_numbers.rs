@@ -55,7 +55,7 @@ fn float_text_equals_display_on_edge_cases() {
         f64::MIN_POSITIVE,
         5e-324,
         -5e-324,
-        2.2250738585072009e-308,
+        f64::from_bits(0x000f_ffff_ffff_ffff), // the largest subnormal
         f64::EPSILON,
         f64::NAN,
         -f64::NAN,
