@@ -19,13 +19,31 @@ pub fn push_f64(out: &mut Vec<u8>, x: f64) {
     }
     let mut buffer = zmij::Buffer::new();
     let text = buffer.format_finite(x).as_bytes();
+    let magnitude = x.abs();
+    if (1e-4..1e15).contains(&magnitude) {
+        // The shortest digits are within 1e-16 relative of x, so zmij writes them without an
+        // exponent (it does for decimal exponents −5 to 15): `ddd.ddd`, `0.000ddd` or, for an
+        // integer, `ddd.0`, which is Display's form less the `.0`. Deciding from x rather than
+        // from the text spares reading back bytes just written.
+        let len = text.len() - if is_integer(magnitude) { 2 } else { 0 };
+        out.extend_from_slice(&text[..len]);
+        return;
+    }
     // an exponent, `e-5` to `e+308`, is within the last 5 bytes
     let tail = text.len().saturating_sub(5);
     match text[tail..].iter().position(|&c| c == b'e') {
-        // `ddd.ddd`, `0.000ddd` or `ddd.0`: Display's form, less the `.0` of integers
         None => out.extend_from_slice(text.strip_suffix(b".0").unwrap_or(text)),
         Some(at) => scientific(out, &text[..tail + at], &text[tail + at + 1..]),
     }
+}
+
+/// True when the finite `x` is an integer (its lowest set mantissa bit weighs at least 1).
+#[inline]
+fn is_integer(x: f64) -> bool {
+    let bits = x.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i32;
+    let mantissa = (bits & ((1 << 52) - 1)) | (1 << 52);
+    biased != 0 && biased - 1075 + mantissa.trailing_zeros() as i32 >= 0
 }
 
 /// `format!("{}", x)` itself.

@@ -87,14 +87,19 @@ impl Array<'_> {
             buf.clear();
             if let [c] = self.columns.as_slice() {
                 c.extend_le_bytes(rows, &mut buf);
+            } else if !self.integer {
+                // components interleaved: each column fills its slots of the block
+                let width = 8 * self.columns.len();
+                buf.resize(rows.len() * width, 0);
+                for (k, c) in self.columns.iter().enumerate() {
+                    for (slot, i) in buf.chunks_exact_mut(width).zip(rows.clone()) {
+                        slot[8 * k..8 * k + 8].copy_from_slice(&c.f64_at(i).to_le_bytes());
+                    }
+                }
             } else {
                 for i in rows {
                     for c in &self.columns {
-                        if self.integer {
-                            buf.extend_from_slice(&c.u32_at(i).to_le_bytes());
-                        } else {
-                            buf.extend_from_slice(&c.f64_at(i).to_le_bytes());
-                        }
+                        buf.extend_from_slice(&c.u32_at(i).to_le_bytes());
                     }
                 }
             }
