@@ -48,7 +48,7 @@ pub fn read_particles<const D: usize>(path: &Path) -> Result<ParticleFile<D>, Er
 }
 
 /// Bytes of rows parsed per task by [`read_particles_from`].
-const BLOCK_BYTES: usize = 1 << 20;
+const BLOCK_BYTES: usize = 1 << 18;
 
 /// Read a particle CSV from any reader; `path` is only used in messages.
 ///

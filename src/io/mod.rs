@@ -147,7 +147,7 @@ impl Column {
 /// renamed onto `path`. On error the temporary file is removed and `path` is untouched.
 pub fn atomic_write(
     path: &Path,
-    write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>,
+    write: impl FnOnce(&mut std::io::BufWriter<SyncingFile>) -> std::io::Result<()>,
 ) -> Result<(), Error> {
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -162,7 +162,7 @@ pub fn atomic_write(
         .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
     let result = (|| {
-        let file = std::fs::File::create(&tmp)?;
+        let file = SyncingFile::new(std::fs::File::create(&tmp)?);
         let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
         write(&mut w)?;
         let file = w.into_inner().map_err(|e| e.into_error())?;
@@ -173,6 +173,69 @@ pub fn atomic_write(
         let _ = std::fs::remove_file(&tmp);
         Error::io(path, e)
     })
+}
+
+/// A file being written that has the data written so far flushed to disk in the background
+/// (`sync_data` on a second handle every [`SyncingFile::AHEAD`] bytes), so that the final
+/// `sync_all` of a large file waits for its last part only.
+#[derive(Debug)]
+pub struct SyncingFile {
+    file: std::fs::File,
+    unsynced: u64,
+    pending: Option<std::thread::JoinHandle<std::io::Result<()>>>,
+}
+
+impl SyncingFile {
+    /// Bytes written between two background flushes.
+    pub const AHEAD: u64 = 64 << 20;
+
+    fn new(file: std::fs::File) -> Self {
+        Self {
+            file,
+            unsynced: 0,
+            pending: None,
+        }
+    }
+
+    /// Wait for the background flush, if any, and report its error.
+    fn join(&mut self) -> std::io::Result<()> {
+        match self.pending.take() {
+            Some(h) => h
+                .join()
+                .unwrap_or_else(|_| Err(std::io::Error::other("flush thread panicked"))),
+            None => Ok(()),
+        }
+    }
+
+    /// Wait for the background flush, then flush data and metadata.
+    fn sync_all(mut self) -> std::io::Result<()> {
+        self.join()?;
+        self.file.sync_all()
+    }
+}
+
+impl Write for SyncingFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.file.write(buf)?;
+        self.unsynced += n as u64;
+        if self.unsynced >= Self::AHEAD && self.pending.as_ref().is_none_or(|h| h.is_finished()) {
+            self.join()?;
+            let file = self.file.try_clone()?;
+            self.pending = Some(std::thread::spawn(move || file.sync_data()));
+            self.unsynced = 0;
+        }
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.flush()
+    }
+}
+
+impl std::io::Seek for SyncingFile {
+    fn seek(&mut self, pos: std::io::SeekFrom) -> std::io::Result<u64> {
+        self.file.seek(pos)
+    }
 }
 
 /// Read a whole file into memory, with a clear error for directories and missing files.

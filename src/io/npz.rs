@@ -11,7 +11,7 @@ use std::io::Write;
 use std::path::Path;
 
 /// Rows of one column converted to bytes at a time.
-const BLOCK_ROWS: usize = 1 << 16;
+const BLOCK_ROWS: usize = 1 << 14;
 
 /// Write every numeric column of `table` as an array of a `.npz` archive, atomically.
 pub fn write_npz(path: &Path, table: &Table) -> Result<(), Error> {

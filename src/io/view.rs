@@ -207,8 +207,8 @@ pub fn component<const D: usize>(positions: &[[f64; D]], k: usize) -> ColumnView
     }
 }
 
-/// Rows formatted per task of the CSV writer (about 0.3 MB of text for a 2D moments table).
-const CSV_ROWS_PER_PIECE: usize = 1024;
+/// Rows formatted per task of the CSV writer (about 0.15 MB of text for a 2D moments table).
+const CSV_ROWS_PER_PIECE: usize = 512;
 
 /// Write a view as CSV (header, one row per particle) to any writer.
 ///

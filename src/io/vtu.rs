@@ -79,7 +79,7 @@ impl Array<'_> {
 
     /// Write the little-endian values of rows 0..n (components interleaved).
     fn write_values(&self, n: usize, w: &mut impl Write) -> std::io::Result<()> {
-        const BLOCK_ROWS: usize = 1 << 15;
+        const BLOCK_ROWS: usize = 1 << 13;
         let bar = progress::rows(n as u64, "writing VTU");
         let mut buf = Vec::with_capacity(BLOCK_ROWS * self.components * 8);
         for start in (0..n).step_by(BLOCK_ROWS) {
@@ -239,7 +239,7 @@ fn cell_bytes(ty: &str, n: usize) -> u64 {
 
 /// connectivity = 0..n, offsets = 1..=n, types = 1 (VTK_VERTEX).
 fn write_cells(w: &mut impl Write, a: &Array, ty: &str, n: usize) -> std::io::Result<()> {
-    const BLOCK_ROWS: u64 = 1 << 15;
+    const BLOCK_ROWS: u64 = 1 << 14;
     let mut buf = Vec::with_capacity(BLOCK_ROWS as usize * 8);
     let shift = u64::from(a.name == "offsets");
     for start in (0..n as u64).step_by(BLOCK_ROWS as usize) {
