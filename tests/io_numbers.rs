@@ -112,8 +112,13 @@ fn float_text_equals_display_on_edge_cases() {
 
 #[test]
 fn float_text_equals_display_on_random_bit_patterns() {
+    // SPHMOMENTS_FMT_ROUNDS=N checks N random bit patterns instead of 2·10⁶
+    let rounds = std::env::var("SPHMOMENTS_FMT_ROUNDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(2_000_000u64);
     let mut rng = Rng(0x5eed);
-    for _ in 0..2_000_000 {
+    for _ in 0..rounds {
         check(f64::from_bits(rng.next()));
     }
     // values of the size particle files hold: short decimals and products of them
