@@ -7,7 +7,7 @@ use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::PyUserWarning;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sphmoments::criterion::{self, ColumnValues, Params, SurfaceMethod};
+use sphmoments::criterion::{ColumnValues, Params, SurfaceMethod};
 use sphmoments::io::Column;
 use sphmoments::kernel::KernelKind;
 use sphmoments::moments::{Diagnostics, MomentsInput};

@@ -56,6 +56,29 @@ fn err(path: &Path, message: impl Into<String>) -> Error {
 }
 
 impl PointSet {
+    /// Every point-data array has one value per point and component (an error naming the
+    /// array otherwise).
+    pub fn check_arrays(&self, path: &Path) -> Result<(), Error> {
+        let n = self.points.len();
+        match self
+            .arrays
+            .iter()
+            .find(|a| a.components == 0 || a.values.len() != n * a.components)
+        {
+            Some(a) => Err(err(
+                path,
+                format!(
+                    "point-data array `{}` has {} values, expected {} points × {} components",
+                    a.name,
+                    a.values.len(),
+                    n,
+                    a.components
+                ),
+            )),
+            None => Ok(()),
+        }
+    }
+
     fn find(
         &self,
         path: &Path,
@@ -103,20 +126,7 @@ impl PointSet {
         if n == 0 {
             return Err(err(path, "the file has no points"));
         }
-        for a in &self.arrays {
-            if a.components == 0 || a.values.len() != n * a.components {
-                return Err(err(
-                    path,
-                    format!(
-                        "point-data array `{}` has {} values, expected {} points × {} components",
-                        a.name,
-                        a.values.len(),
-                        n,
-                        a.components
-                    ),
-                ));
-            }
-        }
+        self.check_arrays(path)?;
         let positions = self.positions::<D>(path)?;
         let (volumes, used) = self.volumes(path, source)?;
         let mut extra = Table::default();

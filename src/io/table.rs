@@ -107,22 +107,7 @@ pub fn read_csv_table(reader: impl BufRead, path: &Path) -> Result<Table, Error>
 
 /// The points and point-data arrays of a VTK file as columns.
 fn point_table(set: PointSet, path: &Path) -> Result<Table, Error> {
-    let n = set.points.len();
-    for a in &set.arrays {
-        if a.components == 0 || a.values.len() != n * a.components {
-            return Err(parse_err(
-                path,
-                0,
-                format!(
-                    "point-data array `{}` has {} values, expected {} points × {} components",
-                    a.name,
-                    a.values.len(),
-                    n,
-                    a.components
-                ),
-            ));
-        }
-    }
+    set.check_arrays(path)?;
     let has = |name: &str| {
         set.arrays
             .iter()

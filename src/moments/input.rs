@@ -186,9 +186,10 @@ impl<const D: usize> MomentsInput<D> {
 
 impl<const D: usize> MomentsInput<D> {
     /// The criterion's flags of the particles of interest from their `diag` (from
-    /// [`Self::diagnostics`]): with unequal support radii and the paper's surface detector,
+    /// [`Self::diagnostics`]): with per-particle support radii and the paper's surface detector,
     /// [`crate::criterion::classify_variable`] (each particle's h_a and V_a, so that an edge
-    /// between two resolutions is not flagged); otherwise [`crate::criterion::classify`] with
+    /// between two resolutions is not flagged; equal radii give `classify` with that h);
+    /// otherwise [`crate::criterion::classify`] with
     /// [`Self::kernel`]'s h (Marrone's scan region takes one h: the median of per-particle
     /// radii).
     pub fn classify(
@@ -198,10 +199,7 @@ impl<const D: usize> MomentsInput<D> {
     ) -> Result<crate::criterion::Classification, Error> {
         let n = self.positions.len();
         match &self.support {
-            Some(h)
-                if diag.mean_offset.is_some()
-                    && params.surface_method == crate::criterion::SurfaceMethod::Paper =>
-            {
+            Some(h) if params.surface_method == crate::criterion::SurfaceMethod::Paper => {
                 crate::criterion::classify_variable(
                     &self.positions,
                     diag,

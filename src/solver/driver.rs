@@ -179,7 +179,7 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
                 t,
             ));
             // the summary describes the last good state; probes up to it are kept
-            solver.particles = last_good.clone();
+            solver.particles = std::mem::take(&mut last_good);
             status = "failed";
             break;
         }
