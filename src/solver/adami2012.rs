@@ -14,8 +14,11 @@
 //! no-penetration comes from the wall pressure.
 
 use super::eos::Tait;
-use super::pair_loop::{PairList, PairLoop};
+use super::pair_loop::{distance2, pair_kernel, separation};
 use super::particles::Particles;
+use super::verlet::VerletList;
+use crate::kernel::{Kernel, KernelVisitor, Shape, TypedKernel};
+use rayon::prelude::*;
 
 pub use crate::case::WallCondition;
 
@@ -50,24 +53,35 @@ pub struct WallStage<'a, const D: usize> {
     pub eos: Tait,
 }
 
-impl<const D: usize> PairLoop<D> for WallStage<'_, D> {
-    type Out = WallState<D>;
+impl<const D: usize> WallStage<'_, D> {
+    /// The state of every wall particle (fluid rows get the default) from its fluid
+    /// candidates in `list` within h₀ = the kernel's h, or h_ab with `support` (h_a per
+    /// particle, m) for mixed resolution.
+    pub fn run(
+        &self,
+        list: &VerletList<D>,
+        kernel: &Kernel<D>,
+        support: Option<&[f64]>,
+        out: &mut Vec<WallState<D>>,
+    ) {
+        kernel.dispatch(Walls {
+            stage: self,
+            list,
+            support,
+            h0: kernel.support_radius(),
+            out,
+        });
+    }
 
-    fn particle(&self, pairs: &PairList<D>, w: usize) -> Self::Out {
+    /// The state of wall particle `w` from its fluid neighbours `(f, W_wf)`.
+    #[inline(always)]
+    fn state(&self, w: usize, fluid: impl Iterator<Item = (usize, f64)>) -> WallState<D> {
         let p = self.particles;
-        if !p.is_wall[w] {
-            return WallState::default();
-        }
         let (mut sum_w, mut sum_pw) = (0.0, 0.0);
         let mut sum_rho_r = [0.0; D];
         let mut sum_v = [0.0; D];
-        let (part, range) = pairs.row(w);
-        for q in range {
-            let (f, r_wf) = (part.pairs[q].b as usize, part.pairs[q].r);
-            if p.is_wall[f] {
-                continue;
-            }
-            let wk = part.pairs[q].w;
+        for (f, wk) in fluid {
+            let r_wf = separation(&p.position, w, f);
             sum_w += wk;
             sum_pw += p.pressure[f] * wk;
             for d in 0..D {
@@ -92,6 +106,39 @@ impl<const D: usize> PairLoop<D> for WallStage<'_, D> {
             density: self.eos.density(pressure),
             velocity: sum_v.map(|v| v / sum_w),
         }
+    }
+}
+
+struct Walls<'s, 'a, const D: usize> {
+    stage: &'s WallStage<'a, D>,
+    list: &'s VerletList<D>,
+    support: Option<&'s [f64]>,
+    h0: f64,
+    out: &'s mut Vec<WallState<D>>,
+}
+
+impl<const D: usize> KernelVisitor<D> for Walls<'_, '_, D> {
+    type Output = ();
+    fn visit<S: Shape>(self, k: TypedKernel<D, S>) {
+        let (stage, list, support, h0) = (self.stage, self.list, self.support, self.h0);
+        let p = stage.particles;
+        (0..p.len())
+            .into_par_iter()
+            .with_min_len(256)
+            .map(|w| {
+                if !p.is_wall[w] {
+                    return WallState::default();
+                }
+                let xw = p.position[w];
+                // the list holds no wall–wall pairs: every candidate is fluid
+                let fluid = list.row(w).iter().filter_map(|&f| {
+                    let f = f as usize;
+                    let r2 = distance2(xw, p.position[f]);
+                    pair_kernel(&k, support, h0, w, f, r2).map(|(wk, _)| (f, wk))
+                });
+                stage.state(w, fluid)
+            })
+            .collect_into_vec(self.out);
     }
 }
 

@@ -13,13 +13,15 @@
 //! Mixed resolution: every kernel value is W(r_ab, h_ab) with h_ab = (h_a + h_b)/2 (symmetric,
 //! see [`super::pair_loop`]), and the diffusion of a pair uses h_s,ab = h_ab/2.
 
-use super::pair_loop::{PairList, PairLoop, support_ratio};
+use super::pair_loop::{PairLoop, StepPairs, separation, support_ratio};
 use super::particles::Particles;
 
 /// Below this determinant of L_a⁻¹ the density gradient is not renormalised.
 const MIN_DET: f64 = 1e-2;
 
-/// Stage computing ⟨∇ρ⟩ᴸ_a (kg/m^{D+1}) of fluid particles (zero on walls).
+/// Stage computing ⟨∇ρ⟩ᴸ_a (kg/m^{D+1}) of fluid particles (zero on walls), on its own (the
+/// solver's steps take it from the momentum loop; this serves the first step after the
+/// particle set changed, and the splitting).
 pub struct DensityGradient<'a, const D: usize> {
     /// Particles (cell-sorted).
     pub particles: &'a Particles<D>,
@@ -28,37 +30,64 @@ pub struct DensityGradient<'a, const D: usize> {
 impl<const D: usize> PairLoop<D> for DensityGradient<'_, D> {
     type Out = [f64; D];
 
-    fn particle(&self, pairs: &PairList<D>, a: usize) -> [f64; D] {
+    fn particle(&self, pairs: &StepPairs<D>, a: usize) -> [f64; D] {
         let p = self.particles;
         if p.is_wall[a] {
             return [0.0; D];
         }
         let rho_a = p.density[a];
-        let mut b_mat = [[0.0; D]; D];
-        let mut g = [0.0; D];
-        let (part, range) = pairs.row(a);
-        for q in range {
-            let (b, r_ab) = (part.pairs[q].b as usize, part.pairs[q].r);
+        let mut sums = GradientSums::<D>::default();
+        let (nb, s) = pairs.row(a);
+        for (&b, &s) in nb.iter().zip(s) {
+            let b = b as usize;
             if p.is_wall[b] {
                 continue;
             }
-            let s = part.pairs[q].s;
+            let r_ab = separation(&p.position, a, b);
             let v_b = p.mass[b] / p.density[b];
-            let drho = (p.density[b] - rho_a) * v_b * s;
-            for i in 0..D {
-                g[i] += drho * r_ab[i];
-                for j in 0..D {
-                    // r_ba^i ∂_j W V_b = −r_ab^i s r_ab^j V_b
-                    b_mat[i][j] -= r_ab[i] * r_ab[j] * s * v_b;
-                }
+            sums.add(r_ab, s, (p.density[b] - rho_a) * v_b, v_b);
+        }
+        renormalise(&sums.b, sums.g)
+    }
+}
+
+/// The sums of ⟨∇ρ⟩ᴸ_a over the fluid neighbours: B = Σ_b r_ba ⊗ ∇_a W_ab V_b and
+/// g = Σ_b (ρ_b − ρ_a) ∇_a W_ab V_b (also accumulated by [`super::momentum::Acceleration`]).
+#[derive(Clone, Copy, Debug)]
+pub struct GradientSums<const D: usize> {
+    /// B (dimensionless).
+    pub b: [[f64; D]; D],
+    /// g (kg/m^{D+1}).
+    pub g: [f64; D],
+}
+
+impl<const D: usize> Default for GradientSums<D> {
+    fn default() -> Self {
+        Self {
+            b: [[0.0; D]; D],
+            g: [0.0; D],
+        }
+    }
+}
+
+impl<const D: usize> GradientSums<D> {
+    /// Add the fluid neighbour b: r_ab (m), s_ab (∇_a W_ab = s_ab r_ab), (ρ_b − ρ_a) V_b
+    /// (kg) and V_b (m^D).
+    #[inline(always)]
+    pub fn add(&mut self, r_ab: [f64; D], s: f64, drho_v: f64, v_b: f64) {
+        let drho = drho_v * s;
+        for i in 0..D {
+            self.g[i] += drho * r_ab[i];
+            for j in 0..D {
+                // r_ba^i ∂_j W V_b = −r_ab^i s r_ab^j V_b
+                self.b[i][j] -= r_ab[i] * r_ab[j] * s * v_b;
             }
         }
-        renormalise(&b_mat, g)
     }
 }
 
 /// Solve Bᵀ x = g for the renormalised gradient (B symmetric for radial kernels).
-fn renormalise<const D: usize>(b: &[[f64; D]; D], g: [f64; D]) -> [f64; D] {
+pub fn renormalise<const D: usize>(b: &[[f64; D]; D], g: [f64; D]) -> [f64; D] {
     let mut flat = [0.0; 9];
     for i in 0..D {
         for j in 0..D {
@@ -86,8 +115,10 @@ fn renormalise<const D: usize>(b: &[[f64; D]; D], g: [f64; D]) -> [f64; D] {
 pub struct DensityRate<'a, const D: usize> {
     /// Particles (cell-sorted).
     pub particles: &'a Particles<D>,
-    /// ⟨∇ρ⟩ᴸ from [`DensityGradient`].
+    /// ⟨∇ρ⟩ᴸ from [`DensityGradient`] or the momentum loop.
     pub gradient: &'a [[f64; D]],
+    /// V_b = m_b/ρ_b per particle (m^D).
+    pub volume: &'a [f64],
     /// δ h_s c₀ (m²/s): δ-SPH coefficient times the base smoothing length h_s = h₀/2 times the
     /// speed of sound; a pair of mixed resolution uses h_ab = (h_a + h_b)/2 instead of h₀.
     pub diffusion: f64,
@@ -100,18 +131,18 @@ pub struct DensityRate<'a, const D: usize> {
 impl<const D: usize> PairLoop<D> for DensityRate<'_, D> {
     type Out = f64;
 
-    fn particle(&self, pairs: &PairList<D>, a: usize) -> f64 {
+    fn particle(&self, pairs: &StepPairs<D>, a: usize) -> f64 {
         let p = self.particles;
         if p.is_wall[a] {
             return 0.0;
         }
         let (rho_a, v_a, g_a) = (p.density[a], p.velocity[a], self.gradient[a]);
         let (mut div, mut diff) = (0.0, 0.0);
-        let (part, range) = pairs.row(a);
-        for q in range {
-            let (b, r_ab) = (part.pairs[q].b as usize, part.pairs[q].r);
-            let s = part.pairs[q].s;
-            let v_b = p.mass[b] / p.density[b];
+        let (nb, s) = pairs.row(a);
+        for (&b, &s) in nb.iter().zip(s) {
+            let b = b as usize;
+            let r_ab = separation(&p.position, a, b);
+            let v_b = self.volume[b];
             let wall = p.is_wall[b];
             let mut dv_r = 0.0;
             for d in 0..D {

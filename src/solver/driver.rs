@@ -141,6 +141,9 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
         let t_out = run.next_output as f64 * o.output_interval;
         if t >= t_out - 1e-9 * o.output_interval {
             write_output(case, &solver, &mut run, out)?;
+            // the state a resumed run starts from: cell order and neighbour lists rebuilt
+            // from the checkpoint just written, so that the continuation is bitwise the same
+            solver.refresh()?;
         }
         if t >= end * (1.0 - 1e-12) {
             break;

@@ -9,10 +9,13 @@
 //!   no-slip ([`adami2012`]);
 //! * kick–drift–kick integration ([`integrator`]) with an adaptive time step ([`time_step`]).
 //!
-//! Neighbours: the core [`CellList`] is rebuilt every step, the particle arrays are reordered
-//! by cell (so every loop walks memory nearly in order), and one [`PairList`] with the kernel
-//! values serves the four pair loops of the step (they all see the same positions). Per-particle sums run in the
-//! cell list's fixed neighbour order, so results are bitwise independent of the thread count.
+//! Neighbours: a [`verlet::VerletList`] holds the candidates within h + skin; it is rebuilt
+//! from the core [`CellList`] (and the particle arrays are reordered by cell, so every loop
+//! walks memory nearly in order) only when some particle has moved more than skin/2, after the
+//! set changed, and after every output. Each step fills one [`PairList`] with the kernel values
+//! from the candidates; it serves the three pair loops of a step (walls, momentum with the
+//! density gradient, continuity), which all see the same positions. Per-particle sums run in
+//! the list's fixed neighbour order, so results are bitwise independent of the thread count.
 
 // Index loops over the dimension (`for d in 0..D`) mirror the formulas; keep them.
 #![allow(clippy::needless_range_loop)]
@@ -34,6 +37,7 @@ pub mod probes;
 pub mod setup;
 pub mod summary;
 pub mod time_step;
+pub mod verlet;
 
 pub use driver::{RunOptions, reproduce_case_section, reproduce_section, run_case};
 pub use particles::Particles;
@@ -46,8 +50,12 @@ use adami2012::{WallCondition, WallStage, WallState};
 use continuity::{DensityGradient, DensityRate};
 use eos::Tait;
 use momentum::Acceleration;
-use pair_loop::PairList;
+use pair_loop::{PairList, StepPairs};
 use std::time::Instant;
+use verlet::VerletList;
+
+/// Skin of the Verlet list as a fraction of the smallest support radius (dimensionless).
+pub const SKIN: f64 = 0.15;
 
 /// Physical and numerical parameters of a run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -95,7 +103,7 @@ impl<const D: usize> Params<D> {
 /// Wall-clock time spent per phase (s).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Timings {
-    /// Cell list, reordering and pair list (with kernel values).
+    /// Verlet list rebuilds (cell list, reordering) and the pair list (with kernel values).
     pub neighbors: f64,
     /// Equation of state, walls, density gradient, continuity, momentum.
     pub forces: f64,
@@ -116,11 +124,22 @@ pub struct Solver<const D: usize> {
     /// Time per phase.
     pub timings: Timings,
     kernel: Kernel<D>,
+    verlet: VerletList<D>,
+    /// Verlet list rebuilds so far.
+    pub rebuilds: u64,
+    /// The pairs with r_ab, W and ∇W of the current positions, for adaptivity (filled by
+    /// [`Solver::fill_full_pairs`]; empty in runs without adaptivity).
     pairs: PairList<D>,
+    /// The compact pairs of the step's loops.
+    step_pairs: StepPairs<D>,
     scratch: Particles<D>,
     acceleration: Vec<[f64; D]>,
     density_rate: Vec<f64>,
     gradient: Vec<[f64; D]>,
+    /// True when `gradient` belongs to the current pairs and densities.
+    gradient_valid: bool,
+    volume: Vec<f64>,
+    pressure_term: Vec<f64>,
     walls: Vec<WallState<D>>,
     /// Smallest and largest support radius of the particles (m).
     h_range: (f64, f64),
@@ -151,11 +170,17 @@ impl<const D: usize> Solver<D> {
             steps,
             timings: Timings::default(),
             kernel,
+            verlet: VerletList::default(),
+            rebuilds: 0,
             pairs: PairList::default(),
+            step_pairs: StepPairs::default(),
             scratch: Particles::default(),
             acceleration,
             density_rate: Vec::new(),
             gradient: Vec::new(),
+            gradient_valid: false,
+            volume: Vec::new(),
+            pressure_term: Vec::new(),
             walls: Vec::new(),
             h_range: (0.0, 0.0),
         };
@@ -178,8 +203,9 @@ impl<const D: usize> Solver<D> {
         if n == 0 || !(self.h_range.0 > 0.0 && self.h_range.1.is_finite()) {
             self.h_range = (self.params.support_radius, self.params.support_radius);
         }
-        let cells = self.sort_by_cell(true)?;
-        self.rebuild_pairs(&cells);
+        self.rebuild_neighbors(true)?;
+        self.fill_pairs();
+        self.gradient_valid = false;
         Ok(())
     }
 
@@ -202,12 +228,57 @@ impl<const D: usize> Solver<D> {
         (&mut self.particles, &mut self.acceleration)
     }
 
-    fn rebuild_pairs(&mut self, cells: &CellList<D>) {
+    /// Skin of the Verlet list (m): [`SKIN`] times the smallest support radius.
+    fn skin(&self) -> f64 {
+        SKIN * self.h_range.0
+    }
+
+    /// Reorder the particles by cell and rebuild the Verlet list.
+    fn rebuild_neighbors(&mut self, carry_acceleration: bool) -> Result<(), Error> {
+        let skin = self.skin();
+        let cells = self.sort_by_cell(skin, carry_acceleration)?;
         let support = self
             .is_mixed()
             .then_some(self.particles.support_radius.as_slice());
-        self.pairs
-            .rebuild(cells, &self.kernel, &self.particles.is_wall, support);
+        self.verlet
+            .rebuild(&cells, &self.particles.is_wall, support, skin);
+        self.rebuilds += 1;
+        Ok(())
+    }
+
+    fn fill_pairs(&mut self) {
+        let support = self
+            .is_mixed()
+            .then_some(self.particles.support_radius.as_slice());
+        self.step_pairs.fill(
+            &self.verlet,
+            &self.particles.position,
+            &self.kernel,
+            &self.particles.is_wall,
+            support,
+        );
+    }
+
+    /// Fill the full pair list (r_ab, W_ab, s_ab per pair) at the current positions, for the
+    /// adaptivity's planning (the step's own loops use the compact pairs).
+    pub fn fill_full_pairs(&mut self) {
+        let support = self
+            .is_mixed()
+            .then_some(self.particles.support_radius.as_slice());
+        self.pairs.fill(
+            &self.verlet,
+            &self.particles.position,
+            &self.kernel,
+            support,
+        );
+    }
+
+    /// V = m/ρ per particle (m^D), for the pair loops.
+    fn update_volumes(&mut self) {
+        let p = &self.particles;
+        self.volume.clear();
+        self.volume
+            .extend(p.mass.iter().zip(&p.density).map(|(m, rho)| m / rho));
     }
 
     /// The kernel (support radius h).
@@ -248,14 +319,23 @@ impl<const D: usize> Solver<D> {
     }
 
     /// Continuity at the current positions (pairs of the last force evaluation):
-    /// density gradient → dρ/dt.
+    /// dρ/dt, with the density gradient of the momentum loop (or its own loop when the
+    /// particle set changed since).
     fn density_rate(&mut self) -> Result<(), Error> {
-        let (prm, p, pairs) = (&self.params, &self.particles, &self.pairs);
-        pair_loop::run(&DensityGradient { particles: p }, pairs, &mut self.gradient);
+        if !self.gradient_valid {
+            self.update_volumes();
+            let stage = DensityGradient {
+                particles: &self.particles,
+            };
+            pair_loop::run(&stage, &self.step_pairs, &mut self.gradient);
+            self.gradient_valid = true;
+        }
+        let (prm, p, pairs) = (&self.params, &self.particles, &self.step_pairs);
         let diffusion = prm.delta * prm.smoothing_length() * prm.eos.speed_of_sound;
         let rate = DensityRate {
             particles: p,
             gradient: &self.gradient,
+            volume: &self.volume,
             diffusion,
             base_support: prm.support_radius,
             mixed: self.is_mixed(),
@@ -264,13 +344,16 @@ impl<const D: usize> Solver<D> {
         Ok(())
     }
 
-    /// Neighbours at the new positions, then EOS → wall state → momentum.
+    /// Neighbours at the new positions, then EOS → wall state → momentum and density gradient
+    /// (which also forms the step's compact pairs).
     fn forces(&mut self) -> Result<(), Error> {
         let t0 = Instant::now();
-        let cells = self.sort_by_cell(false)?;
-        self.rebuild_pairs(&cells);
+        if self.verlet.needs_rebuild(&self.particles.position) {
+            self.rebuild_neighbors(false)?;
+        }
         let t1 = Instant::now();
         let prm = self.params;
+        let mixed = self.is_mixed();
         let p = &mut self.particles;
         eos::pressure(&prm.eos, &p.density, &mut p.pressure);
         let walls = WallStage {
@@ -278,19 +361,38 @@ impl<const D: usize> Solver<D> {
             gravity: prm.gravity,
             eos: prm.eos,
         };
-        pair_loop::run(&walls, &self.pairs, &mut self.walls);
+        let support = mixed.then_some(p.support_radius.as_slice());
+        walls.run(&self.verlet, &self.kernel, support, &mut self.walls);
         adami2012::apply(&self.walls, p);
+        self.update_volumes();
+        let p = &self.particles;
+        self.pressure_term.clear();
+        self.pressure_term.extend(
+            p.pressure
+                .iter()
+                .zip(&p.density)
+                .map(|(pr, rho)| pr / (rho * rho)),
+        );
         let acc = Acceleration {
-            particles: &self.particles,
+            particles: p,
+            pressure_term: &self.pressure_term,
+            volume: &self.volume,
             walls: &self.walls,
             gravity: prm.gravity,
             viscosity: prm.alpha * prm.eos.speed_of_sound * prm.smoothing_length(),
             smoothing_length: prm.smoothing_length(),
             base_support: prm.support_radius,
-            mixed: self.is_mixed(),
+            mixed,
             wall: prm.wall,
         };
-        pair_loop::run(&acc, &self.pairs, &mut self.acceleration);
+        acc.run(
+            &self.verlet,
+            &self.kernel,
+            &mut self.step_pairs,
+            &mut self.acceleration,
+            &mut self.gradient,
+        );
+        self.gradient_valid = true;
         self.timings.neighbors += (t1 - t0).as_secs_f64();
         self.timings.forces += t1.elapsed().as_secs_f64();
         Ok(())
@@ -300,8 +402,8 @@ impl<const D: usize> Solver<D> {
     /// particles by cell (stable: ties keep their order), so that the cell list's sorted
     /// indices are the particle indices. With `carry_acceleration` the accelerations of the last
     /// evaluation move with their particles (otherwise they are about to be recomputed).
-    fn sort_by_cell(&mut self, carry_acceleration: bool) -> Result<CellList<D>, Error> {
-        let cells = CellList::new(&self.particles.position, self.h_range.1)?;
+    fn sort_by_cell(&mut self, skin: f64, carry_acceleration: bool) -> Result<CellList<D>, Error> {
+        let cells = CellList::new(&self.particles.position, self.h_range.1 + skin)?;
         if cells
             .order()
             .iter()

@@ -8,18 +8,30 @@
 //! Walls (Adami et al. 2012) take part with their extrapolated p_w and ρ_w in the pressure term;
 //! in the viscous term only for no-slip walls, with the dummy velocity −ṽ_w (Eq. 23).
 //!
+//! The same loop accumulates the renormalised density gradient ⟨∇ρ⟩ᴸ_a of the continuity
+//! equation ([`super::continuity`]): it needs the same pairs at the same positions and
+//! densities, so the next step's continuity reads it instead of looping over the pairs again.
+//!
 //! Mixed resolution: W and ∇W use h_ab = (h_a + h_b)/2, and μ_ab, η and the viscous coefficient
 //! use h_s,ab = h_ab/2. The pair force m_a m_b (…)∇_a W_ab is then antisymmetric in a and b,
 //! so linear momentum is conserved exactly (up to rounding) with any mix of masses and h.
 
 use super::adami2012::{WallCondition, WallState};
-use super::pair_loop::{PairList, PairLoop, support_ratio};
+use super::continuity::{GradientSums, renormalise};
+use super::pair_loop::{PairLoop, StepPairs, fluid_row, separation, support_ratio};
 use super::particles::Particles;
+use super::verlet::VerletList;
+use crate::kernel::{Kernel, KernelVisitor, Shape, TypedKernel};
 
-/// Stage computing dv_a/dt (m/s²) of fluid particles (zero on walls).
+/// Stage computing dv_a/dt (m/s²) and ⟨∇ρ⟩ᴸ_a (kg/m^{D+1}) of fluid particles (zero on
+/// walls).
 pub struct Acceleration<'a, const D: usize> {
     /// Particles (cell-sorted); wall rows carry p_w and ρ_w.
     pub particles: &'a Particles<D>,
+    /// p_b/ρ_b² per particle (m^{D+2}/(kg s²)).
+    pub pressure_term: &'a [f64],
+    /// V_b = m_b/ρ_b per particle (m^D).
+    pub volume: &'a [f64],
     /// Wall states (for the no-slip dummy velocity).
     pub walls: &'a [WallState<D>],
     /// Gravity (m/s²).
@@ -38,26 +50,60 @@ pub struct Acceleration<'a, const D: usize> {
 }
 
 impl<const D: usize> PairLoop<D> for Acceleration<'_, D> {
-    type Out = [f64; D];
+    type Out = ([f64; D], [f64; D]);
 
-    fn particle(&self, pairs: &PairList<D>, a: usize) -> [f64; D] {
+    fn particle(&self, pairs: &StepPairs<D>, a: usize) -> ([f64; D], [f64; D]) {
+        let (nb, s) = pairs.row(a);
+        self.particle_row(a, nb, s)
+    }
+}
+
+impl<const D: usize> Acceleration<'_, D> {
+    /// dv/dt and ⟨∇ρ⟩ᴸ of every particle (zero on walls) into `acceleration` and `gradient`,
+    /// filling `pairs` with the fluid rows' (b, s_ab) from the candidates of `list` on the way
+    /// (one pass: the pairs are formed and used while in cache; the continuity loop of the
+    /// next step reads them). Pairs use h₀ = the kernel's h, or h_ab when `mixed`.
+    pub fn run(
+        &self,
+        list: &VerletList<D>,
+        kernel: &Kernel<D>,
+        pairs: &mut StepPairs<D>,
+        acceleration: &mut Vec<[f64; D]>,
+        gradient: &mut Vec<[f64; D]>,
+    ) {
+        kernel.dispatch(Fused {
+            stage: self,
+            list,
+            h0: kernel.support_radius(),
+            pairs,
+            acceleration,
+            gradient,
+        });
+    }
+
+    /// dv/dt and ⟨∇ρ⟩ᴸ of particle `a` from its neighbours `nb` with their s_ab.
+    #[inline(always)]
+    fn particle_row(&self, a: usize, nb: &[u32], s: &[f64]) -> ([f64; D], [f64; D]) {
         let p = self.particles;
         if p.is_wall[a] {
-            return [0.0; D];
+            return ([0.0; D], [0.0; D]);
         }
         let (rho_a, v_a) = (p.density[a], p.velocity[a]);
-        let p_a = p.pressure[a] / (rho_a * rho_a);
+        let p_a = self.pressure_term[a];
+        let mut gradient = GradientSums::<D>::default();
         let eta2 = 0.01 * self.smoothing_length * self.smoothing_length;
         let no_slip = self.wall == WallCondition::NoSlip;
         let mut acc = [0.0; D];
-        let (part, range) = pairs.row(a);
-        for q in range {
-            let (b, r_ab) = (part.pairs[q].b as usize, part.pairs[q].r);
+        for (&b, &s) in nb.iter().zip(s) {
+            let b = b as usize;
+            let r_ab = separation(&p.position, a, b);
             let r2: f64 = r_ab.iter().map(|x| x * x).sum();
-            let s = part.pairs[q].s;
             let rho_b = p.density[b];
-            let mut coef = p_a + p.pressure[b] / (rho_b * rho_b);
+            let mut coef = p_a + self.pressure_term[b];
             let wall = p.is_wall[b];
+            if !wall {
+                gradient.add(r_ab, s, (rho_b - rho_a) * self.volume[b], self.volume[b]);
+            }
             if !wall || no_slip {
                 let v_b = if wall {
                     self.walls[b].velocity.map(|v| -v)
@@ -86,6 +132,37 @@ impl<const D: usize> PairLoop<D> for Acceleration<'_, D> {
         for d in 0..D {
             acc[d] += self.gravity[d];
         }
-        acc
+        (acc, renormalise(&gradient.b, gradient.g))
+    }
+}
+
+struct Fused<'s, 'a, const D: usize> {
+    stage: &'s Acceleration<'a, D>,
+    list: &'s VerletList<D>,
+    h0: f64,
+    pairs: &'s mut StepPairs<D>,
+    acceleration: &'s mut Vec<[f64; D]>,
+    gradient: &'s mut Vec<[f64; D]>,
+}
+
+impl<const D: usize> KernelVisitor<D> for Fused<'_, '_, D> {
+    type Output = ();
+    fn visit<S: Shape>(self, k: TypedKernel<D, S>) {
+        let (stage, list, h0) = (self.stage, self.list, self.h0);
+        let p = stage.particles;
+        let support = stage.mixed.then_some(p.support_radius.as_slice());
+        self.pairs.fill_with(
+            p.len(),
+            self.acceleration,
+            self.gradient,
+            |a, b_out, s_out| {
+                if p.is_wall[a] {
+                    return ([0.0; D], [0.0; D]);
+                }
+                let start = b_out.len();
+                fluid_row(&k, list.row(a), &p.position, support, h0, a, b_out, s_out);
+                stage.particle_row(a, &b_out[start..], &s_out[start..])
+            },
+        );
     }
 }

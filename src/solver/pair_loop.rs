@@ -1,14 +1,15 @@
 //! Neighbour pairs with their kernel values, and the parallel per-particle loop over them.
 //!
-//! [`PairList`] is rebuilt once per step from the cell list (the positions do not change between
-//! the four loops that use it: walls, momentum, density gradient, continuity); it stores, per
-//! directed pair (a, b) except wall–wall pairs, r_ab = r_a − r_b, W_ab and the factor s_ab with ∇_a W_ab = s_ab r_ab.
+//! [`PairList`] is filled once per step from the candidates of the [`VerletList`] (the positions
+//! do not change between the loops that use it: walls, momentum with the density gradient,
+//! continuity); it stores, per directed pair (a, b) with |r_ab| < h_ab except wall–wall pairs,
+//! r_ab = r_a − r_b, W_ab and the factor s_ab with ∇_a W_ab = s_ab r_ab.
 //! Each stage implements [`PairLoop`]: `particle(pairs, a)` computes the whole result of
 //! particle `a` from its pairs in the list's fixed order, so every result is bitwise
 //! independent of the thread count.
 
+use super::verlet::VerletList;
 use crate::kernel::{Kernel, KernelVisitor, Shape, TypedKernel};
-use crate::neighbors::CellList;
 use rayon::prelude::*;
 
 /// Particles per rayon task and per pair-list chunk.
@@ -76,27 +77,25 @@ impl<const D: usize> PairList<D> {
         self.chunks.iter().map(|c| c.pairs.len()).sum()
     }
 
-    /// Rebuild for the cell list's particles (indices = cell-sorted positions), leaving out
-    /// pairs of two wall particles (no stage uses them; `is_wall` in cell-sorted order).
-    ///
-    /// `support` holds h_a per particle (m, cell-sorted) when the resolution is mixed, `None`
-    /// when every particle has the kernel's support radius. With mixed h a pair (a, b) is kept
-    /// when |r_ab| < h_ab = (h_a + h_b)/2 and its kernel values use h_ab (the cell list must
-    /// then be built with the largest h); where h_ab equals the kernel's h the values are the
-    /// kernel's own, bit for bit.
-    pub fn rebuild(
+    /// Fill from the candidates of `list` at the current (cell-sorted) `positions` (m): every
+    /// candidate b with |r_ab| < h (uniform) or < h_ab = (h_a + h_b)/2 (`support` holds h_a
+    /// per particle, m, when the resolution is mixed) with its kernel values; with mixed h the
+    /// values use h_ab, and where h_ab equals the kernel's h they are the kernel's own, bit for
+    /// bit. The list leaves out wall–wall pairs.
+    pub fn fill(
         &mut self,
-        cells: &CellList<D>,
+        list: &VerletList<D>,
+        positions: &[[f64; D]],
         kernel: &Kernel<D>,
-        is_wall: &[bool],
         support: Option<&[f64]>,
     ) {
-        self.n = cells.len();
+        self.n = list.len();
         self.chunks
             .resize_with(self.n.div_ceil(CHUNK), Chunk::default);
+        self.chunks.truncate(self.n.div_ceil(CHUNK));
         kernel.dispatch(Builder {
-            cells,
-            is_wall,
+            list,
+            positions,
             support,
             h0: kernel.support_radius(),
             chunks: &mut self.chunks,
@@ -105,8 +104,8 @@ impl<const D: usize> PairList<D> {
 }
 
 struct Builder<'a, const D: usize> {
-    cells: &'a CellList<D>,
-    is_wall: &'a [bool],
+    list: &'a VerletList<D>,
+    positions: &'a [[f64; D]],
     support: Option<&'a [f64]>,
     h0: f64,
     chunks: &'a mut Vec<Chunk<D>>,
@@ -115,50 +114,246 @@ struct Builder<'a, const D: usize> {
 impl<const D: usize> KernelVisitor<D> for Builder<'_, D> {
     type Output = ();
     fn visit<S: Shape>(self, k: TypedKernel<D, S>) {
-        let (cells, is_wall, support, h0) = (self.cells, self.is_wall, self.support, self.h0);
-        let n = cells.len();
+        let (list, x, support, h0) = (self.list, self.positions, self.support, self.h0);
+        let n = list.len();
         self.chunks
             .par_iter_mut()
             .enumerate()
             .for_each(|(c, part)| {
                 part.clear();
                 for a in c * CHUNK..((c + 1) * CHUNK).min(n) {
-                    let wall = is_wall[a];
-                    match support {
-                        None => cells.for_each_neighbor(a, |b, r_ab, r2| {
-                            if wall && is_wall[b] {
-                                return;
-                            }
-                            let (w, s) = k.value_and_gradient_factor(r2);
-                            part.pairs.push(Pair {
-                                r: r_ab,
-                                w,
-                                s,
-                                b: b as u32,
-                            });
-                        }),
-                        Some(h) => cells.for_each_neighbor(a, |b, r_ab, r2| {
-                            let h_ab = 0.5 * (h[a] + h[b]);
-                            if (wall && is_wall[b]) || r2 >= h_ab * h_ab {
-                                return;
-                            }
-                            let (w, s) = if h_ab == h0 {
-                                k.value_and_gradient_factor(r2)
-                            } else {
-                                k.with_support(h_ab).value_and_gradient_factor(r2)
-                            };
-                            part.pairs.push(Pair {
-                                r: r_ab,
-                                w,
-                                s,
-                                b: b as u32,
-                            });
-                        }),
+                    for &b in list.row(a) {
+                        let r = separation(x, a, b as usize);
+                        let r2 = distance2(x[a], x[b as usize]);
+                        let Some((w, s)) = pair_kernel(&k, support, h0, a, b as usize, r2) else {
+                            continue;
+                        };
+                        part.pairs.push(Pair { r, w, s, b });
                     }
                     part.offsets.push(part.pairs.len());
                 }
             });
     }
+}
+
+/// W_ab and s_ab (∇_a W_ab = s_ab r_ab) of the pair (a, b) at squared distance `r2` (m²), or
+/// `None` beyond its support: h₀ (`h02` = h₀²) for a uniform set, h_ab = (h_a + h_b)/2 with
+/// `support` (h_a per particle, m) for a mixed one, where h_ab = h₀ uses the kernel's own
+/// constants bit for bit.
+#[inline(always)]
+pub fn pair_kernel<const D: usize, S: Shape>(
+    k: &TypedKernel<D, S>,
+    support: Option<&[f64]>,
+    h0: f64,
+    a: usize,
+    b: usize,
+    r2: f64,
+) -> Option<(f64, f64)> {
+    match support {
+        None => (r2 < h0 * h0).then(|| k.value_and_gradient_factor(r2)),
+        Some(h) => {
+            let h_ab = 0.5 * (h[a] + h[b]);
+            if r2 >= h_ab * h_ab {
+                None
+            } else if h_ab == h0 {
+                Some(k.value_and_gradient_factor(r2))
+            } else {
+                Some(k.with_support(h_ab).value_and_gradient_factor(r2))
+            }
+        }
+    }
+}
+
+/// |r_ab|² (m²) of two positions, summed over the axes in order.
+#[inline(always)]
+pub fn distance2<const D: usize>(xa: [f64; D], xb: [f64; D]) -> f64 {
+    let mut r2 = 0.0;
+    for d in 0..D {
+        let r = xa[d] - xb[d];
+        r2 += r * r;
+    }
+    r2
+}
+
+/// The pairs of one step in compact form, for the solver's fluid loops: per directed pair
+/// (a fluid) the neighbour b and s_ab (∇_a W_ab = s_ab r_ab, 1/m^{D+2}); wall rows are empty
+/// (the wall stage reads the candidates itself). r_ab is recomputed from the positions (the
+/// same subtraction, so the same bits): 12 bytes per pair instead of [`Pair`]'s 40 or 48,
+/// which is what the loops are limited by. Filled by the momentum loop
+/// ([`super::momentum::Acceleration::run`]) or, after the set changed, by [`StepPairs::fill`].
+#[derive(Clone, Debug, Default)]
+pub struct StepPairs<const D: usize> {
+    chunks: Vec<StepChunk>,
+    n: usize,
+}
+
+/// The compact pairs of CHUNK consecutive particles in compressed-row form.
+#[derive(Clone, Debug, Default)]
+struct StepChunk {
+    offsets: Vec<u32>,
+    b: Vec<u32>,
+    value: Vec<f64>,
+}
+
+impl<const D: usize> StepPairs<D> {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// True when empty.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// Particle a's neighbours and their s_ab (empty for walls).
+    #[inline]
+    pub fn row(&self, a: usize) -> (&[u32], &[f64]) {
+        let c = &self.chunks[a / CHUNK];
+        let i = a % CHUNK;
+        let range = c.offsets[i] as usize..c.offsets[i + 1] as usize;
+        (&c.b[range.clone()], &c.value[range])
+    }
+
+    /// Total number of stored pairs.
+    pub fn n_pairs(&self) -> usize {
+        self.chunks.iter().map(|c| c.b.len()).sum()
+    }
+
+    /// Fill the rows of `n` particles with `row(a, b, s)`, which appends particle a's pairs
+    /// to `b` and `s` and returns its two results, written to `first[a]` and `second[a]`; in
+    /// parallel over chunks of particles, each row in its own fixed order.
+    pub fn fill_with<F>(
+        &mut self,
+        n: usize,
+        first: &mut Vec<[f64; D]>,
+        second: &mut Vec<[f64; D]>,
+        row: F,
+    ) where
+        F: Fn(usize, &mut Vec<u32>, &mut Vec<f64>) -> ([f64; D], [f64; D]) + Sync,
+    {
+        self.n = n;
+        self.chunks
+            .resize_with(n.div_ceil(CHUNK), StepChunk::default);
+        self.chunks.truncate(n.div_ceil(CHUNK));
+        first.resize(n, [0.0; D]);
+        second.resize(n, [0.0; D]);
+        self.chunks
+            .par_iter_mut()
+            .zip(first.par_chunks_mut(CHUNK))
+            .zip(second.par_chunks_mut(CHUNK))
+            .enumerate()
+            .for_each(|(c, ((part, x), y))| {
+                part.offsets.clear();
+                part.offsets.push(0);
+                part.b.clear();
+                part.value.clear();
+                for (i, (x, y)) in x.iter_mut().zip(y.iter_mut()).enumerate() {
+                    (*x, *y) = row(c * CHUNK + i, &mut part.b, &mut part.value);
+                    part.offsets.push(part.b.len() as u32);
+                }
+            });
+    }
+
+    /// Fill the fluid rows as [`PairList::fill`] (same pairs, same order, same s_ab).
+    pub fn fill(
+        &mut self,
+        list: &VerletList<D>,
+        positions: &[[f64; D]],
+        kernel: &Kernel<D>,
+        is_wall: &[bool],
+        support: Option<&[f64]>,
+    ) {
+        self.n = list.len();
+        self.chunks
+            .resize_with(self.n.div_ceil(CHUNK), StepChunk::default);
+        self.chunks.truncate(self.n.div_ceil(CHUNK));
+        kernel.dispatch(StepBuilder {
+            list,
+            positions,
+            is_wall,
+            support,
+            h0: kernel.support_radius(),
+            chunks: &mut self.chunks,
+        });
+    }
+}
+
+struct StepBuilder<'a, const D: usize> {
+    list: &'a VerletList<D>,
+    positions: &'a [[f64; D]],
+    is_wall: &'a [bool],
+    support: Option<&'a [f64]>,
+    h0: f64,
+    chunks: &'a mut Vec<StepChunk>,
+}
+
+impl<const D: usize> KernelVisitor<D> for StepBuilder<'_, D> {
+    type Output = ();
+    fn visit<S: Shape>(self, k: TypedKernel<D, S>) {
+        let (list, x, support, h0) = (self.list, self.positions, self.support, self.h0);
+        let is_wall = self.is_wall;
+        let n = list.len();
+        self.chunks
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(c, part)| {
+                part.offsets.clear();
+                part.offsets.push(0);
+                part.b.clear();
+                part.value.clear();
+                for a in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                    if !is_wall[a] {
+                        fluid_row(
+                            &k,
+                            list.row(a),
+                            x,
+                            support,
+                            h0,
+                            a,
+                            &mut part.b,
+                            &mut part.value,
+                        );
+                    }
+                    part.offsets.push(part.b.len() as u32);
+                }
+            });
+    }
+}
+
+/// The compact pairs (b, s_ab) of fluid particle `a` from its candidates `cand`, appended to
+/// `b_out` and `s_out`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn fluid_row<const D: usize, S: Shape>(
+    k: &TypedKernel<D, S>,
+    cand: &[u32],
+    x: &[[f64; D]],
+    support: Option<&[f64]>,
+    h0: f64,
+    a: usize,
+    b_out: &mut Vec<u32>,
+    s_out: &mut Vec<f64>,
+) {
+    let xa = x[a];
+    for &b in cand {
+        let r2 = distance2(xa, x[b as usize]);
+        if let Some((_, s)) = pair_kernel(k, support, h0, a, b as usize, r2) {
+            b_out.push(b);
+            s_out.push(s);
+        }
+    }
+}
+
+/// r_ab = r_a − r_b (m).
+#[inline(always)]
+pub fn separation<const D: usize>(x: &[[f64; D]], a: usize, b: usize) -> [f64; D] {
+    let (xa, xb) = (x[a], x[b]);
+    let mut r = [0.0; D];
+    for d in 0..D {
+        r[d] = xa[d] - xb[d];
+    }
+    r
 }
 
 /// h_ab / h₀ of the pair (a, b), h_ab = (h_a + h_b)/2 with h_a from `support` (m): exactly 1
@@ -178,12 +373,12 @@ pub trait PairLoop<const D: usize>: Sync {
     /// Result of one particle.
     type Out: Send;
     /// Result of particle `a` (index into the cell-sorted particle arrays).
-    fn particle(&self, pairs: &PairList<D>, a: usize) -> Self::Out;
+    fn particle(&self, pairs: &StepPairs<D>, a: usize) -> Self::Out;
 }
 
 /// Run `stage` for every particle, writing particle a's result to `out[a]` (the vector's
 /// allocation is reused).
-pub fn run<const D: usize, L: PairLoop<D>>(stage: &L, pairs: &PairList<D>, out: &mut Vec<L::Out>) {
+pub fn run<const D: usize, L: PairLoop<D>>(stage: &L, pairs: &StepPairs<D>, out: &mut Vec<L::Out>) {
     (0..pairs.len())
         .into_par_iter()
         .with_min_len(CHUNK)
@@ -195,6 +390,7 @@ pub fn run<const D: usize, L: PairLoop<D>>(stage: &L, pairs: &PairList<D>, out: 
 mod tests {
     use super::*;
     use crate::kernel::KernelKind;
+    use crate::neighbors::CellList;
 
     #[test]
     fn the_mixed_path_with_equal_support_is_the_uniform_path_bit_for_bit() {
@@ -212,14 +408,39 @@ mod tests {
         for kind in [KernelKind::WendlandC2, KernelKind::QuinticSpline] {
             let h = 3.0 * dx;
             let kernel = Kernel::<2>::new(kind, h).unwrap();
-            let cells = CellList::new(&pos, h).unwrap();
+            let skin = 0.1 * h;
+            let cells = CellList::new(&pos, h + skin).unwrap();
             let wall_sorted: Vec<bool> =
                 cells.order().iter().map(|&i| is_wall[i as usize]).collect();
+            let x = cells.sorted_positions();
+            let mut list = VerletList::default();
+            list.rebuild(&cells, &wall_sorted, None, skin);
             let mut uniform = PairList::default();
-            uniform.rebuild(&cells, &kernel, &wall_sorted, None);
+            uniform.fill(&list, x, &kernel, None);
             let same = vec![h; 400];
             let mut mixed = PairList::default();
-            mixed.rebuild(&cells, &kernel, &wall_sorted, Some(&same));
+            mixed.fill(&list, x, &kernel, Some(&same));
+            // against brute force: every pair within h except wall–wall, with its kernel values
+            for a in 0..400 {
+                let (c, range) = uniform.row(a);
+                let found: Vec<u32> = c.pairs[range.clone()].iter().map(|p| p.b).collect();
+                let expected: Vec<u32> = (0..400u32)
+                    .filter(|&b| {
+                        let r2: f64 = (0..2).map(|d| (x[a][d] - x[b as usize][d]).powi(2)).sum();
+                        b as usize != a
+                            && r2 < h * h
+                            && !(wall_sorted[a] && wall_sorted[b as usize])
+                    })
+                    .collect();
+                let mut sorted = found.clone();
+                sorted.sort_unstable();
+                assert_eq!(sorted, expected, "particle {a}");
+                for p in &c.pairs[range] {
+                    let r2: f64 = p.r.iter().map(|v| v * v).sum();
+                    let r = r2.sqrt();
+                    assert!((p.w - kernel.value(r)).abs() <= 1e-12 * kernel.value(0.0));
+                }
+            }
             assert_eq!(uniform.n_pairs(), mixed.n_pairs());
             for a in 0..400 {
                 let (cu, ru) = uniform.row(a);

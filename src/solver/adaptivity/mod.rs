@@ -164,6 +164,7 @@ pub fn adapt<const D: usize>(
     state: &mut State,
 ) -> Result<Outcome, Error> {
     let n = solver.particles.len();
+    solver.fill_full_pairs();
     // 1. triggers
     let flags = if params.trigger.uses_criterion() {
         Some(flags_of(solver)?)
@@ -261,6 +262,7 @@ pub fn adapt<const D: usize>(
     let mut shifted = false;
     if let Some(sp) = &params.shifting {
         for _ in 0..sp.iterations {
+            solver.fill_full_pairs();
             let flags = flags_of(solver)?;
             shifted |= shifting::shift(solver, sp, &flags.surface);
             solver.refresh()?;

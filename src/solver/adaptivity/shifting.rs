@@ -87,7 +87,7 @@ pub fn shift<const D: usize>(solver: &mut Solver<D>, sp: &Params, surface: &[u32
         (0..p.len())
             .into_par_iter()
             .with_min_len(256)
-            .map(|a| stage.particle(pairs, a))
+            .map(|a| stage.particle(&solver.step_pairs, a))
             .collect()
     };
     let mut moved = false;

@@ -77,7 +77,7 @@ pub fn parent_gradients<const D: usize>(solver: &Solver<D>, parents: &[usize]) -
     };
     parents
         .iter()
-        .map(|&a| stage.particle(&solver.pairs, a))
+        .map(|&a| stage.particle(&solver.step_pairs, a))
         .collect()
 }
 
