@@ -47,7 +47,7 @@ impl<const D: usize> PairLoop<D> for DensityGradient<'_, D> {
             let v_b = p.mass[b] / p.density[b];
             sums.add(r_ab, s, (p.density[b] - rho_a) * v_b, v_b);
         }
-        renormalise(&sums.b, sums.g)
+        renormalise(&sums.matrix(), sums.g)
     }
 }
 
@@ -55,7 +55,7 @@ impl<const D: usize> PairLoop<D> for DensityGradient<'_, D> {
 /// g = Σ_b (ρ_b − ρ_a) ∇_a W_ab V_b (also accumulated by [`super::momentum::Acceleration`]).
 #[derive(Clone, Copy, Debug)]
 pub struct GradientSums<const D: usize> {
-    /// B (dimensionless).
+    /// B (dimensionless), upper triangle (see [`Self::matrix`]).
     pub b: [[f64; D]; D],
     /// g (kg/m^{D+1}).
     pub g: [f64; D],
@@ -78,11 +78,24 @@ impl<const D: usize> GradientSums<D> {
         let drho = drho_v * s;
         for i in 0..D {
             self.g[i] += drho * r_ab[i];
-            for j in 0..D {
-                // r_ba^i ∂_j W V_b = −r_ab^i s r_ab^j V_b
+            // r_ba^i ∂_j W V_b = −r_ab^i s r_ab^j V_b: symmetric, so the upper triangle
+            // (r^i r^j = r^j r^i exactly) and its mirror in [`Self::matrix`]
+            for j in i..D {
                 self.b[i][j] -= r_ab[i] * r_ab[j] * s * v_b;
             }
         }
+    }
+
+    /// B with its lower triangle filled from the upper one.
+    #[inline(always)]
+    pub fn matrix(&self) -> [[f64; D]; D] {
+        let mut b = self.b;
+        for i in 0..D {
+            for j in 0..i {
+                b[i][j] = b[j][i];
+            }
+        }
+        b
     }
 }
 
@@ -111,14 +124,51 @@ pub fn renormalise<const D: usize>(b: &[[f64; D]; D], g: [f64; D]) -> [f64; D] {
     }
 }
 
+/// What the continuity loop reads of a neighbour, packed per particle so that a pair loads
+/// one record instead of one entry of each of five arrays.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RateNeighbor<const D: usize> {
+    /// Position (m).
+    pub x: [f64; D],
+    /// Velocity (m/s); zero for walls (at rest).
+    pub v: [f64; D],
+    /// ⟨∇ρ⟩ᴸ (kg/m^{D+1}); zero for walls.
+    pub gradient: [f64; D],
+    /// ρ (kg/m^D).
+    pub rho: f64,
+    /// V = m/ρ (m^D).
+    pub volume: f64,
+    /// Wall particle.
+    pub wall: bool,
+}
+
+/// The continuity loop's [`RateNeighbor`] records of all particles.
+pub fn pack<const D: usize>(
+    p: &Particles<D>,
+    gradient: &[[f64; D]],
+    out: &mut Vec<RateNeighbor<D>>,
+) {
+    out.clear();
+    out.extend((0..p.len()).map(|a| {
+        let wall = p.is_wall[a];
+        RateNeighbor {
+            x: p.position[a],
+            v: if wall { [0.0; D] } else { p.velocity[a] },
+            gradient: gradient[a],
+            rho: p.density[a],
+            volume: p.mass[a] / p.density[a],
+            wall,
+        }
+    }));
+}
+
 /// Stage computing dρ_a/dt (kg/(m^D s)) of fluid particles (zero on walls).
 pub struct DensityRate<'a, const D: usize> {
     /// Particles (cell-sorted).
     pub particles: &'a Particles<D>,
-    /// ⟨∇ρ⟩ᴸ from [`DensityGradient`] or the momentum loop.
-    pub gradient: &'a [[f64; D]],
-    /// V_b = m_b/ρ_b per particle (m^D).
-    pub volume: &'a [f64],
+    /// The particles' [`RateNeighbor`] records ([`pack`], with ⟨∇ρ⟩ᴸ from
+    /// [`DensityGradient`] or the momentum loop).
+    pub neighbors: &'a [RateNeighbor<D>],
     /// δ h_s c₀ (m²/s): δ-SPH coefficient times the base smoothing length h_s = h₀/2 times the
     /// speed of sound; a pair of mixed resolution uses h_ab = (h_a + h_b)/2 instead of h₀.
     pub diffusion: f64,
@@ -136,26 +186,28 @@ impl<const D: usize> PairLoop<D> for DensityRate<'_, D> {
         if p.is_wall[a] {
             return 0.0;
         }
-        let (rho_a, v_a, g_a) = (p.density[a], p.velocity[a], self.gradient[a]);
+        let me = &self.neighbors[a];
+        let (rho_a, v_a, g_a) = (me.rho, me.v, me.gradient);
         let (mut div, mut diff) = (0.0, 0.0);
         let (nb, s) = pairs.row(a);
         for (&b, &s) in nb.iter().zip(s) {
             let b = b as usize;
-            let r_ab = separation(&p.position, a, b);
-            let v_b = self.volume[b];
-            let wall = p.is_wall[b];
+            let n = &self.neighbors[b];
+            let mut r_ab = [0.0; D];
+            for d in 0..D {
+                r_ab[d] = me.x[d] - n.x[d];
+            }
+            let v_b = n.volume;
             let mut dv_r = 0.0;
             for d in 0..D {
-                let vb = if wall { 0.0 } else { p.velocity[b][d] };
-                dv_r += (v_a[d] - vb) * r_ab[d];
+                dv_r += (v_a[d] - n.v[d]) * r_ab[d];
             }
             div += dv_r * s * v_b;
-            if !wall {
+            if !n.wall {
                 // ψ_ab·∇_aW = [−2(ρ_b − ρ_a) r_ab/r² − (g_a + g_b)]·r_ab s
-                let mut psi_r = -2.0 * (p.density[b] - rho_a);
-                let g_b = self.gradient[b];
+                let mut psi_r = -2.0 * (n.rho - rho_a);
                 for d in 0..D {
-                    psi_r -= (g_a[d] + g_b[d]) * r_ab[d];
+                    psi_r -= (g_a[d] + n.gradient[d]) * r_ab[d];
                 }
                 let r2: f64 = r_ab.iter().map(|x| x * x).sum();
                 let psi_r = if r2 > 0.0 { psi_r } else { 0.0 };

@@ -120,6 +120,7 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
     let adapt = setup::adaptivity_params::<D>(case);
     let mass0 = solver.particles.fluid_mass();
     let steps0 = solver.steps;
+    let rebuilds0 = solver.rebuilds;
     let particle_steps0 = run.totals.particle_steps;
     let o = &case.file.output;
     let end = o.end_time;
@@ -238,6 +239,7 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
         n_wall: p.len() - n_fluid,
         steps: solver.steps,
         steps_this_run,
+        neighbor_rebuilds: solver.rebuilds - rebuilds0,
         time: failure.as_ref().map_or(solver.time, |f| f.1),
         wall_time: start.elapsed().as_secs_f64(),
         particle_steps_per_second: (run.totals.particle_steps - particle_steps0) as f64

@@ -103,9 +103,10 @@ impl<const D: usize> Params<D> {
 /// Wall-clock time spent per phase (s).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Timings {
-    /// Verlet list rebuilds (cell list, reordering) and the pair list (with kernel values).
+    /// Verlet list: displacement checks and rebuilds (cell list, reordering).
     pub neighbors: f64,
-    /// Equation of state, walls, density gradient, continuity, momentum.
+    /// Equation of state, walls, continuity, momentum with the density gradient and the step
+    /// pairs' kernel values.
     pub forces: f64,
     /// Kicks, drift, time-step limit, checks.
     pub integration: f64,
@@ -138,8 +139,8 @@ pub struct Solver<const D: usize> {
     gradient: Vec<[f64; D]>,
     /// True when `gradient` belongs to the current pairs and densities.
     gradient_valid: bool,
-    volume: Vec<f64>,
-    pressure_term: Vec<f64>,
+    momentum_neighbors: Vec<momentum::Neighbor<D>>,
+    rate_neighbors: Vec<continuity::RateNeighbor<D>>,
     walls: Vec<WallState<D>>,
     /// Smallest and largest support radius of the particles (m).
     h_range: (f64, f64),
@@ -179,8 +180,8 @@ impl<const D: usize> Solver<D> {
             density_rate: Vec::new(),
             gradient: Vec::new(),
             gradient_valid: false,
-            volume: Vec::new(),
-            pressure_term: Vec::new(),
+            momentum_neighbors: Vec::new(),
+            rate_neighbors: Vec::new(),
             walls: Vec::new(),
             h_range: (0.0, 0.0),
         };
@@ -273,14 +274,6 @@ impl<const D: usize> Solver<D> {
         );
     }
 
-    /// V = m/ρ per particle (m^D), for the pair loops.
-    fn update_volumes(&mut self) {
-        let p = &self.particles;
-        self.volume.clear();
-        self.volume
-            .extend(p.mass.iter().zip(&p.density).map(|(m, rho)| m / rho));
-    }
-
     /// The kernel (support radius h).
     pub fn kernel(&self) -> &Kernel<D> {
         &self.kernel
@@ -323,7 +316,6 @@ impl<const D: usize> Solver<D> {
     /// particle set changed since).
     fn density_rate(&mut self) -> Result<(), Error> {
         if !self.gradient_valid {
-            self.update_volumes();
             let stage = DensityGradient {
                 particles: &self.particles,
             };
@@ -332,10 +324,10 @@ impl<const D: usize> Solver<D> {
         }
         let (prm, p, pairs) = (&self.params, &self.particles, &self.step_pairs);
         let diffusion = prm.delta * prm.smoothing_length() * prm.eos.speed_of_sound;
+        continuity::pack(p, &self.gradient, &mut self.rate_neighbors);
         let rate = DensityRate {
             particles: p,
-            gradient: &self.gradient,
-            volume: &self.volume,
+            neighbors: &self.rate_neighbors,
             diffusion,
             base_support: prm.support_radius,
             mixed: self.is_mixed(),
@@ -364,20 +356,11 @@ impl<const D: usize> Solver<D> {
         let support = mixed.then_some(p.support_radius.as_slice());
         walls.run(&self.verlet, &self.kernel, support, &mut self.walls);
         adami2012::apply(&self.walls, p);
-        self.update_volumes();
         let p = &self.particles;
-        self.pressure_term.clear();
-        self.pressure_term.extend(
-            p.pressure
-                .iter()
-                .zip(&p.density)
-                .map(|(pr, rho)| pr / (rho * rho)),
-        );
+        momentum::pack(p, &self.walls, prm.wall, &mut self.momentum_neighbors);
         let acc = Acceleration {
             particles: p,
-            pressure_term: &self.pressure_term,
-            volume: &self.volume,
-            walls: &self.walls,
+            neighbors: &self.momentum_neighbors,
             gravity: prm.gravity,
             viscosity: prm.alpha * prm.eos.speed_of_sound * prm.smoothing_length(),
             smoothing_length: prm.smoothing_length(),

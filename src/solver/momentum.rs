@@ -18,22 +18,66 @@
 
 use super::adami2012::{WallCondition, WallState};
 use super::continuity::{GradientSums, renormalise};
-use super::pair_loop::{PairLoop, StepPairs, fluid_row, separation, support_ratio};
+use super::pair_loop::{PairLoop, StepPairs, fluid_row, support_ratio};
 use super::particles::Particles;
 use super::verlet::VerletList;
 use crate::kernel::{Kernel, KernelVisitor, Shape, TypedKernel};
+
+/// What the momentum loop reads of a neighbour, packed per particle so that a pair loads one
+/// record instead of one entry of each of six arrays.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Neighbor<const D: usize> {
+    /// Position (m).
+    pub x: [f64; D],
+    /// Velocity (m/s) in the viscous term: the particle's own for fluid, the dummy velocity
+    /// −ṽ_w for a no-slip wall (Adami et al. 2012, Eq. 23), zero for a free-slip wall.
+    pub v: [f64; D],
+    /// ρ (kg/m^D; walls ρ_w).
+    pub rho: f64,
+    /// p/ρ² (m^{D+2}/(kg s²)).
+    pub pressure_term: f64,
+    /// m (kg per m^{3−D}).
+    pub mass: f64,
+    /// V = m/ρ (m^D).
+    pub volume: f64,
+    /// Wall particle.
+    pub wall: bool,
+}
+
+/// The momentum loop's [`Neighbor`] records of all particles (after the wall states are set).
+pub fn pack<const D: usize>(
+    p: &Particles<D>,
+    walls: &[WallState<D>],
+    wall: WallCondition,
+    out: &mut Vec<Neighbor<D>>,
+) {
+    out.clear();
+    out.extend((0..p.len()).map(|a| {
+        let rho = p.density[a];
+        let is_wall = p.is_wall[a];
+        Neighbor {
+            x: p.position[a],
+            v: match (is_wall, wall) {
+                (false, _) => p.velocity[a],
+                (true, WallCondition::NoSlip) => walls[a].velocity.map(|v| -v),
+                (true, _) => [0.0; D],
+            },
+            rho,
+            pressure_term: p.pressure[a] / (rho * rho),
+            mass: p.mass[a],
+            volume: p.mass[a] / rho,
+            wall: is_wall,
+        }
+    }));
+}
 
 /// Stage computing dv_a/dt (m/s²) and ⟨∇ρ⟩ᴸ_a (kg/m^{D+1}) of fluid particles (zero on
 /// walls).
 pub struct Acceleration<'a, const D: usize> {
     /// Particles (cell-sorted); wall rows carry p_w and ρ_w.
     pub particles: &'a Particles<D>,
-    /// p_b/ρ_b² per particle (m^{D+2}/(kg s²)).
-    pub pressure_term: &'a [f64],
-    /// V_b = m_b/ρ_b per particle (m^D).
-    pub volume: &'a [f64],
-    /// Wall states (for the no-slip dummy velocity).
-    pub walls: &'a [WallState<D>],
+    /// The particles' [`Neighbor`] records ([`pack`]).
+    pub neighbors: &'a [Neighbor<D>],
     /// Gravity (m/s²).
     pub gravity: [f64; D],
     /// α c₀ h_s (m²/s): artificial-viscosity coefficient α times c₀ times h_s.
@@ -88,31 +132,29 @@ impl<const D: usize> Acceleration<'_, D> {
         if p.is_wall[a] {
             return ([0.0; D], [0.0; D]);
         }
-        let (rho_a, v_a) = (p.density[a], p.velocity[a]);
-        let p_a = self.pressure_term[a];
+        let me = &self.neighbors[a];
+        let (rho_a, v_a, p_a) = (me.rho, me.v, me.pressure_term);
         let mut gradient = GradientSums::<D>::default();
         let eta2 = 0.01 * self.smoothing_length * self.smoothing_length;
         let no_slip = self.wall == WallCondition::NoSlip;
         let mut acc = [0.0; D];
         for (&b, &s) in nb.iter().zip(s) {
             let b = b as usize;
-            let r_ab = separation(&p.position, a, b);
-            let r2: f64 = r_ab.iter().map(|x| x * x).sum();
-            let rho_b = p.density[b];
-            let mut coef = p_a + self.pressure_term[b];
-            let wall = p.is_wall[b];
-            if !wall {
-                gradient.add(r_ab, s, (rho_b - rho_a) * self.volume[b], self.volume[b]);
+            let n = &self.neighbors[b];
+            let mut r_ab = [0.0; D];
+            for d in 0..D {
+                r_ab[d] = me.x[d] - n.x[d];
             }
-            if !wall || no_slip {
-                let v_b = if wall {
-                    self.walls[b].velocity.map(|v| -v)
-                } else {
-                    p.velocity[b]
-                };
+            let r2: f64 = r_ab.iter().map(|x| x * x).sum();
+            let rho_b = n.rho;
+            let mut coef = p_a + n.pressure_term;
+            if !n.wall {
+                gradient.add(r_ab, s, (rho_b - rho_a) * n.volume, n.volume);
+            }
+            if !n.wall || no_slip {
                 let mut vr = 0.0;
                 for d in 0..D {
-                    vr += (v_a[d] - v_b[d]) * r_ab[d];
+                    vr += (v_a[d] - n.v[d]) * r_ab[d];
                 }
                 if vr < 0.0 {
                     let k = if self.mixed {
@@ -124,7 +166,7 @@ impl<const D: usize> Acceleration<'_, D> {
                         -(self.viscosity * k) * vr / ((r2 + eta2 * k * k) * 0.5 * (rho_a + rho_b));
                 }
             }
-            let f = -p.mass[b] * coef * s;
+            let f = -n.mass * coef * s;
             for d in 0..D {
                 acc[d] += f * r_ab[d];
             }
@@ -132,7 +174,7 @@ impl<const D: usize> Acceleration<'_, D> {
         for d in 0..D {
             acc[d] += self.gravity[d];
         }
-        (acc, renormalise(&gradient.b, gradient.g))
+        (acc, renormalise(&gradient.matrix(), gradient.g))
     }
 }
 

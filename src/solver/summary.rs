@@ -5,9 +5,9 @@ use serde::Serialize;
 /// Wall time per phase (s).
 #[derive(Clone, Copy, Debug, Default, Serialize)]
 pub struct PhaseTimes {
-    /// Cell list and reordering.
+    /// Verlet list: displacement checks and rebuilds (cell list, reordering).
     pub neighbors: f64,
-    /// EOS, walls, continuity, momentum.
+    /// EOS, walls, continuity, momentum (with the step pairs' kernel values).
     pub forces: f64,
     /// Kicks, drift, time step, checks.
     pub integration: f64,
@@ -43,6 +43,9 @@ pub struct RunSummary {
     pub steps: u64,
     /// Steps taken by this invocation.
     pub steps_this_run: u64,
+    /// Verlet-list rebuilds in this invocation (cell list and reordering; a rebuild is due
+    /// when a particle moved more than half the skin, after adaptations and after outputs).
+    pub neighbor_rebuilds: u64,
     /// Simulated time reached (s).
     pub time: f64,
     /// Wall time of this invocation (s).

@@ -122,7 +122,7 @@ impl<const D: usize> VerletList<D> {
                 for k in 0..D {
                     d2 += (x[k] - x0[k]) * (x[k] - x0[k]);
                 }
-                !(d2 < limit2)
+                d2 >= limit2 || d2.is_nan()
             })
     }
 }
