@@ -1,5 +1,6 @@
 //! Solver benchmark: particle-steps per second of the Colagrossi dam break, with the time split
-//! into neighbour search, forces, integration and the run-time criterion (moments + flags), and
+//! into neighbour search (Verlet-list checks and rebuilds), forces (with the pairs' kernel
+//! values), integration and the run-time criterion (moments + flags), and
 //! a baseline measured in the same run (one neighbour traversal of the same particles, the
 //! cheapest possible loop over all pairs).
 
@@ -35,6 +36,8 @@ pub struct SolverBench {
     pub steps_per_output: f64,
     /// One neighbour traversal of the same particles (s, best of 5), the baseline.
     pub t_baseline: f64,
+    /// Verlet-list rebuilds during the timed steps.
+    pub rebuilds: u64,
 }
 
 impl SolverBench {
@@ -66,6 +69,7 @@ pub fn solver_benchmark(resolution: f64, steps: u64) -> Result<SolverBench, Erro
     let dt0 = solver.stable_dt();
     solver.step(dt0)?;
     let t0 = solver.timings;
+    let rebuilds0 = solver.rebuilds;
     let start = Instant::now();
     for _ in 0..steps {
         let dt = solver.stable_dt();
@@ -98,22 +102,24 @@ pub fn solver_benchmark(resolution: f64, steps: u64) -> Result<SolverBench, Erro
         t_criterion,
         steps_per_output: case.file.output.output_interval / dt0,
         t_baseline,
+        rebuilds: solver.rebuilds - rebuilds0,
     })
 }
 
 /// Markdown header of the benchmark table.
 pub fn table_header() -> String {
-    "| H/dx | particles | steps | particle-steps/s | neighbours (s) | forces (s) | integration (s) | criterion/output (s) | criterion share | step / traversal baseline |\n|---|---|---|---|---|---|---|---|---|---|".into()
+    "| H/dx | particles | steps | particle-steps/s | neighbour rebuilds | neighbours (s) | forces (s) | integration (s) | criterion/output (s) | criterion share | step / traversal baseline |\n|---|---|---|---|---|---|---|---|---|---|---|".into()
 }
 
 /// One Markdown row.
 pub fn table_row(b: &SolverBench) -> String {
     format!(
-        "| {} | {} | {} | {:.3e} | {:.3} | {:.3} | {:.3} | {:.4} | {:.1} % | {:.2} |",
+        "| {} | {} | {} | {:.3e} | {} | {:.3} | {:.3} | {:.3} | {:.4} | {:.1} % | {:.2} |",
         b.resolution,
         b.particles,
         b.steps,
         b.particle_steps_per_s(),
+        b.rebuilds,
         b.t_neighbors,
         b.t_forces,
         b.t_integration,

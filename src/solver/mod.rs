@@ -39,6 +39,9 @@ pub mod summary;
 pub mod time_step;
 pub mod verlet;
 
+#[cfg(test)]
+mod tests;
+
 pub use driver::{RunOptions, reproduce_case_section, reproduce_section, run_case};
 pub use particles::Particles;
 pub use summary::RunSummary;

@@ -1,0 +1,87 @@
+//! The Verlet list and the compact step pairs against a brute-force search, in a flowing run.
+
+use super::{Solver, setup};
+use crate::case::{COLAGROSSI, Case};
+use crate::kernel::Kernel;
+use std::path::Path;
+
+fn colagrossi(resolution: f64) -> Solver<2> {
+    let case = Case::parse(COLAGROSSI, Path::new("dambreak_colagrossi_2d.toml"))
+        .and_then(|c| c.with_overrides(Some(resolution), None, None))
+        .unwrap();
+    setup::solver::<2>(&case).unwrap()
+}
+
+/// Every fluid particle's step pairs are exactly its neighbours within h (brute force over all
+/// particles), each with s_ab = the kernel's gradient factor; every wall particle's candidates
+/// hold all fluid particles within h.
+fn check_pairs_against_brute_force(s: &Solver<2>) {
+    let p = &s.particles;
+    let h = s.params.support_radius;
+    let kernel = Kernel::<2>::new(s.params.kernel, h).unwrap();
+    for a in 0..p.len() {
+        let within: Vec<u32> = (0..p.len())
+            .filter(|&b| {
+                let r2: f64 = (0..2)
+                    .map(|d| (p.position[a][d] - p.position[b][d]).powi(2))
+                    .sum();
+                b != a && r2 < h * h
+            })
+            .map(|b| b as u32)
+            .collect();
+        if p.is_wall[a] {
+            let cand = s.verlet.row(a);
+            for &b in within.iter().filter(|&&b| !p.is_wall[b as usize]) {
+                assert!(cand.contains(&b), "wall {a} misses fluid neighbour {b}");
+            }
+            continue;
+        }
+        let (nb, sv) = s.step_pairs.row(a);
+        let mut found = nb.to_vec();
+        found.sort_unstable();
+        assert_eq!(found, within, "fluid particle {a} at step {}", s.steps);
+        for (&b, &sab) in nb.iter().zip(sv) {
+            let r: [f64; 2] = std::array::from_fn(|d| p.position[a][d] - p.position[b as usize][d]);
+            let r2 = r[0] * r[0] + r[1] * r[1];
+            let (_, grad) = kernel.value_and_gradient(r, r2);
+            assert!((grad[0] - sab * r[0]).abs() <= 1e-12 * grad[0].abs().max(1e-300) + 1e-300);
+        }
+    }
+}
+
+#[test]
+fn step_pairs_are_the_brute_force_pairs_while_the_list_is_reused() {
+    let mut s = colagrossi(10.0);
+    let mut rebuilds_seen = 0;
+    for k in 0..600 {
+        let dt = s.stable_dt();
+        s.step(dt).unwrap();
+        if k % 25 == 0 {
+            check_pairs_against_brute_force(&s);
+        }
+        rebuilds_seen = s.rebuilds;
+    }
+    // the list is kept over several steps, and rebuilt as the column collapses
+    assert!(rebuilds_seen > 2, "{rebuilds_seen} rebuilds");
+    assert!(rebuilds_seen < 300, "{rebuilds_seen} rebuilds in 600 steps");
+}
+
+#[test]
+fn a_move_beyond_half_the_skin_triggers_a_rebuild() {
+    let mut s = colagrossi(8.0);
+    let before = s.rebuilds;
+    let a = (0..s.particles.len())
+        .find(|&a| !s.particles.is_wall[a])
+        .unwrap();
+    // move one fluid particle by 0.6 skin (a pair could otherwise be missed)
+    s.particles.position[a][0] += 0.6 * super::SKIN * s.params.support_radius;
+    s.forces().unwrap();
+    assert_eq!(s.rebuilds, before + 1);
+    check_pairs_against_brute_force(&s);
+    // and a move below it keeps the list
+    let before = s.rebuilds;
+    s.particles.position[a][1] += 0.2 * super::SKIN * s.params.support_radius;
+    s.forces().unwrap();
+    assert_eq!(s.rebuilds, before);
+    check_pairs_against_brute_force(&s);
+}
