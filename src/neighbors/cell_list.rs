@@ -18,6 +18,10 @@ const CELL_MARGIN: f64 = 1e-6;
 #[derive(Clone, Debug)]
 pub struct CellList<const D: usize> {
     h2: f64,
+    /// Cell side (length).
+    cell: f64,
+    /// Absolute rounding slack of the cell bounds (length).
+    slack: f64,
     origin: [f64; D],
     inv_cell: f64,
     dims: [usize; D],
@@ -107,8 +111,12 @@ impl<const D: usize> CellList<D> {
         for (s, &a) in order.iter().enumerate() {
             rank[a as usize] = s as u32;
         }
+        // cell bounds origin + i·cell carry rounding errors of a few ulps of the coordinates
+        let magnitude = (0..D).fold(cell, |m, k| m.max(lo[k].abs()).max(hi[k].abs()));
         Ok(Self {
             h2: h * h,
+            cell,
+            slack: 1e-9 * h + 16.0 * f64::EPSILON * magnitude,
             origin: lo,
             inv_cell,
             dims,
@@ -185,7 +193,10 @@ impl<const D: usize> CellList<D> {
     }
 
     /// Call `f` with the sorted-index ranges of the candidate particles of sorted particle `s`:
-    /// one contiguous range per row of 3 neighbouring cells (3 ranges in 2D, 9 in 3D).
+    /// one contiguous range per row of up to 3 neighbouring cells (3 rows in 2D, 9 in 3D).
+    /// Rows and end cells that lie entirely at h or farther from the particle are left out
+    /// (about a quarter of the candidates in 3D); the particles that remain are visited in the
+    /// same order, so every sum over the neighbours is unchanged bit for bit.
     #[inline]
     pub fn for_each_candidate_range(&self, s: usize, mut f: impl FnMut(std::ops::Range<usize>)) {
         let nx = self.dims[0];
@@ -199,18 +210,49 @@ impl<const D: usize> CellList<D> {
         } else {
             (self.dims[1], row % self.dims[1])
         };
-        let (z_lo, z_hi) = if D == 2 {
-            (0, 0)
+        let (cz, z_lo, z_hi) = if D == 2 {
+            (0, 0, 0)
         } else {
             let cz = row / ny;
-            (cz.saturating_sub(1), (cz + 1).min(self.dims[2] - 1))
+            (cz, cz.saturating_sub(1), (cz + 1).min(self.dims[2] - 1))
         };
+        let xa = self.sorted[s];
+        // distance from the particle to the slab of cell index `other` along axis k (0 for
+        // its own cell), shortened by the rounding slack so that no neighbour is skipped
+        let gap = |k: usize, own: usize, other: usize| -> f64 {
+            let cell = self.cell;
+            let g = if other < own {
+                xa[k] - (self.origin[k] + own as f64 * cell)
+            } else if other > own {
+                self.origin[k] + (own + 1) as f64 * cell - xa[k]
+            } else {
+                return 0.0;
+            };
+            (g - self.slack).max(0.0)
+        };
+        let h2 = self.h2;
         for z in z_lo..=z_hi {
+            let gz = if D == 3 { gap(2, cz, z) } else { 0.0 };
             for y in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
+                let gy = gap(1, cy, y);
+                let rem = h2 - gy * gy - gz * gz;
+                if rem <= 0.0 {
+                    continue;
+                }
+                let lo_x = if x_lo < cx && gap(0, cx, x_lo).powi(2) >= rem {
+                    cx
+                } else {
+                    x_lo
+                };
+                let hi_x = if x_hi > cx && gap(0, cx, x_hi).powi(2) >= rem {
+                    cx
+                } else {
+                    x_hi
+                };
                 let base = (z * ny + y) * nx;
                 f(
-                    self.cell_start[base + x_lo] as usize
-                        ..self.cell_start[base + x_hi + 1] as usize,
+                    self.cell_start[base + lo_x] as usize
+                        ..self.cell_start[base + hi_x + 1] as usize,
                 );
             }
         }
