@@ -12,10 +12,12 @@
 //! Neighbours: a [`verlet::VerletList`] holds the candidates within h + skin; it is rebuilt
 //! from the core [`CellList`] (and the particle arrays are reordered by cell, so every loop
 //! walks memory nearly in order) only when some particle has moved more than skin/2, after the
-//! set changed, and after every output. Each step fills one [`PairList`] with the kernel values
-//! from the candidates; it serves the three pair loops of a step (walls, momentum with the
-//! density gradient, continuity), which all see the same positions. Per-particle sums run in
-//! the list's fixed neighbour order, so results are bitwise independent of the thread count.
+//! set changed, and after every output. Each force evaluation computes the wall states from the
+//! candidates, then one loop over the fluid particles forms their compact pairs
+//! ([`pair_loop::StepPairs`]) and uses them at once for momentum and the density gradient;
+//! the next step's continuity reads the same pairs (the positions have not changed). Per-particle
+//! sums run in the list's fixed neighbour order, so results are bitwise independent of the
+//! thread count.
 
 // Index loops over the dimension (`for d in 0..D`) mirror the formulas; keep them.
 #![allow(clippy::needless_range_loop)]

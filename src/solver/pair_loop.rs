@@ -1,9 +1,12 @@
 //! Neighbour pairs with their kernel values, and the parallel per-particle loop over them.
 //!
-//! [`PairList`] is filled once per step from the candidates of the [`VerletList`] (the positions
-//! do not change between the loops that use it: walls, momentum with the density gradient,
-//! continuity); it stores, per directed pair (a, b) with |r_ab| < h_ab except wall–wall pairs,
-//! r_ab = r_a − r_b, W_ab and the factor s_ab with ∇_a W_ab = s_ab r_ab.
+//! Pairs come from the candidates of the [`VerletList`], filtered by the current distance
+//! (|r_ab| < h, or h_ab = (h_a + h_b)/2 with mixed resolution), wall–wall pairs left out:
+//! * [`StepPairs`], the compact pairs (b, s_ab with ∇_a W_ab = s_ab r_ab) of the fluid rows,
+//!   formed once per step by the momentum loop and read by the next step's continuity;
+//! * [`PairList`], the full records (r_ab, W_ab, s_ab) that the adaptivity's planning reads,
+//!   filled only at adaptations.
+//!
 //! Each stage implements [`PairLoop`]: `particle(pairs, a)` computes the whole result of
 //! particle `a` from its pairs in the list's fixed order, so every result is bitwise
 //! independent of the thread count.
@@ -137,7 +140,7 @@ impl<const D: usize> KernelVisitor<D> for Builder<'_, D> {
 }
 
 /// W_ab and s_ab (∇_a W_ab = s_ab r_ab) of the pair (a, b) at squared distance `r2` (m²), or
-/// `None` beyond its support: h₀ (`h02` = h₀²) for a uniform set, h_ab = (h_a + h_b)/2 with
+/// `None` beyond its support: h₀ for a uniform set (`support` = `None`), h_ab = (h_a + h_b)/2 with
 /// `support` (h_a per particle, m) for a mixed one, where h_ab = h₀ uses the kernel's own
 /// constants bit for bit.
 #[inline(always)]
