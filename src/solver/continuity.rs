@@ -15,6 +15,7 @@
 
 use super::pair_loop::{PairLoop, StepPairs, separation, support_ratio};
 use super::particles::Particles;
+use rayon::prelude::*;
 
 /// Below this determinant of L_a⁻¹ the density gradient is not renormalised.
 const MIN_DET: f64 = 1e-2;
@@ -148,18 +149,21 @@ pub fn pack<const D: usize>(
     gradient: &[[f64; D]],
     out: &mut Vec<RateNeighbor<D>>,
 ) {
-    out.clear();
-    out.extend((0..p.len()).map(|a| {
-        let wall = p.is_wall[a];
-        RateNeighbor {
-            x: p.position[a],
-            v: if wall { [0.0; D] } else { p.velocity[a] },
-            gradient: gradient[a],
-            rho: p.density[a],
-            volume: p.mass[a] / p.density[a],
-            wall,
-        }
-    }));
+    (0..p.len())
+        .into_par_iter()
+        .with_min_len(1024)
+        .map(|a| {
+            let wall = p.is_wall[a];
+            RateNeighbor {
+                x: p.position[a],
+                v: if wall { [0.0; D] } else { p.velocity[a] },
+                gradient: gradient[a],
+                rho: p.density[a],
+                volume: p.mass[a] / p.density[a],
+                wall,
+            }
+        })
+        .collect_into_vec(out);
 }
 
 /// Stage computing dρ_a/dt (kg/(m^D s)) of fluid particles (zero on walls).

@@ -22,6 +22,7 @@ use super::pair_loop::{PairLoop, StepPairs, fluid_row, support_ratio};
 use super::particles::Particles;
 use super::verlet::VerletList;
 use crate::kernel::{Kernel, KernelVisitor, Shape, TypedKernel};
+use rayon::prelude::*;
 
 /// What the momentum loop reads of a neighbour, packed per particle so that a pair loads one
 /// record instead of one entry of each of six arrays.
@@ -51,24 +52,27 @@ pub fn pack<const D: usize>(
     wall: WallCondition,
     out: &mut Vec<Neighbor<D>>,
 ) {
-    out.clear();
-    out.extend((0..p.len()).map(|a| {
-        let rho = p.density[a];
-        let is_wall = p.is_wall[a];
-        Neighbor {
-            x: p.position[a],
-            v: match (is_wall, wall) {
-                (false, _) => p.velocity[a],
-                (true, WallCondition::NoSlip) => walls[a].velocity.map(|v| -v),
-                (true, _) => [0.0; D],
-            },
-            rho,
-            pressure_term: p.pressure[a] / (rho * rho),
-            mass: p.mass[a],
-            volume: p.mass[a] / rho,
-            wall: is_wall,
-        }
-    }));
+    (0..p.len())
+        .into_par_iter()
+        .with_min_len(1024)
+        .map(|a| {
+            let rho = p.density[a];
+            let is_wall = p.is_wall[a];
+            Neighbor {
+                x: p.position[a],
+                v: match (is_wall, wall) {
+                    (false, _) => p.velocity[a],
+                    (true, WallCondition::NoSlip) => walls[a].velocity.map(|v| -v),
+                    (true, _) => [0.0; D],
+                },
+                rho,
+                pressure_term: p.pressure[a] / (rho * rho),
+                mass: p.mass[a],
+                volume: p.mass[a] / rho,
+                wall: is_wall,
+            }
+        })
+        .collect_into_vec(out);
 }
 
 /// Stage computing dv_a/dt (m/s²) and ⟨∇ρ⟩ᴸ_a (kg/m^{D+1}) of fluid particles (zero on
