@@ -21,6 +21,8 @@ pub mod case;
 pub mod cli;
 pub mod criterion;
 pub mod dim;
+#[cfg(feature = "mpi")]
+pub mod distributed;
 pub mod error;
 pub mod generators;
 pub mod io;

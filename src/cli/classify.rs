@@ -43,15 +43,22 @@ fn parse_method(s: &str) -> Result<SurfaceMethod, String> {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    #[cfg(feature = "mpi")]
+    if let Some(r) = super::distributed::run(
+        &args.input,
+        super::distributed::Job::Classify(&params(&args)),
+        &args.output,
+    ) {
+        return r;
+    }
     match args.input.dim {
         2 => run_dim::<2>(&args),
         _ => run_dim::<3>(&args),
     }
 }
 
-fn run_dim<const D: usize>(args: &Args) -> anyhow::Result<()> {
-    let input = args.input.load::<D>()?;
-    let params = Params {
+fn params(args: &Args) -> Params {
+    Params {
         surface_method: args.surface_method,
         surface_drop: args.surface_drop,
         marrone_lambda_candidate: args.lambda_candidate,
@@ -59,7 +66,12 @@ fn run_dim<const D: usize>(args: &Args) -> anyhow::Result<()> {
         resolution_drop: args.resolution_drop,
         coarsen_margin: args.coarsen_margin,
         ..Params::default()
-    };
+    }
+}
+
+fn run_dim<const D: usize>(args: &Args) -> anyhow::Result<()> {
+    let input = args.input.load::<D>()?;
+    let params = params(args);
     let diag = input.diagnostics(false)?;
     let c = input.set.classify(&diag, &params)?;
     let mut table = diag.to_table(&input.set.positions);

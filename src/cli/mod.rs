@@ -4,6 +4,8 @@
 
 mod bench;
 mod classify;
+#[cfg(feature = "mpi")]
+mod distributed;
 mod generate;
 mod input;
 mod kernels;
@@ -71,6 +73,9 @@ pub fn run(args: impl IntoIterator<Item = impl Into<OsString> + Clone>) -> ExitC
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
+            if let Some(Quiet(code)) = e.downcast_ref::<Quiet>() {
+                return ExitCode::from(*code);
+            }
             eprintln!("error: {}", one_line(&e));
             ExitCode::from(exit_code(&e))
         }
@@ -97,6 +102,11 @@ fn exit_code(e: &anyhow::Error) -> u8 {
     }
     1
 }
+
+/// An error another process reports (an MPI rank other than 0): exit with this code, silently.
+#[derive(Debug, thiserror::Error)]
+#[error("exit code {0}")]
+pub struct Quiet(pub u8);
 
 /// A usage problem found after parsing (e.g. a flag combination), exit code 2.
 #[derive(Debug, thiserror::Error)]

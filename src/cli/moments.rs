@@ -18,6 +18,14 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    #[cfg(feature = "mpi")]
+    if let Some(r) = super::distributed::run(
+        &args.input,
+        super::distributed::Job::Moments(args.cheap),
+        &args.output,
+    ) {
+        return r;
+    }
     match args.input.dim {
         2 => run_dim::<2>(&args),
         _ => run_dim::<3>(&args),

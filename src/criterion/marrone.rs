@@ -30,14 +30,33 @@ pub fn surface<const D: usize>(
     h: f64,
     p: &Params,
 ) -> Result<SurfaceResult, Error> {
+    surface_of_first(positions, diag, h, p)
+}
+
+/// [`surface`] of the first `diag.len()` particles of `positions`; the others only take part
+/// in the scan test as neighbours (a distributed run's halo). The flag of a particle does not
+/// depend on the order its neighbours are visited in.
+pub fn surface_of_first<const D: usize>(
+    positions: &[[f64; D]],
+    diag: &Diagnostics,
+    h: f64,
+    p: &Params,
+) -> Result<SurfaceResult, Error> {
+    let n = diag.len();
+    if n > positions.len() {
+        return Err(Error::InvalidInput(format!(
+            "diagnostics of {n} particles for {} positions",
+            positions.len()
+        )));
+    }
     let cells = CellList::new(positions, h)?;
-    let order = cells.order();
+    let rank = cells.rank();
     let h_m = p.marrone_scan_ratio * h;
-    let mut flag = vec![false; positions.len()];
-    let sorted_flags: Vec<(usize, bool)> = (0..positions.len())
+    let mut flag = vec![false; n];
+    let sorted_flags: Vec<(usize, bool)> = (0..n)
         .into_par_iter()
-        .map(|s| {
-            let a = order[s] as usize;
+        .map(|a| {
+            let s = rank[a] as usize;
             let lambda = diag.lambda_min[a];
             let f = if lambda.is_nan() || lambda <= p.marrone_lambda_isolated {
                 true

@@ -44,7 +44,7 @@ mod stats;
 mod table;
 
 pub use scale::Scale;
-pub use stats::RobustStat;
+pub use stats::{Local, RobustStat, StatSource};
 pub use table::ColumnValues;
 
 use crate::error::Error;
@@ -238,7 +238,32 @@ pub fn classify<const D: usize>(
     h: f64,
     params: &Params,
 ) -> Result<Classification, Error> {
-    classify_scaled(positions, diag, Scale::Uniform(h), params)
+    check_rows(positions.len(), diag)?;
+    classify_scaled(positions, diag, Scale::Uniform(h), params, &Local)
+}
+
+fn check_rows(n: usize, diag: &Diagnostics) -> Result<(), Error> {
+    if diag.len() == n {
+        return Ok(());
+    }
+    Err(Error::InvalidInput(format!(
+        "diagnostics of {} particles for {n} positions",
+        diag.len()
+    )))
+}
+
+/// [`classify`] of a part of a set: the first `diag.len()` particles of `positions` are
+/// classified, the others (a distributed run's halo) are only neighbours in Marrone's scan
+/// test, and the set statistics (medians, spreads) come from `stats`, which sees the whole set.
+/// With [`Local`] and no extra positions this is [`classify`].
+pub fn classify_part<const D: usize>(
+    positions: &[[f64; D]],
+    diag: &Diagnostics,
+    h: f64,
+    params: &Params,
+    stats: &dyn StatSource,
+) -> Result<Classification, Error> {
+    classify_scaled(positions, diag, Scale::Uniform(h), params, stats)
 }
 
 /// [`classify`] for a set of mixed resolution: a support radius h_a (length) and a volume V_a
@@ -268,7 +293,8 @@ pub fn classify_variable<const D: usize>(
             params.surface_method.name()
         )));
     }
-    classify_scaled(positions, diag, scale, params)
+    check_rows(positions.len(), diag)?;
+    classify_scaled(positions, diag, scale, params, &Local)
 }
 
 fn classify_scaled<const D: usize>(
@@ -276,9 +302,10 @@ fn classify_scaled<const D: usize>(
     diag: &Diagnostics,
     scale: Scale,
     params: &Params,
+    stats: &dyn StatSource,
 ) -> Result<Classification, Error> {
     params.validate()?;
-    if diag.dim != D || diag.len() != positions.len() {
+    if diag.dim != D || diag.len() > positions.len() {
         return Err(Error::InvalidInput(format!(
             "diagnostics of {} particles in {}D for {} positions in {D}D",
             diag.len(),
@@ -286,7 +313,7 @@ fn classify_scaled<const D: usize>(
             positions.len()
         )));
     }
-    scale.validate(positions.len())?;
+    scale.validate(diag.len())?;
     // Marrone's detector runs on uniform sets only (classify_variable refuses it otherwise)
     let h = match scale {
         Scale::Uniform(h) => h,
@@ -295,13 +322,19 @@ fn classify_scaled<const D: usize>(
     let (paper, diagonal) = match params.surface_method {
         SurfaceMethod::Marrone => (None, None),
         _ => {
-            let (r, s) = paper::surface(diag, scale, params.surface_drop, params.surface_imbalance);
+            let (r, s) = paper::surface_with(
+                diag,
+                scale,
+                params.surface_drop,
+                params.surface_imbalance,
+                stats,
+            );
             (Some(r), Some(s))
         }
     };
     let marrone = match params.surface_method {
         SurfaceMethod::Paper => None,
-        _ => Some(marrone::surface(positions, diag, h, params)?),
+        _ => Some(marrone::surface_of_first(positions, diag, h, params)?),
     };
     let (free_surface, surface_score) = match (&paper, &marrone) {
         (Some(p), Some(m)) => (
@@ -312,8 +345,9 @@ fn classify_scaled<const D: usize>(
         (None, Some(m)) => (m.flag.clone(), m.score.clone()),
         (None, None) => unreachable!("at least one method runs"),
     };
-    let diagonal = diagonal.unwrap_or_else(|| paper::diagonal_stat(diag, &free_surface));
-    let bulk = paper::bulk(diag, scale, &free_surface, params);
+    let diagonal =
+        diagonal.unwrap_or_else(|| paper::diagonal_stat_with(diag, &free_surface, stats));
+    let bulk = paper::bulk(diag, scale, &free_surface, params, stats);
     let refine = (0..diag.len())
         .map(|a| (bulk.low_resolution[a] || bulk.nonuniform[a]) && !free_surface[a])
         .collect();

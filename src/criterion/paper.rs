@@ -25,7 +25,7 @@
 //!   x_a − x_ref < m·(x_cut − x_ref), x_cut = max(floor, x_ref + k·spread) the non-uniformity
 //!   threshold and m = `coarsen_margin` (see the [criterion](super) docs).
 
-use super::{Params, RobustStat, Scale, SurfaceResult};
+use super::{Local, Params, RobustStat, Scale, StatSource, SurfaceResult};
 use crate::moments::Diagnostics;
 
 /// D_a = min_i M_a[1+i][1+i] of every particle.
@@ -48,10 +48,21 @@ pub fn surface<'a>(
     drop: f64,
     min_imbalance: f64,
 ) -> (SurfaceResult, RobustStat) {
+    surface_with(diag, h.into(), drop, min_imbalance, &Local)
+}
+
+/// [`surface`] with the set statistics from `stats`.
+pub(super) fn surface_with(
+    diag: &Diagnostics,
+    h: Scale,
+    drop: f64,
+    min_imbalance: f64,
+    stats: &dyn StatSource,
+) -> (SurfaceResult, RobustStat) {
     let d = min_diagonal(diag);
     let e = imbalance(diag, h);
     let first: Vec<bool> = d.iter().map(|&x| x.is_nan() || x < 1.0 - drop).collect();
-    let stat = RobustStat::of(&d, |a| !first[a], 1.0);
+    let stat = stats.robust(&d, &|a| !first[a], 1.0);
     let flag = d
         .iter()
         .zip(&e)
@@ -66,7 +77,16 @@ pub fn surface<'a>(
 /// Statistics of D over the particles not flagged in `surface` (for reporting when another
 /// method chose the surface).
 pub fn diagonal_stat(diag: &Diagnostics, surface: &[bool]) -> RobustStat {
-    RobustStat::of(&min_diagonal(diag), |a| !surface[a], 1.0)
+    diagonal_stat_with(diag, surface, &Local)
+}
+
+/// [`diagonal_stat`] with the set statistics from `stats`.
+pub(super) fn diagonal_stat_with(
+    diag: &Diagnostics,
+    surface: &[bool],
+    stats: &dyn StatSource,
+) -> RobustStat {
+    stats.robust(&min_diagonal(diag), &|a| !surface[a], 1.0)
 }
 
 /// e_a = ‖Σ r_ab‖ (d+1)/(d h n_h) (1, fully one-sided, for a particle without neighbours).
@@ -146,15 +166,21 @@ pub(super) struct Bulk {
 
 /// Judge resolution and uniformity of the particles with `surface` false, against their
 /// statistics.
-pub(super) fn bulk(diag: &Diagnostics, h: Scale, surface: &[bool], p: &Params) -> Bulk {
+pub(super) fn bulk(
+    diag: &Diagnostics,
+    h: Scale,
+    surface: &[bool],
+    p: &Params,
+    stats: &dyn StatSource,
+) -> Bulk {
     let n = diag.len();
     let m00: Vec<f64> = (0..n).map(|a| diag.m(a, 0, 0)).collect();
     let n_h: Vec<f64> = (0..n).map(|a| h.count(diag, a)).collect();
     let inside = |a: usize| !surface[a];
-    let m00_ref = RobustStat::of(&m00, inside, 1.0);
-    let nh_ref = RobustStat::of(&n_h, inside, 0.0);
+    let m00_ref = stats.robust(&m00, &inside, 1.0);
+    let nh_ref = stats.robust(&n_h, &inside, 0.0);
     let e = excess_imbalance(diag, h, nh_ref.median);
-    let e_ref = RobustStat::of(&e, inside, 0.0);
+    let e_ref = stats.robust(&e, &inside, 0.0);
     let low_resolution_score: Vec<f64> = (0..n)
         .map(|a| {
             if surface[a] || nh_ref.median <= 0.0 || m00[a] <= 0.0 {

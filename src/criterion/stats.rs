@@ -43,6 +43,25 @@ impl RobustStat {
     }
 }
 
+/// Where the set statistics of the criterion come from: [`Local`] computes them over the
+/// particles at hand; a distributed run computes the same numbers over every rank's particles
+/// (an exact selection, so the flags are those of the serial run bit for bit).
+pub trait StatSource {
+    /// [`RobustStat::of`] over the whole set: `values` are this part's values, `include` picks
+    /// the subset, `fallback` is the median when the subset is empty.
+    fn robust(&self, values: &[f64], include: &dyn Fn(usize) -> bool, fallback: f64) -> RobustStat;
+}
+
+/// The statistics of the particles at hand ([`RobustStat::of`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Local;
+
+impl StatSource for Local {
+    fn robust(&self, values: &[f64], include: &dyn Fn(usize) -> bool, fallback: f64) -> RobustStat {
+        RobustStat::of(values, include, fallback)
+    }
+}
+
 /// Median of a non-empty slice (mean of the two middle values for even length); reorders it.
 fn median_in_place(v: &mut [f64]) -> f64 {
     v.sort_by(f64::total_cmp);

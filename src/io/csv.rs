@@ -48,7 +48,7 @@ pub fn read_particles<const D: usize>(path: &Path) -> Result<ParticleFile<D>, Er
 }
 
 /// Bytes of rows parsed per task by [`read_particles_from`].
-const BLOCK_BYTES: usize = 1 << 18;
+pub(super) const BLOCK_BYTES: usize = 1 << 18;
 
 /// Read a particle CSV from any reader; `path` is only used in messages.
 ///
@@ -65,9 +65,22 @@ pub fn read_particles_from<const D: usize>(
 /// boundaries).
 #[doc(hidden)]
 pub fn read_particles_in_blocks<const D: usize>(
+    reader: impl BufRead,
+    path: &Path,
+    block_bytes: usize,
+) -> Result<ParticleFile<D>, Error> {
+    read_rows(reader, path, block_bytes, 0, false)
+}
+
+/// The reader of [`read_particles_in_blocks`]: `skipped` lines of the file lie between the
+/// header and the rows `reader` gives (a part of a file, see [`super::csv_part`]), and
+/// `allow_empty` accepts a part without rows.
+pub(super) fn read_rows<const D: usize>(
     mut reader: impl BufRead,
     path: &Path,
     block_bytes: usize,
+    skipped: usize,
+    allow_empty: bool,
 ) -> Result<ParticleFile<D>, Error> {
     use rayon::prelude::*;
     let mut n = 0;
@@ -165,7 +178,7 @@ pub fn read_particles_in_blocks<const D: usize>(
     let mut positions = Vec::new();
     let mut volumes = Vec::new();
     let mut extra: Vec<Vec<String>> = vec![Vec::new(); extra_cols.len()];
-    let mut lines_before = header_line;
+    let mut lines_before = header_line + skipped;
     let batch = 2 * rayon::current_num_threads().max(1);
     let mut blocks: Vec<Vec<u8>> = Vec::new();
     loop {
@@ -215,7 +228,7 @@ pub fn read_particles_in_blocks<const D: usize>(
             break;
         }
     }
-    if positions.is_empty() {
+    if positions.is_empty() && !allow_empty {
         return Err(parse_err(
             path,
             header_line,

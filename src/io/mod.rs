@@ -7,10 +7,12 @@
 //! (`.vtu`, `.vtp` in; `.vtu` out), legacy VTK (`.vtk` in) and NumPy (`.npz` out).
 
 pub mod csv;
+pub mod csv_part;
 pub mod npz;
 pub mod numfmt;
 pub mod points;
 pub mod progress;
+pub mod pvtu;
 pub mod table;
 pub mod view;
 pub mod vtk_legacy;
@@ -297,13 +299,16 @@ pub fn read_particles<const D: usize>(
             path.display()
         )));
     }
+    if pvtu::is_pvtu(path) {
+        return pvtu::read_particles(path, source);
+    }
     let set = match Format::of(path) {
         Some(Format::Csv) => return read_csv(path, source),
         Some(Format::Vtu | Format::Vtp) => vtk_xml::read(path)?,
         Some(Format::LegacyVtk) => vtk_legacy::read(path)?,
         _ => {
             return Err(Error::InvalidInput(format!(
-                "{}: unknown input format (use .csv, .vtu, .vtp or .vtk)",
+                "{}: unknown input format (use .csv, .vtu, .vtp, .vtk or .pvtu)",
                 path.display()
             )));
         }
@@ -325,8 +330,18 @@ fn read_csv<const D: usize>(
     let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
     let size = file.metadata().map(|m| m.len()).unwrap_or(0);
     let reader = progress::Reader::new(file, progress::bytes(size, "reading"));
-    let mut p =
+    let p =
         csv::read_particles_from::<D>(std::io::BufReader::with_capacity(1 << 20, reader), path)?;
+    csv_volumes(p, source, path)
+}
+
+/// The volumes of a CSV read: its own `volume`, or `mass` and `density`, columns, or the
+/// carried-through columns named in `source` (or recognised names), taken out of the extras.
+pub(crate) fn csv_volumes<const D: usize>(
+    mut p: csv::ParticleFile<D>,
+    source: &VolumeSource,
+    path: &Path,
+) -> Result<csv::ParticleFile<D>, Error> {
     let native = |e: &Option<String>, n: &str| e.as_deref().is_none_or(|x| x == n);
     if p.volumes.is_some()
         && native(&source.volume, "volume")

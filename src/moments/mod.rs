@@ -128,6 +128,59 @@ impl Diagnostics {
     }
 }
 
+/// A neighbour search with a fixed visiting order, over particles kept in a sorted order
+/// ([`CellList`], or a distributed run's local cell grid that reproduces the serial one):
+/// what [`compute_subset`] sums over.
+pub trait NeighborSearch<const D: usize>: Sync {
+    /// Number of particles.
+    fn len(&self) -> usize;
+    /// True when empty.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Input index of the particle at sorted position `s`.
+    fn order(&self) -> &[u32];
+    /// Visit every neighbour b ≠ a (|r_ab| < h) of the particle at sorted position `s`,
+    /// calling `visit(t, r_ab, r²)` with t the neighbour's sorted position, in a fixed order.
+    fn for_each_neighbor(&self, s: usize, visit: impl FnMut(usize, [f64; D], f64));
+}
+
+impl<const D: usize> NeighborSearch<D> for CellList<D> {
+    fn len(&self) -> usize {
+        CellList::len(self)
+    }
+    fn order(&self) -> &[u32] {
+        CellList::order(self)
+    }
+    #[inline]
+    fn for_each_neighbor(&self, s: usize, visit: impl FnMut(usize, [f64; D], f64)) {
+        CellList::for_each_neighbor(self, s, visit)
+    }
+}
+
+/// The diagnostics of some particles of a set: `targets` are their sorted positions in
+/// `search` (output in that order), `volumes` are in the search's input order (length^D), one
+/// support radius h (`kernel`). Each target's sums visit its neighbours in the search's order,
+/// so with the serial run's cell grid and order the values are those of [`compute`] bit for
+/// bit (a distributed run computes its own particles over its own and its halo particles).
+pub fn compute_subset<const D: usize, S: NeighborSearch<D>>(
+    search: &S,
+    targets: &[u32],
+    volumes: &[f64],
+    kernel: &Kernel<D>,
+    cheap: bool,
+) -> Result<Diagnostics, Error> {
+    if let Some(&s) = targets.iter().find(|&&s| s as usize >= search.len()) {
+        return Err(Error::InvalidInput(format!(
+            "target {s} outside a set of {} particles",
+            search.len()
+        )));
+    }
+    let mut out = Diagnostics::default();
+    compute_impl(search, targets, volumes, None, kernel, cheap, &mut out)?;
+    Ok(out)
+}
+
 /// Per-particle accumulator (fixed-size, no allocation).
 #[derive(Clone, Copy)]
 struct Acc<const D: usize> {
@@ -177,13 +230,15 @@ pub fn compute_into<const D: usize>(
     cheap: bool,
     out: &mut Diagnostics,
 ) -> Result<(), Error> {
-    compute_impl(cells, volumes, None, kernel, cheap, out)
+    compute_impl(cells, cells.rank(), volumes, None, kernel, cheap, out)
 }
 
 /// [`compute_into`] with an optional support radius per particle (input order; the cell list
-/// and `kernel` then have the largest of them).
-fn compute_impl<const D: usize>(
-    cells: &CellList<D>,
+/// and `kernel` then have the largest of them), for the particles at the sorted positions
+/// `rank` (in output order).
+fn compute_impl<const D: usize, S: NeighborSearch<D>>(
+    cells: &S,
+    rank: &[u32],
     volumes: &[f64],
     support: Option<&[f64]>,
     kernel: &Kernel<D>,
@@ -208,6 +263,7 @@ fn compute_impl<const D: usize>(
     let support_sorted: Option<Vec<f64>> =
         support.map(|h| order.par_iter().map(|&a| h[a as usize]).collect());
     let nn = (D + 1) * (D + 1);
+    let n = rank.len();
     out.dim = D;
     out.m.resize(n * nn, 0.0);
     out.det_err.resize(n, 0.0);
@@ -227,7 +283,7 @@ fn compute_impl<const D: usize>(
     let job = Job {
         cells,
         vol: &vol_sorted,
-        rank: cells.rank(),
+        rank,
         support: support_sorted.as_deref(),
         h0: kernel.support_radius(),
         c_k: kernel.kind().c_k(D),
@@ -240,8 +296,8 @@ fn compute_impl<const D: usize>(
 }
 
 /// The parallel per-particle loop, monomorphised per kernel shape.
-struct Job<'a, const D: usize> {
-    cells: &'a CellList<D>,
+struct Job<'a, const D: usize, N: NeighborSearch<D>> {
+    cells: &'a N,
     vol: &'a [f64],
     rank: &'a [u32],
     support: Option<&'a [f64]>,
@@ -252,7 +308,7 @@ struct Job<'a, const D: usize> {
     out: &'a mut Diagnostics,
 }
 
-impl<const D: usize> KernelVisitor<D> for Job<'_, D> {
+impl<const D: usize, N: NeighborSearch<D>> KernelVisitor<D> for Job<'_, D, N> {
     type Output = ();
 
     fn visit<S: Shape>(self, kernel: TypedKernel<D, S>) {
@@ -278,8 +334,8 @@ impl<const D: usize> KernelVisitor<D> for Job<'_, D> {
     }
 }
 
-fn run_job<const D: usize, K: PairKernel>(
-    cells: &CellList<D>,
+fn run_job<const D: usize, N: NeighborSearch<D>, K: PairKernel>(
+    cells: &N,
     vol: &[f64],
     rank: &[u32],
     kernel: &K,
@@ -358,8 +414,8 @@ fn cheap_matrix<const D: usize>(acc: &Acc<D>, c: f64) -> [f64; 16] {
 }
 
 #[inline(always)]
-fn accumulate<const D: usize, K: PairKernel>(
-    cells: &CellList<D>,
+fn accumulate<const D: usize, N: NeighborSearch<D>, K: PairKernel>(
+    cells: &N,
     vol: &[f64],
     kernel: &K,
     s: usize,

@@ -40,6 +40,7 @@ pub fn compute_variable<const D: usize>(
     let mut out = Diagnostics::default();
     compute_impl(
         &cells,
+        cells.rank(),
         volumes,
         (!uniform).then_some(support),
         &kernel,
