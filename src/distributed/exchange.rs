@@ -3,6 +3,7 @@
 //! into `u64` words.
 
 use super::comm::Comm;
+use super::decompose::Decomposition;
 use crate::error::Error;
 use crate::io::{Column, Table};
 
@@ -68,6 +69,32 @@ impl<const D: usize> Particles<D> {
     pub fn is_empty(&self) -> bool {
         self.index.is_empty()
     }
+}
+
+/// Send every particle (`positions`, `volumes`, global `ids`) to the rank whose region holds
+/// it and, as a halo particle, to every other rank whose region lies within `reach`: one
+/// all-to-all. Returns the particles this rank owns or holds as halo, by global index.
+pub fn distribute<const D: usize>(
+    comm: &Comm,
+    decomposition: &Decomposition<D>,
+    positions: &[[f64; D]],
+    volumes: &[f64],
+    ids: &[u64],
+    reach: f64,
+) -> Result<Particles<D>, Error> {
+    let mut send = vec![Vec::new(); comm.size()];
+    let mut halo = Vec::new();
+    for ((x, &v), &id) in positions.iter().zip(volumes).zip(ids) {
+        let owner = decomposition.owner(x);
+        Particles::pack(&mut send[owner], id, x, v, true);
+        decomposition.halo_ranks(x, reach, owner, &mut halo);
+        for &q in &halo {
+            Particles::pack(&mut send[q], id, x, v, false);
+        }
+    }
+    let received = comm.all_to_all(&send)?;
+    drop(send);
+    Ok(Particles::unpack(&received))
 }
 
 /// Send the rows of `table` (number columns only), row i having the global id `ids[i]`, to

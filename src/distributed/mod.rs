@@ -115,22 +115,19 @@ impl<'c, const D: usize> Part<'c, D> {
         let check = resolution_check(comm, &rows.positions, kernel.support_radius())?;
         let all: Vec<[f64; D]> = rows.positions.iter().chain(&bpos).copied().collect();
         let decomposition = Decomposition::bisect(comm, &all);
-        // one exchange: to the owner, and as halo to the ranks within h
-        let mut send = vec![Vec::new(); comm.size()];
-        let mut halo = Vec::new();
-        let ids = (first..first + home).chain(n_main + bfirst..n_main + bfirst + bpos.len() as u64);
-        for ((x, &v), id) in all.iter().zip(rows.volumes.iter().chain(&bvol)).zip(ids) {
-            let owner = decomposition.owner(x);
-            Particles::pack(&mut send[owner], id, x, v, true);
-            decomposition.halo_ranks(x, kernel.support_radius(), owner, &mut halo);
-            for &q in &halo {
-                Particles::pack(&mut send[q], id, x, v, false);
-            }
-        }
-        drop(all);
-        let received = comm.all_to_all(&send)?;
-        drop(send);
-        let local = Particles::unpack(&received);
+        let ids: Vec<u64> = (first..first + home)
+            .chain(n_main + bfirst..n_main + bfirst + bpos.len() as u64)
+            .collect();
+        let vols: Vec<f64> = rows.volumes.iter().chain(&bvol).copied().collect();
+        let local = exchange::distribute(
+            comm,
+            &decomposition,
+            &all,
+            &vols,
+            &ids,
+            kernel.support_radius(),
+        )?;
+        drop((all, vols, ids));
         let owned = local.owned.iter().filter(|&&o| o).count() as u64;
         let sizes = Sizes {
             home,
