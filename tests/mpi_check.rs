@@ -128,7 +128,7 @@ fn decomposition<const D: usize>(comm: &Comm, n: usize, h: f64, failures: &mut V
     let d = Decomposition::bisect(comm, mine);
     let ids: Vec<u64> = range.clone().map(|i| i as u64).collect();
     let vols = vec![1.0; mine.len()];
-    let local = match exchange::distribute(comm, &d, mine, &vols, &ids, h) {
+    let local = match exchange::distribute(comm, &d, mine, &vols, |i| ids[i], h) {
         Ok(l) => l,
         Err(e) => {
             failures.push(format!("{D}D exchange: {e}"));

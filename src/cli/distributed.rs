@@ -5,7 +5,7 @@ use super::input::InputArgs;
 use super::usage;
 use crate::criterion::Params;
 use crate::distributed::{self, Part, Session};
-use crate::io::{self, Table, VolumeSource};
+use crate::io::{self, VolumeSource};
 use crate::neighbors::resolution::Check;
 use std::path::Path;
 
@@ -96,7 +96,7 @@ fn run_dim<const D: usize>(
         kind: input.kernel,
         h: input.support_radius()?,
     };
-    let part = Part::<D>::load(comm, &spec)?;
+    let mut part = Part::<D>::load(comm, &spec)?;
     match part.resolution() {
         Some(Check::TooMany(m)) if !input.force => {
             return Err(usage(format!("{m} Pass --force to run anyway")));
@@ -105,18 +105,17 @@ fn run_dim<const D: usize>(
         _ => {}
     }
     let diag = part.diagnostics(matches!(job, Job::Moments(true)))?;
-    let (positions, _) = part.main_positions();
-    let ids = part.owned_ids();
-    let mut table: Table = distributed::moments_table(&diag, &positions, &ids);
     let mut counts = Vec::new();
-    if let Job::Classify(params) = job {
-        let c = part.classify(&diag, params)?;
-        distributed::push_classification(&mut table, &c);
-        counts = distributed::global_counts(comm, &c);
-    }
-    drop((diag, positions));
-    let home = part.home_rows(&table)?;
-    drop(table);
+    let class = match job {
+        Job::Classify(params) => {
+            let c = part.classify(&diag, params)?;
+            counts = distributed::global_counts(comm, &c);
+            Some(c)
+        }
+        Job::Moments(_) => None,
+    };
+    let home = part.home_table(diag, class.as_ref())?;
+    drop(class);
     let skipped = distributed::output::write(comm, output, home)?;
     report(&part);
     if comm.is_root() {
@@ -139,14 +138,15 @@ fn run_dim<const D: usize>(
     Ok(())
 }
 
-/// With SPHMOMENTS_MPI_REPORT set, one line per rank: sizes, bytes sent, peak memory.
+/// With SPHMOMENTS_MPI_REPORT set, one line per rank (printed by rank 0): sizes, bytes sent,
+/// peak memory.
 fn report<const D: usize>(part: &Part<D>) {
     if std::env::var_os("SPHMOMENTS_MPI_REPORT").is_none() {
         return;
     }
     let comm = part.comm();
     let s = part.sizes();
-    eprintln!(
+    let line = format!(
         "rank {}/{}: home {} owned {} halo {} sent_bytes {} peak_rss_mib {:.1}",
         comm.rank(),
         comm.size(),
@@ -156,4 +156,13 @@ fn report<const D: usize>(part: &Part<D>) {
         comm.bytes_sent(),
         distributed::peak_rss_mib()
     );
+    let words: Vec<u64> = line.bytes().map(u64::from).collect();
+    if let Ok(Some((bytes, counts))) = comm.gather_to_root(&words) {
+        let mut at = 0;
+        for c in counts {
+            let line: Vec<u8> = bytes[at..at + c].iter().map(|&b| b as u8).collect();
+            eprintln!("{}", String::from_utf8_lossy(&line));
+            at += c;
+        }
+    }
 }

@@ -122,13 +122,15 @@ impl Comm {
         self.all_gather_u64(v)[..self.rank].iter().sum()
     }
 
-    /// Send `send[q]` to rank q and receive what every rank sent here, by source rank.
-    pub fn all_to_all(&self, send: &[Vec<u64>]) -> Result<Vec<Vec<u64>>, Error> {
-        assert_eq!(send.len(), self.size, "one buffer per rank");
-        let counts: Vec<i32> = send
-            .iter()
-            .map(|b| count(b.len()))
-            .collect::<Result<_, _>>()?;
+    /// Send `counts[q]` consecutive words of `send` to rank q (ranks in order) and receive
+    /// what every rank sent here, by source rank: the words and the count from each rank.
+    pub fn all_to_all(
+        &self,
+        send: &[u64],
+        counts: &[usize],
+    ) -> Result<(Vec<u64>, Vec<usize>), Error> {
+        assert_eq!(counts.len(), self.size, "one count per rank");
+        let counts: Vec<i32> = counts.iter().map(|&n| count(n)).collect::<Result<_, _>>()?;
         let mut recv_counts = vec![0i32; self.size];
         self.world
             .all_to_all_into(&counts[..], &mut recv_counts[..]);
@@ -143,31 +145,26 @@ impl Comm {
         };
         let send_displs = displs(&counts)?;
         let recv_displs = displs(&recv_counts)?;
-        let flat: Vec<u64> = send.concat();
         let total: usize = recv_counts.iter().map(|&c| c as usize).sum();
         let mut recv = vec![0u64; total];
         {
-            let s = Partition::new(&flat[..], &counts[..], &send_displs[..]);
+            let s = Partition::new(send, &counts[..], &send_displs[..]);
             let mut r = PartitionMut::new(&mut recv[..], &recv_counts[..], &recv_displs[..]);
             self.world.all_to_all_varcount_into(&s, &mut r);
         }
-        let others: usize = send
+        let others: usize = counts
             .iter()
             .enumerate()
             .filter(|(q, _)| *q != self.rank)
-            .map(|(_, b)| b.len())
+            .map(|(_, &c)| c as usize)
             .sum();
         self.note(8 * others + 4 * self.size);
-        let mut out = Vec::with_capacity(self.size);
-        for (q, &c) in recv_counts.iter().enumerate() {
-            let at = recv_displs[q] as usize;
-            out.push(recv[at..at + c as usize].to_vec());
-        }
-        Ok(out)
+        Ok((recv, recv_counts.iter().map(|&c| c as usize).collect()))
     }
 
-    /// Gather every rank's words on rank 0 (by source rank); `None` on the other ranks.
-    pub fn gather_to_root(&self, data: &[u64]) -> Result<Option<Vec<Vec<u64>>>, Error> {
+    /// Gather every rank's words on rank 0: the words in rank order and the count from each
+    /// rank; `None` on the other ranks.
+    pub fn gather_to_root(&self, data: &[u64]) -> Result<Option<(Vec<u64>, Vec<usize>)>, Error> {
         let n = data.len() as u64;
         let counts = self.all_gather_u64(n);
         let root = self.world.process_at_rank(0);
@@ -191,12 +188,8 @@ impl Comm {
             let mut r = PartitionMut::new(&mut recv[..], &c[..], &d[..]);
             root.gather_varcount_into_root(data, &mut r);
         }
-        Ok(Some(
-            c.iter()
-                .zip(&d)
-                .map(|(&k, &at)| recv[at as usize..(at + k) as usize].to_vec())
-                .collect(),
-        ))
+        let counts = c.iter().map(|&k| k as usize).collect();
+        Ok(Some((recv, counts)))
     }
 
     /// Rank `root`'s bytes on every rank.

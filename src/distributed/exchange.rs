@@ -5,7 +5,7 @@
 use super::comm::Comm;
 use super::decompose::Decomposition;
 use crate::error::Error;
-use crate::io::{Column, Table};
+use crate::io::{Column, ColumnView, Table, TableView};
 
 /// Flag in the index word of a packed particle: owned by the receiving rank (else halo).
 const OWNED: u64 = 1 << 63;
@@ -25,38 +25,25 @@ pub struct Particles<const D: usize> {
 }
 
 impl<const D: usize> Particles<D> {
-    /// Append a particle to a send buffer.
-    pub fn pack(buf: &mut Vec<u64>, index: u64, position: &[f64; D], volume: f64, owned: bool) {
-        buf.push(index | if owned { OWNED } else { 0 });
-        buf.extend(position.iter().map(|x| x.to_bits()));
-        buf.push(volume.to_bits());
-    }
-
-    /// The particles of received buffers, sorted by global index.
-    pub fn unpack(received: &[Vec<u64>]) -> Self {
+    /// The particles of received words, sorted by global index.
+    pub fn unpack(received: &[u64]) -> Self {
         let w = D + 2;
-        let mut all: Vec<(u64, bool, [f64; D], f64)> = received
-            .iter()
-            .flat_map(|b| b.chunks_exact(w))
-            .map(|c| {
-                let mut p = [0.0; D];
-                for k in 0..D {
-                    p[k] = f64::from_bits(c[1 + k]);
-                }
-                (
-                    c[0] & !OWNED,
-                    c[0] & OWNED != 0,
-                    p,
-                    f64::from_bits(c[1 + D]),
-                )
-            })
-            .collect();
-        all.sort_unstable_by_key(|t| t.0);
+        let m = received.len() / w;
+        let word = |i: usize, k: usize| received[i * w + k];
+        let mut perm: Vec<u32> = (0..m as u32).collect();
+        perm.sort_unstable_by_key(|&i| word(i as usize, 0) & !OWNED);
+        let at = |i: &u32| *i as usize;
         Self {
-            index: all.iter().map(|t| t.0).collect(),
-            owned: all.iter().map(|t| t.1).collect(),
-            position: all.iter().map(|t| t.2).collect(),
-            volume: all.iter().map(|t| t.3).collect(),
+            index: perm.iter().map(|i| word(at(i), 0) & !OWNED).collect(),
+            owned: perm.iter().map(|i| word(at(i), 0) & OWNED != 0).collect(),
+            position: perm
+                .iter()
+                .map(|i| std::array::from_fn(|k| f64::from_bits(word(at(i), 1 + k))))
+                .collect(),
+            volume: perm
+                .iter()
+                .map(|i| f64::from_bits(word(at(i), 1 + D)))
+                .collect(),
         }
     }
 
@@ -79,73 +66,164 @@ pub fn distribute<const D: usize>(
     decomposition: &Decomposition<D>,
     positions: &[[f64; D]],
     volumes: &[f64],
-    ids: &[u64],
+    ids: impl Fn(usize) -> u64,
     reach: f64,
 ) -> Result<Particles<D>, Error> {
-    let mut send = vec![Vec::new(); comm.size()];
+    let w = D + 2;
     let mut halo = Vec::new();
-    for ((x, &v), &id) in positions.iter().zip(volumes).zip(ids) {
+    // two passes: the words for each rank, then the words in place
+    let mut counts = vec![0usize; comm.size()];
+    for x in positions {
         let owner = decomposition.owner(x);
-        Particles::pack(&mut send[owner], id, x, v, true);
+        counts[owner] += w;
         decomposition.halo_ranks(x, reach, owner, &mut halo);
         for &q in &halo {
-            Particles::pack(&mut send[q], id, x, v, false);
+            counts[q] += w;
         }
     }
-    let received = comm.all_to_all(&send)?;
+    let mut at: Vec<usize> = counts
+        .iter()
+        .scan(0, |s, &c| {
+            let a = *s;
+            *s += c;
+            Some(a)
+        })
+        .collect();
+    let mut send = vec![0u64; counts.iter().sum()];
+    for (i, (x, &v)) in positions.iter().zip(volumes).enumerate() {
+        let owner = decomposition.owner(x);
+        decomposition.halo_ranks(x, reach, owner, &mut halo);
+        for (q, owned) in std::iter::once((owner, true)).chain(halo.iter().map(|&q| (q, false))) {
+            let slot = &mut send[at[q]..at[q] + w];
+            slot[0] = ids(i) | if owned { OWNED } else { 0 };
+            for k in 0..D {
+                slot[1 + k] = x[k].to_bits();
+            }
+            slot[1 + D] = v.to_bits();
+            at[q] += w;
+        }
+    }
+    let (received, _) = comm.all_to_all(&send, &counts)?;
     drop(send);
     Ok(Particles::unpack(&received))
 }
 
-/// Send the rows of `table` (number columns only), row i having the global id `ids[i]`, to
-/// the rank that read that row: rank q holds ids `starts[q]..starts[q + 1]`. Returns this
-/// rank's rows in id order (every id of its range must arrive).
-pub fn rows_home(comm: &Comm, table: &Table, ids: &[u64], starts: &[u64]) -> Result<Table, Error> {
-    let p = comm.size();
-    let mut send = vec![Vec::new(); p];
-    for (i, &id) in ids.iter().enumerate() {
-        let q = starts.partition_point(|&s| s <= id) - 1;
-        let b = &mut send[q.min(p - 1)];
-        b.push(id);
-        for c in &table.columns {
-            b.push(match c {
-                Column::F64(v) => v[i].to_bits(),
-                Column::U32(v) => u64::from(v[i]),
-                Column::Text(_) => 0,
-            });
+/// The way of result rows back to the ranks that read them: row i of this rank (global id
+/// `ids[i]`) to rank q with `starts[q] <= id < starts[q + 1]`. Columns then travel one at a
+/// time, so that a rank holds its results and one column in transit, not two copies.
+pub struct Route {
+    order: Vec<u32>,
+    counts: Vec<usize>,
+    place: Vec<u32>,
+    home: usize,
+}
+
+impl Route {
+    /// Send the ids once and learn where each arriving row goes (collective).
+    pub fn new(comm: &Comm, ids: &[u64], starts: &[u64]) -> Result<Self, Error> {
+        let p = comm.size();
+        let dest: Vec<usize> = ids
+            .iter()
+            .map(|&id| (starts.partition_point(|&s| s <= id) - 1).min(p - 1))
+            .collect();
+        let mut counts = vec![0usize; p];
+        for &q in &dest {
+            counts[q] += 1;
         }
-    }
-    let received = comm.all_to_all(&send)?;
-    let me = comm.rank();
-    let (start, n) = (starts[me], (starts[me + 1] - starts[me]) as usize);
-    let w = 1 + table.columns.len();
-    let mut out = Table::default();
-    let mut slots: Vec<Vec<u64>> = vec![vec![0; n]; table.columns.len()];
-    let mut seen = 0usize;
-    for row in received.iter().flat_map(|b| b.chunks_exact(w)) {
-        let at = (row[0] - start) as usize;
-        for (c, slot) in slots.iter_mut().enumerate() {
-            slot[at] = row[1 + c];
+        let mut at: Vec<usize> = counts
+            .iter()
+            .scan(0, |s, &c| {
+                let a = *s;
+                *s += c;
+                Some(a)
+            })
+            .collect();
+        let mut order = vec![0u32; ids.len()];
+        for (i, &q) in dest.iter().enumerate() {
+            order[at[q]] = i as u32;
+            at[q] += 1;
         }
-        seen += 1;
+        let send: Vec<u64> = order.iter().map(|&i| ids[i as usize]).collect();
+        let (received, _) = comm.all_to_all(&send, &counts)?;
+        let me = comm.rank();
+        let (start, home) = (starts[me], (starts[me + 1] - starts[me]) as usize);
+        let mut seen = vec![false; home];
+        let mut place = Vec::with_capacity(received.len());
+        for &id in &received {
+            let at = id
+                .checked_sub(start)
+                .map(|a| a as usize)
+                .filter(|&a| a < home);
+            match at {
+                Some(a) if !seen[a] => {
+                    seen[a] = true;
+                    place.push(a as u32);
+                }
+                _ => {
+                    return Err(Error::Simulation(format!(
+                        "rank {me} received the result row {id} twice or out of its range"
+                    )));
+                }
+            }
+        }
+        if place.len() != home {
+            return Err(Error::Simulation(format!(
+                "rank {me} received {} result rows for its {home} particles",
+                place.len()
+            )));
+        }
+        Ok(Self {
+            order,
+            counts,
+            place,
+            home,
+        })
     }
-    if seen != n {
-        return Err(Error::Simulation(format!(
-            "rank {me} received {seen} result rows for its {n} particles"
-        )));
+
+    fn words(&self, comm: &Comm, value: impl Fn(usize) -> u64) -> Result<Vec<u64>, Error> {
+        let send: Vec<u64> = self.order.iter().map(|&i| value(i as usize)).collect();
+        let (received, _) = comm.all_to_all(&send, &self.counts)?;
+        drop(send);
+        let mut out = vec![0u64; self.home];
+        for (&a, w) in self.place.iter().zip(received) {
+            out[a as usize] = w;
+        }
+        Ok(out)
     }
-    for ((name, c), words) in table.names.iter().zip(&table.columns).zip(slots) {
-        let column = match c {
-            Column::U32(_) => Column::U32(words.iter().map(|&x| x as u32).collect()),
-            _ => Column::F64(words.iter().map(|&x| f64::from_bits(x)).collect()),
-        };
-        out.push(name.clone(), column);
+
+    /// The home rows of `width` interleaved floats per row (row i's k-th is `value(i, k)`),
+    /// interleaved the same way; sent one of the `width` at a time.
+    pub fn f64_rows(
+        &self,
+        comm: &Comm,
+        width: usize,
+        value: impl Fn(usize, usize) -> f64,
+    ) -> Result<Vec<f64>, Error> {
+        let mut out = vec![0.0; self.home * width];
+        for k in 0..width {
+            let w = self.words(comm, |i| value(i, k).to_bits())?;
+            for (a, x) in w.into_iter().enumerate() {
+                out[a * width + k] = f64::from_bits(x);
+            }
+        }
+        Ok(out)
     }
-    Ok(out)
+
+    /// The home rows of a float column whose row i (this rank's rows) is `value(i)`.
+    pub fn f64s(&self, comm: &Comm, value: impl Fn(usize) -> f64) -> Result<Column, Error> {
+        let w = self.words(comm, |i| value(i).to_bits())?;
+        Ok(Column::F64(w.into_iter().map(f64::from_bits).collect()))
+    }
+
+    /// The home rows of an integer column.
+    pub fn u32s(&self, comm: &Comm, value: impl Fn(usize) -> u32) -> Result<Column, Error> {
+        let w = self.words(comm, |i| u64::from(value(i)))?;
+        Ok(Column::U32(w.into_iter().map(|x| x as u32).collect()))
+    }
 }
 
 /// A table as words: column count, then per column its name, type and values.
-pub fn pack_table(t: &Table) -> Vec<u64> {
+pub fn pack_table(t: &TableView) -> Vec<u64> {
     let mut bytes: Vec<u8> = Vec::new();
     let put = |b: &mut Vec<u8>, x: u64| b.extend_from_slice(&x.to_le_bytes());
     put(&mut bytes, t.columns.len() as u64);
@@ -153,21 +231,22 @@ pub fn pack_table(t: &Table) -> Vec<u64> {
     for (name, c) in t.names.iter().zip(&t.columns) {
         put(&mut bytes, name.len() as u64);
         bytes.extend_from_slice(name.as_bytes());
+        let n = c.len();
         match c {
-            Column::F64(v) => {
-                put(&mut bytes, 0);
-                v.iter().for_each(|x| put(&mut bytes, x.to_bits()));
-            }
-            Column::U32(v) => {
-                put(&mut bytes, 1);
-                v.iter().for_each(|&x| put(&mut bytes, u64::from(x)));
-            }
-            Column::Text(v) => {
+            ColumnView::Text(v) => {
                 put(&mut bytes, 2);
-                for s in v {
+                for s in v.iter() {
                     put(&mut bytes, s.len() as u64);
                     bytes.extend_from_slice(s.as_bytes());
                 }
+            }
+            c if c.is_integer() => {
+                put(&mut bytes, 1);
+                (0..n).for_each(|i| put(&mut bytes, u64::from(c.u32_at(i))));
+            }
+            c => {
+                put(&mut bytes, 0);
+                (0..n).for_each(|i| put(&mut bytes, c.f64_at(i).to_bits()));
             }
         }
     }

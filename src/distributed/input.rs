@@ -107,14 +107,13 @@ fn volumes_of(
 }
 
 /// This rank's share of the particles of the boundary files (every rank reads them all):
-/// positions and volumes, and the global index of the first (after the main rows and the
-/// boundary particles of the lower ranks).
+/// positions and volumes, and the index of the first among the boundary particles.
 pub fn read_boundary<const D: usize>(
     comm: &Comm,
     paths: &[std::path::PathBuf],
     source: &VolumeSource,
     volume: Option<f64>,
-) -> Result<(Vec<[f64; D]>, Vec<f64>, u64), Error> {
+) -> Result<(Rows<D>, u64), Error> {
     let mut pos = Vec::new();
     let mut vol = Vec::new();
     for path in paths {
@@ -126,5 +125,10 @@ pub fn read_boundary<const D: usize>(
     let n = pos.len();
     let (p, r) = (comm.size(), comm.rank());
     let (a, b) = (n * r / p, n * (r + 1) / p);
-    Ok((pos[a..b].to_vec(), vol[a..b].to_vec(), a as u64))
+    let rows = Rows {
+        positions: pos[a..b].to_vec(),
+        volumes: vol[a..b].to_vec(),
+        extra: Table::default(),
+    };
+    Ok((rows, a as u64))
 }

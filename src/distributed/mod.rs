@@ -31,7 +31,7 @@ pub use comm::{Comm, Session};
 
 use crate::criterion::{Classification, ColumnValues, Params};
 use crate::error::Error;
-use crate::io::{Column, Table, VolumeSource};
+use crate::io::{Column, ColumnView, Table, TableView, VolumeSource};
 use crate::kernel::{Kernel, KernelKind};
 use crate::moments::Diagnostics;
 use crate::neighbors::resolution::{self, Check};
@@ -88,8 +88,9 @@ impl<'c, const D: usize> Part<'c, D> {
         let kernel = comm.agree(Kernel::<D>::new(spec.kind, spec.h))?;
         let rows = input::read_main::<D>(comm, &spec.input, &spec.source, spec.volume)?;
         let extra = same_columns(comm, rows.extra, rows.positions.len())?;
-        let (bpos, bvol, bfirst) =
+        let (boundary, bfirst) =
             input::read_boundary::<D>(comm, &spec.boundary, &spec.source, spec.volume)?;
+        let (bpos, bvol) = (boundary.positions, boundary.volumes);
         let home = rows.positions.len() as u64;
         let counts = comm.all_gather_u64(home);
         let mut starts = vec![0u64];
@@ -113,21 +114,29 @@ impl<'c, const D: usize> Part<'c, D> {
         let n_all = (n_main + n_boundary) as usize;
         let grid = comm.agree(GlobalGrid::new(lo, hi, n_all, kernel.support_radius()))?;
         let check = resolution_check(comm, &rows.positions, kernel.support_radius())?;
-        let all: Vec<[f64; D]> = rows.positions.iter().chain(&bpos).copied().collect();
+        let mut all = rows.positions;
+        all.extend(bpos);
+        let mut vols = rows.volumes;
+        vols.extend(bvol);
         let decomposition = Decomposition::bisect(comm, &all);
-        let ids: Vec<u64> = (first..first + home)
-            .chain(n_main + bfirst..n_main + bfirst + bpos.len() as u64)
-            .collect();
-        let vols: Vec<f64> = rows.volumes.iter().chain(&bvol).copied().collect();
+        // main rows first..first + home, then boundary particles after all main rows
+        let n_home = home as usize;
+        let id = |i: usize| {
+            if i < n_home {
+                first + i as u64
+            } else {
+                n_main + bfirst + (i - n_home) as u64
+            }
+        };
         let local = exchange::distribute(
             comm,
             &decomposition,
             &all,
             &vols,
-            &ids,
+            id,
             kernel.support_radius(),
         )?;
-        drop((all, vols, ids));
+        drop((all, vols));
         let owned = local.owned.iter().filter(|&&o| o).count() as u64;
         let sizes = Sizes {
             home,
@@ -227,42 +236,121 @@ impl<'c, const D: usize> Part<'c, D> {
         self.comm.agree(r)
     }
 
-    /// Send the rows of `table` (one per owned main row, ascending id; number columns) to
-    /// their home ranks and append the carried-through columns there: this rank's rows of the
-    /// output, in id order.
-    pub fn home_rows(&self, table: &Table) -> Result<Table, Error> {
-        let ids = self.owned_ids();
-        let mut out = self
-            .comm
-            .agree(exchange::rows_home(self.comm, table, &ids, &self.starts))?;
-        for (name, c) in self.extra.names.iter().zip(&self.extra.columns) {
-            if !out.names.contains(name) {
-                out.push(name.clone(), c.clone());
+    /// The output rows this rank read, in id order: the moments columns of `diag` (this
+    /// rank's owned rows, from [`Self::diagnostics`]) and the criterion's columns of `class`,
+    /// sent home one column at a time (each column of `diag` is freed once sent), then the
+    /// carried-through columns (moved out of the part). The columns of the serial output, in
+    /// its order.
+    pub fn home_table(
+        &mut self,
+        diag: Diagnostics,
+        class: Option<&Classification>,
+    ) -> Result<HomeRows, Error> {
+        let comm = self.comm;
+        let route = comm.agree(exchange::Route::new(comm, &self.owned_ids(), &self.starts))?;
+        let me = comm.rank();
+        let mut t = Table::default();
+        t.push(
+            "id",
+            Column::U32(
+                (self.starts[me]..self.starts[me + 1])
+                    .map(|i| i as u32)
+                    .collect(),
+            ),
+        );
+        let (positions, _) = self.main_positions();
+        for (k, axis) in ["x", "y", "z"].iter().enumerate().take(D) {
+            t.push(*axis, route.f64s(comm, |i| positions[i][k])?);
+        }
+        drop(positions);
+        let names = diag.matrix_column_names();
+        let Diagnostics {
+            m,
+            det_err,
+            sum_r,
+            n_h,
+            lambda_min,
+            det_err_con,
+            ..
+        } = diag;
+        t.push("n_h", route.u32s(comm, |i| n_h[i])?);
+        drop(n_h);
+        for (name, v) in [
+            ("sum_r", sum_r),
+            ("det_err", det_err),
+            ("lambda_min", lambda_min),
+        ] {
+            t.push(name, route.f64s(comm, |i| v[i])?);
+        }
+        let nn = names.len();
+        let matrix = route.f64_rows(comm, nn, |i, k| m[i * nn + k])?;
+        drop(m);
+        let matrix_at = t.names.len();
+        if let Some(v) = det_err_con {
+            t.push("det_err_con", route.f64s(comm, |i| v[i])?);
+        }
+        if let Some(c) = class {
+            for (name, values) in c.columns() {
+                let column = match values {
+                    ColumnValues::Flag(v) => route.u32s(comm, |i| u32::from(v[i]))?,
+                    ColumnValues::Score(v) => route.f64s(comm, |i| v[i])?,
+                };
+                t.push(name, column);
             }
         }
-        Ok(out)
+        let extra = std::mem::take(&mut self.extra);
+        for (name, c) in extra.names.into_iter().zip(extra.columns) {
+            if !t.names.contains(&name) && !names.contains(&name) {
+                t.push(name, c);
+            }
+        }
+        Ok(HomeRows {
+            table: t,
+            matrix,
+            matrix_names: names,
+            matrix_at,
+        })
     }
 }
 
-/// The moments columns of the serial output (`id` the global row index).
-pub fn moments_table<const D: usize>(
-    diag: &Diagnostics,
-    positions: &[[f64; D]],
-    ids: &[u64],
-) -> Table {
-    let mut t = diag.to_table(&positions[..diag.len()]);
-    t.columns[0] = Column::U32(ids.iter().map(|&i| i as u32).collect());
-    t
+/// A rank's output rows: the table, with the (d+1)² matrix entries kept interleaved (as the
+/// diagnostics hold them) and shown as columns by [`HomeRows::view`].
+#[derive(Clone, Debug, Default)]
+pub struct HomeRows {
+    table: Table,
+    matrix: Vec<f64>,
+    matrix_names: Vec<String>,
+    matrix_at: usize,
 }
 
-/// Append the criterion's columns as `sphmoments classify` writes them.
-pub fn push_classification(table: &mut Table, c: &Classification) {
-    for (name, values) in c.columns() {
-        let column = match values {
-            ColumnValues::Flag(v) => Column::U32(v.iter().map(|&b| u32::from(b)).collect()),
-            ColumnValues::Score(v) => Column::F64(v.to_vec()),
-        };
-        table.push(name, column);
+impl HomeRows {
+    /// The columns of the serial output, in its order.
+    pub fn view(&self) -> TableView<'_> {
+        let mut v = TableView::default();
+        let nn = self.matrix_names.len();
+        for (k, (name, c)) in self.table.names.iter().zip(&self.table.columns).enumerate() {
+            if k == self.matrix_at {
+                self.push_matrix(&mut v, nn);
+            }
+            v.push(name.clone(), c.into());
+        }
+        if self.matrix_at >= self.table.names.len() {
+            self.push_matrix(&mut v, nn);
+        }
+        v
+    }
+
+    fn push_matrix<'a>(&'a self, v: &mut TableView<'a>, nn: usize) {
+        for (k, name) in self.matrix_names.iter().enumerate() {
+            v.push(
+                name.clone(),
+                ColumnView::Strided {
+                    data: &self.matrix,
+                    offset: k,
+                    stride: nn,
+                },
+            );
+        }
     }
 }
 
@@ -284,7 +372,7 @@ fn same_columns(comm: &Comm, extra: Table, rows: usize) -> Result<Table, Error> 
     let mut bytes = Vec::new();
     if comm.rank() == first {
         let none = vec![false; rows];
-        let words = exchange::pack_table(&extra.select_rows(&none));
+        let words = exchange::pack_table(&extra.select_rows(&none).view());
         bytes = words.iter().flat_map(|w| w.to_le_bytes()).collect();
     }
     comm.broadcast_bytes(first, &mut bytes);

@@ -2,7 +2,7 @@
 //! the arrays every piece has. Read as the pieces' points in order; written by a distributed
 //! run, one piece per rank (docs/mpi.md). ParaView opens the index as one data set.
 
-use super::{ColumnView, Table, TableView, atomic_write};
+use super::{Table, TableView, atomic_write};
 use crate::error::Error;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -103,22 +103,6 @@ fn escape(s: &str) -> String {
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
-}
-
-/// A text column whose cells all parse as numbers, as floats (so that every piece of a
-/// `.pvtu` has the same arrays whatever its own cells are).
-pub fn numeric_text_as_f64(table: &mut Table, names: &[String]) {
-    for (name, c) in table.names.iter().zip(table.columns.iter_mut()) {
-        if let super::Column::Text(v) = c
-            && names.contains(name)
-        {
-            let f: Vec<f64> = v
-                .iter()
-                .map(|s| ColumnView::Text(std::slice::from_ref(s)).f64_at(0))
-                .collect();
-            *c = super::Column::F64(f);
-        }
-    }
 }
 
 /// Append the rows of `more` to `t` (same columns; a table without columns takes `more`'s).
