@@ -387,3 +387,42 @@ fn flags_without_a_distributed_path_run_serially_on_one_rank_and_stop_on_more() 
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--periodic is not supported"));
 }
+
+/// ParaView opens the `.pvtu` of 3 ranks as one data set with every point (skipped, with a
+/// note, where `pvpython` is not installed; CI installs it).
+#[test]
+fn paraview_opens_the_pvtu_with_every_point() {
+    if Command::new("pvpython").arg("--version").output().is_err() {
+        eprintln!("note: pvpython not installed, the ParaView check is skipped");
+        return;
+    }
+    let d = tmp();
+    let dir = d.path();
+    generate(
+        dir,
+        &[
+            "jittered", "--dim", "3", "--dx", "0.1", "--extent", "1,1,1", "-o", "in.csv",
+        ],
+    );
+    let args = [
+        "moments", "-i", "in.csv", "--dim", "3", "--h", "0.25", "-o", "out.pvtu",
+    ];
+    ok(&mpirun(3, Path::new(BIN), &args, dir), "pvtu output");
+    let script = "import sys\nfrom paraview.simple import OpenDataFile\n\
+        from paraview import servermanager as sm\n\
+        r = OpenDataFile(sys.argv[1]); r.UpdatePipeline(); d = sm.Fetch(r)\n\
+        print('points', d.GetNumberOfPoints(), 'det_err', d.GetPointData().GetArray('det_err') is not None)\n";
+    std::fs::write(dir.join("open.py"), script).unwrap();
+    let o = Command::new("pvpython")
+        .args(["open.py", "out.pvtu"])
+        .current_dir(dir)
+        .env("QT_QPA_PLATFORM", "offscreen")
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("points 1000 det_err True"),
+        "{text}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}

@@ -17,7 +17,7 @@ n=$(($(wc -l < "$in") - 1))
 echo "# ${dim}D, N = $n, dx = $dx, h = $h, input $(du -h "$in" | cut -f1)"
 # the single-process run (no MPI), its peak memory from /usr/bin/time
 /usr/bin/time -f "serial wall_s %e peak_rss_mib %M" env SPHMOMENTS_NO_MPI=1 \
-  "$bin" moments -i "$in" --dim "$dim" --h "$h" -o serial.vtu 2>&1 | grep -E "serial|error" \
+  "$bin" moments -i "$in" --dim "$dim" --h "$h" -o serial.vtu 2>&1 | grep -E "^serial|error" \
   | awk '{ $5 = sprintf("%.1f", $5 / 1024); print }'
 for p in $ranks; do
   start=$(date +%s.%N)

@@ -41,6 +41,9 @@ impl Session {
     }
 }
 
+/// What rank 0 gathers: every rank's words in rank order, and how many came from each.
+pub type Gathered = (Vec<u64>, Vec<usize>);
+
 /// All ranks of the run.
 pub struct Comm {
     world: SimpleCommunicator,
@@ -164,7 +167,7 @@ impl Comm {
 
     /// Gather every rank's words on rank 0: the words in rank order and the count from each
     /// rank; `None` on the other ranks.
-    pub fn gather_to_root(&self, data: &[u64]) -> Result<Option<(Vec<u64>, Vec<usize>)>, Error> {
+    pub fn gather_to_root(&self, data: &[u64]) -> Result<Option<Gathered>, Error> {
         let n = data.len() as u64;
         let counts = self.all_gather_u64(n);
         let root = self.world.process_at_rank(0);

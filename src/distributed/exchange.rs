@@ -108,19 +108,20 @@ pub fn distribute<const D: usize>(
     Ok(Particles::unpack(&received))
 }
 
-/// The way of result rows back to the ranks that read them: row i of this rank (global id
-/// `ids[i]`) to rank q with `starts[q] <= id < starts[q + 1]`. Columns then travel one at a
-/// time, so that a rank holds its results and one column in transit, not two copies.
+/// The way of some result rows back to the ranks that read them: row i (global id `ids[i]`)
+/// to rank q with `starts[q] <= id < starts[q + 1]`. Columns then travel one at a time, and the
+/// rows in chunks, so that a rank holds its results, the part already received and one column
+/// of one chunk in transit (see `Part::home_table`).
 pub struct Route {
     order: Vec<u32>,
     counts: Vec<usize>,
     place: Vec<u32>,
-    home: usize,
 }
 
 impl Route {
-    /// Send the ids once and learn where each arriving row goes (collective).
-    pub fn new(comm: &Comm, ids: &[u64], starts: &[u64]) -> Result<Self, Error> {
+    /// Send the ids and learn where each arriving row goes (collective); `seen` marks this
+    /// rank's home rows received so far (an id twice or out of range is an error).
+    pub fn new(comm: &Comm, ids: &[u64], starts: &[u64], seen: &mut [bool]) -> Result<Self, Error> {
         let p = comm.size();
         let dest: Vec<usize> = ids
             .iter()
@@ -146,14 +147,13 @@ impl Route {
         let send: Vec<u64> = order.iter().map(|&i| ids[i as usize]).collect();
         let (received, _) = comm.all_to_all(&send, &counts)?;
         let me = comm.rank();
-        let (start, home) = (starts[me], (starts[me + 1] - starts[me]) as usize);
-        let mut seen = vec![false; home];
+        let start = starts[me];
         let mut place = Vec::with_capacity(received.len());
         for &id in &received {
             let at = id
                 .checked_sub(start)
                 .map(|a| a as usize)
-                .filter(|&a| a < home);
+                .filter(|&a| a < seen.len());
             match at {
                 Some(a) if !seen[a] => {
                     seen[a] = true;
@@ -166,59 +166,26 @@ impl Route {
                 }
             }
         }
-        if place.len() != home {
-            return Err(Error::Simulation(format!(
-                "rank {me} received {} result rows for its {home} particles",
-                place.len()
-            )));
-        }
         Ok(Self {
             order,
             counts,
             place,
-            home,
         })
     }
 
-    fn words(&self, comm: &Comm, value: impl Fn(usize) -> u64) -> Result<Vec<u64>, Error> {
-        let send: Vec<u64> = self.order.iter().map(|&i| value(i as usize)).collect();
-        let (received, _) = comm.all_to_all(&send, &self.counts)?;
-        drop(send);
-        let mut out = vec![0u64; self.home];
-        for (&a, w) in self.place.iter().zip(received) {
-            out[a as usize] = w;
-        }
-        Ok(out)
-    }
-
-    /// The home rows of `width` interleaved floats per row (row i's k-th is `value(i, k)`),
-    /// interleaved the same way; sent one of the `width` at a time.
-    pub fn f64_rows(
+    /// Send `value(i)` of every row i and hand each arriving word to `put(home row, word)`.
+    pub fn send(
         &self,
         comm: &Comm,
-        width: usize,
-        value: impl Fn(usize, usize) -> f64,
-    ) -> Result<Vec<f64>, Error> {
-        let mut out = vec![0.0; self.home * width];
-        for k in 0..width {
-            let w = self.words(comm, |i| value(i, k).to_bits())?;
-            for (a, x) in w.into_iter().enumerate() {
-                out[a * width + k] = f64::from_bits(x);
-            }
+        value: impl Fn(usize) -> u64,
+        mut put: impl FnMut(usize, u64),
+    ) -> Result<(), Error> {
+        let send: Vec<u64> = self.order.iter().map(|&i| value(i as usize)).collect();
+        let (received, _) = comm.all_to_all(&send, &self.counts)?;
+        for (&a, w) in self.place.iter().zip(received) {
+            put(a as usize, w);
         }
-        Ok(out)
-    }
-
-    /// The home rows of a float column whose row i (this rank's rows) is `value(i)`.
-    pub fn f64s(&self, comm: &Comm, value: impl Fn(usize) -> f64) -> Result<Column, Error> {
-        let w = self.words(comm, |i| value(i).to_bits())?;
-        Ok(Column::F64(w.into_iter().map(f64::from_bits).collect()))
-    }
-
-    /// The home rows of an integer column.
-    pub fn u32s(&self, comm: &Comm, value: impl Fn(usize) -> u32) -> Result<Column, Error> {
-        let w = self.words(comm, |i| u64::from(value(i)))?;
-        Ok(Column::U32(w.into_iter().map(|x| x as u32).collect()))
+        Ok(())
     }
 }
 

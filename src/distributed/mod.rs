@@ -247,23 +247,19 @@ impl<'c, const D: usize> Part<'c, D> {
         class: Option<&Classification>,
     ) -> Result<HomeRows, Error> {
         let comm = self.comm;
-        let route = comm.agree(exchange::Route::new(comm, &self.owned_ids(), &self.starts))?;
         let me = comm.rank();
-        let mut t = Table::default();
-        t.push(
-            "id",
-            Column::U32(
-                (self.starts[me]..self.starts[me + 1])
-                    .map(|i| i as u32)
-                    .collect(),
-            ),
-        );
+        let home = (self.starts[me + 1] - self.starts[me]) as usize;
+        let ids = self.owned_ids();
         let (positions, _) = self.main_positions();
-        for (k, axis) in ["x", "y", "z"].iter().enumerate().take(D) {
-            t.push(*axis, route.f64s(comm, |i| positions[i][k])?);
-        }
+        self.local = Particles::default();
+        let matrix_names = diag.matrix_column_names();
+        let nn = matrix_names.len();
+        // the columns in the serial order, the matrix (interleaved) after lambda_min
+        let mut names: Vec<String> = ["x", "y", "z"][..D].iter().map(|s| s.to_string()).collect();
+        let mut sources: Vec<Source> = (0..D)
+            .map(|k| Source::F(positions.iter().map(|p| p[k]).collect()))
+            .collect();
         drop(positions);
-        let names = diag.matrix_column_names();
         let Diagnostics {
             m,
             det_err,
@@ -273,44 +269,132 @@ impl<'c, const D: usize> Part<'c, D> {
             det_err_con,
             ..
         } = diag;
-        t.push("n_h", route.u32s(comm, |i| n_h[i])?);
-        drop(n_h);
+        names.push("n_h".into());
+        sources.push(Source::U(n_h));
         for (name, v) in [
             ("sum_r", sum_r),
             ("det_err", det_err),
             ("lambda_min", lambda_min),
         ] {
-            t.push(name, route.f64s(comm, |i| v[i])?);
+            names.push(name.into());
+            sources.push(Source::F(v));
         }
-        let nn = names.len();
-        let matrix = route.f64_rows(comm, nn, |i, k| m[i * nn + k])?;
-        drop(m);
-        let matrix_at = t.names.len();
+        let matrix_at = 1 + names.len();
+        let mut matrix_source = m;
         if let Some(v) = det_err_con {
-            t.push("det_err_con", route.f64s(comm, |i| v[i])?);
+            names.push("det_err_con".into());
+            sources.push(Source::F(v));
         }
-        if let Some(c) = class {
-            for (name, values) in c.columns() {
-                let column = match values {
-                    ColumnValues::Flag(v) => route.u32s(comm, |i| u32::from(v[i]))?,
-                    ColumnValues::Score(v) => route.f64s(comm, |i| v[i])?,
-                };
-                t.push(name, column);
+        let class_columns = class.map(|c| c.columns()).unwrap_or_default();
+        for (name, values) in &class_columns {
+            names.push(name.to_string());
+            sources.push(match values {
+                ColumnValues::Flag(v) => Source::Flag(v),
+                ColumnValues::Score(v) => Source::Score(v),
+            });
+        }
+        // zeroed buffers: their pages are only touched as the rows arrive
+        let mut sinks: Vec<Column> = sources
+            .iter()
+            .map(|s| match s {
+                Source::U(_) | Source::Flag(_) => Column::U32(vec![0; home]),
+                _ => Column::F64(vec![0.0; home]),
+            })
+            .collect();
+        let mut matrix = vec![0.0; home * nn];
+        let mut seen = vec![false; home];
+        let n = ids.len();
+        for chunk in (0..RETURN_CHUNKS).rev() {
+            let (lo, hi) = (n * chunk / RETURN_CHUNKS, n * (chunk + 1) / RETURN_CHUNKS);
+            let route = comm.agree(exchange::Route::new(
+                comm,
+                &ids[lo..hi],
+                &self.starts,
+                &mut seen,
+            ))?;
+            for k in 0..nn {
+                route.send(
+                    comm,
+                    |i| matrix_source[(lo + i) * nn + k].to_bits(),
+                    |a, w| matrix[a * nn + k] = f64::from_bits(w),
+                )?;
             }
+            shrink(&mut matrix_source, lo * nn);
+            for (source, sink) in sources.iter_mut().zip(&mut sinks) {
+                match (source, sink) {
+                    (Source::F(v), Column::F64(out)) => {
+                        route.send(
+                            comm,
+                            |i| v[lo + i].to_bits(),
+                            |a, w| out[a] = f64::from_bits(w),
+                        )?;
+                        shrink(v, lo);
+                    }
+                    (Source::U(v), Column::U32(out)) => {
+                        route.send(comm, |i| u64::from(v[lo + i]), |a, w| out[a] = w as u32)?;
+                        shrink(v, lo);
+                    }
+                    (Source::Flag(v), Column::U32(out)) => {
+                        route.send(comm, |i| u64::from(v[lo + i]), |a, w| out[a] = w as u32)?;
+                    }
+                    (Source::Score(v), Column::F64(out)) => {
+                        route.send(
+                            comm,
+                            |i| v[lo + i].to_bits(),
+                            |a, w| out[a] = f64::from_bits(w),
+                        )?;
+                    }
+                    _ => unreachable!("each sink has its source's type"),
+                }
+            }
+        }
+        let missing = seen.iter().filter(|&&s| !s).count();
+        comm.agree(if missing > 0 {
+            Err(Error::Simulation(format!(
+                "rank {me} is missing {missing} of its {home} result rows"
+            )))
+        } else {
+            Ok(())
+        })?;
+        let mut t = Table::default();
+        let first = self.starts[me];
+        t.push(
+            "id",
+            Column::U32((0..home as u64).map(|i| (first + i) as u32).collect()),
+        );
+        for (name, c) in names.into_iter().zip(sinks) {
+            t.push(name, c);
         }
         let extra = std::mem::take(&mut self.extra);
         for (name, c) in extra.names.into_iter().zip(extra.columns) {
-            if !t.names.contains(&name) && !names.contains(&name) {
+            if !t.names.contains(&name) && !matrix_names.contains(&name) {
                 t.push(name, c);
             }
         }
         Ok(HomeRows {
             table: t,
             matrix,
-            matrix_names: names,
+            matrix_names,
             matrix_at,
         })
     }
+}
+
+/// Result rows go home in this many chunks of rows (each freed on the owner once sent).
+const RETURN_CHUNKS: usize = 8;
+
+/// A result column on its owner.
+enum Source<'a> {
+    F(Vec<f64>),
+    U(Vec<u32>),
+    Flag(&'a [bool]),
+    Score(&'a [f64]),
+}
+
+/// Keep the first `n` values and give the rest of the memory back.
+fn shrink<T>(v: &mut Vec<T>, n: usize) {
+    v.truncate(n);
+    v.shrink_to_fit();
 }
 
 /// A rank's output rows: the table, with the (d+1)² matrix entries kept interleaved (as the
