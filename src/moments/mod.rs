@@ -38,11 +38,13 @@
 
 pub mod input;
 mod pair_kernel;
+mod search;
 mod table;
 
 pub use input::MomentsInput;
 pub use pair_kernel::compute_variable;
 use pair_kernel::{PairKernel, Uniform, Variable};
+pub use search::{NeighborSearch, compute_subset};
 
 use crate::dim;
 use crate::error::Error;
@@ -126,59 +128,6 @@ impl Diagnostics {
         let n = self.side();
         (0..n * n).map(|k| format!("m{}{}", k / n, k % n)).collect()
     }
-}
-
-/// A neighbour search with a fixed visiting order, over particles kept in a sorted order
-/// ([`CellList`], or a distributed run's local cell grid that reproduces the serial one):
-/// what [`compute_subset`] sums over.
-pub trait NeighborSearch<const D: usize>: Sync {
-    /// Number of particles.
-    fn len(&self) -> usize;
-    /// True when empty.
-    fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-    /// Input index of the particle at sorted position `s`.
-    fn order(&self) -> &[u32];
-    /// Visit every neighbour b ≠ a (|r_ab| < h) of the particle at sorted position `s`,
-    /// calling `visit(t, r_ab, r²)` with t the neighbour's sorted position, in a fixed order.
-    fn for_each_neighbor(&self, s: usize, visit: impl FnMut(usize, [f64; D], f64));
-}
-
-impl<const D: usize> NeighborSearch<D> for CellList<D> {
-    fn len(&self) -> usize {
-        CellList::len(self)
-    }
-    fn order(&self) -> &[u32] {
-        CellList::order(self)
-    }
-    #[inline]
-    fn for_each_neighbor(&self, s: usize, visit: impl FnMut(usize, [f64; D], f64)) {
-        CellList::for_each_neighbor(self, s, visit)
-    }
-}
-
-/// The diagnostics of some particles of a set: `targets` are their sorted positions in
-/// `search` (output in that order), `volumes` are in the search's input order (length^D), one
-/// support radius h (`kernel`). Each target's sums visit its neighbours in the search's order,
-/// so with the serial run's cell grid and order the values are those of [`compute`] bit for
-/// bit (a distributed run computes its own particles over its own and its halo particles).
-pub fn compute_subset<const D: usize, S: NeighborSearch<D>>(
-    search: &S,
-    targets: &[u32],
-    volumes: &[f64],
-    kernel: &Kernel<D>,
-    cheap: bool,
-) -> Result<Diagnostics, Error> {
-    if let Some(&s) = targets.iter().find(|&&s| s as usize >= search.len()) {
-        return Err(Error::InvalidInput(format!(
-            "target {s} outside a set of {} particles",
-            search.len()
-        )));
-    }
-    let mut out = Diagnostics::default();
-    compute_impl(search, targets, volumes, None, kernel, cheap, &mut out)?;
-    Ok(out)
 }
 
 /// Per-particle accumulator (fixed-size, no allocation).
