@@ -17,6 +17,8 @@ fn mpirun(p: usize, program: &Path, args: &[&str], dir: &Path) -> Output {
         .current_dir(dir)
         .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
         .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+        // shared-memory copies without ptrace rights (containers)
+        .env("OMPI_MCA_btl_vader_single_copy_mechanism", "none")
         .env("OMPI_MCA_rmaps_base_oversubscribe", "1")
         .output()
         .expect("mpirun (Open MPI) must be installed for the mpi feature's tests")
@@ -425,4 +427,19 @@ fn paraview_opens_the_pvtu_with_every_point() {
         "{text}{}",
         String::from_utf8_lossy(&o.stderr)
     );
+}
+
+/// Fewer rows than ranks: some ranks read, own and write nothing, the output is the serial one.
+#[test]
+fn more_ranks_than_particles() {
+    let d = tmp();
+    let dir = d.path();
+    std::fs::write(
+        dir.join("in.csv"),
+        "x,y,volume,tag\n0,0,0.01,a\n0.1,0,0.01,b\n0,0.1,0.01,c\n",
+    )
+    .unwrap();
+    let args = ["classify", "-i", "in.csv", "--dim", "2", "--h", "0.3"];
+    same_for_all_ranks(dir, &args, "csv");
+    same_for_all_ranks(dir, &args, "vtu");
 }

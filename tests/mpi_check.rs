@@ -51,6 +51,8 @@ fn launch() -> ExitCode {
             .env("SPHMOMENTS_MPI_CHECK", "1")
             .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
             .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+            // shared-memory copies without ptrace rights (containers)
+            .env("OMPI_MCA_btl_vader_single_copy_mechanism", "none")
             .status()
             .expect("mpirun (Open MPI) must be installed for the mpi feature's tests");
         if !status.success() {
