@@ -39,8 +39,9 @@ impl<const D: usize> NeighborSearch<D> for CellList<D> {
 /// The diagnostics of some particles of a set: `targets` are their sorted positions in
 /// `search` (output in that order), `volumes` are in the search's input order (length^D), one
 /// support radius h (`kernel`). Each target's sums visit its neighbours in the search's order,
-/// so with the serial run's cell grid and order the values are those of [`compute`](super::compute) bit for
-/// bit (a distributed run computes its own particles over its own and its halo particles).
+/// so with the serial run's cell grid and order the values are those of
+/// [`compute`](super::compute) bit for bit (a distributed run computes its own particles over
+/// its own and its halo particles).
 pub fn compute_subset<const D: usize, S: NeighborSearch<D>>(
     search: &S,
     targets: &[u32],
