@@ -1,8 +1,9 @@
 //! The serial run's cell grid, rebuilt on each rank over its own and its halo particles.
 //!
-//! [`GlobalGrid`] repeats [`crate::neighbors::CellList::new`]'s choice of origin (the bounding-box
-//! minimum of every particle), cell size (h·(1 + 10⁻⁶), grown by 1.25 while the grid would have
-//! more than max(4N, 64) cells) and cell coordinates, from the global bounding box and count.
+//! [`GlobalGrid`] repeats [`crate::neighbors::CellList::new`]'s choice of origin (the
+//! bounding-box minimum of every particle), cell size (h·(1 + 10⁻⁶), grown by 1.25 while the
+//! grid would have more than max(4N, 64) cells) and cell coordinates, from the global bounding
+//! box and count.
 //! [`LocalGrid`] keeps a rank's particles in global-index order, counting-sorted by cell, and
 //! visits a particle's neighbours row by row of neighbouring cells, as the serial cell list does.
 //! So every neighbour sum adds the same terms in the same order as the serial run.
