@@ -443,3 +443,56 @@ fn more_ranks_than_particles() {
     same_for_all_ranks(dir, &args, "csv");
     same_for_all_ranks(dir, &args, "vtu");
 }
+
+/// Rows of the main input that are walls (`--boundary-where`), with a wall file too: the walls
+/// complete the supports on every rank as in the serial run; an unknown array is the serial error.
+#[test]
+fn boundary_rows_of_the_main_input_equal_the_serial_run() {
+    let d = tmp();
+    let dir = d.path();
+    let mut text = String::from("x,y,volume,type\n");
+    for j in 0..60 {
+        for i in 0..60 {
+            let (x, y) = (0.01 + 0.02 * i as f64, 0.01 + 0.02 * j as f64 - 0.06);
+            let wall = u8::from(y < 0.0);
+            text.push_str(&format!("{x},{y},0.0004,{wall}\n"));
+        }
+    }
+    std::fs::write(dir.join("in.csv"), text).unwrap();
+    let args = [
+        "classify",
+        "-i",
+        "in.csv",
+        "--dim",
+        "2",
+        "--h",
+        "0.05",
+        "--boundary-where",
+        "type=1",
+    ];
+    same_for_all_ranks(dir, &args, "csv");
+    let bad = [
+        "classify",
+        "-i",
+        "in.csv",
+        "--dim",
+        "2",
+        "--h",
+        "0.05",
+        "--boundary-where",
+        "kind=1",
+        "-o",
+        "x.csv",
+    ];
+    let want = serial(&bad, dir);
+    assert_eq!(want.status.code(), Some(2));
+    let o = mpirun(3, Path::new(BIN), &bad, dir);
+    assert_eq!(o.status.code(), Some(2));
+    let want_err = String::from_utf8_lossy(&want.stderr).into_owned();
+    assert_eq!(
+        String::from_utf8_lossy(&o.stderr)
+            .matches(want_err.trim())
+            .count(),
+        1
+    );
+}

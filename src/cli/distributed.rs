@@ -33,8 +33,8 @@ pub fn run(input: &InputArgs, job: Job, output: &Path) -> Option<anyhow::Result<
         if comm.size() == 1 {
             return None;
         }
-        return Some(quiet_off_root(
-            comm.is_root(),
+        return Some(reported(
+            comm,
             Err(usage(format!(
                 "{flag} is not supported with more than one MPI rank"
             ))),
@@ -44,22 +44,29 @@ pub fn run(input: &InputArgs, job: Job, output: &Path) -> Option<anyhow::Result<
         2 => run_dim::<2>(&session, input, job, output),
         _ => run_dim::<3>(&session, input, job, output),
     };
-    Some(quiet_off_root(comm.is_root(), r))
+    Some(reported(comm, r))
 }
 
-/// Errors are the same on every rank: rank 0 prints them.
-fn quiet_off_root(root: bool, r: anyhow::Result<()>) -> anyhow::Result<()> {
-    match r {
-        Err(e) if !root => Err(super::Quiet(super::exit_code(&e)).into()),
-        r => r,
+/// Errors are the same on every rank ([`distributed::Comm::agree`]): rank 0 prints the error
+/// and exits with its code; the other ranks wait for it and exit quietly with 0, so that no
+/// other rank's exit ends the job before the message is out (mpirun returns rank 0's code).
+fn reported(comm: &distributed::Comm, r: anyhow::Result<()>) -> anyhow::Result<()> {
+    let Err(e) = r else { return Ok(()) };
+    if comm.is_root() {
+        eprintln!("error: {}", super::one_line(&e));
     }
+    comm.barrier();
+    let code = if comm.is_root() {
+        super::exit_code(&e)
+    } else {
+        0
+    };
+    Err(super::Quiet(code).into())
 }
 
 fn unsupported(input: &InputArgs) -> Option<&'static str> {
     if input.smoothing_length_from.is_some() {
         Some("--smoothing-length-from")
-    } else if input.boundary_where.is_some() {
-        Some("--boundary-where")
     } else if !input.periodic.is_empty() || !input.domain.is_empty() {
         Some("--periodic")
     } else {
@@ -95,6 +102,23 @@ fn run_dim<const D: usize>(
         boundary: input.boundary.clone(),
         kind: input.kernel,
         h: input.support_radius()?,
+        boundary_where: match &input.boundary_where {
+            None => None,
+            Some(spec) => {
+                let (name, values) = spec
+                    .split_once('=')
+                    .filter(|(n, v)| !n.is_empty() && !v.is_empty())
+                    .ok_or_else(|| {
+                        usage(format!(
+                            "--boundary-where needs NAME=V[,V...], got `{spec}`"
+                        ))
+                    })?;
+                Some((
+                    name.to_string(),
+                    values.split(',').map(str::to_string).collect(),
+                ))
+            }
+        },
     };
     let mut part = Part::<D>::load(comm, &spec)?;
     match part.resolution() {

@@ -132,3 +132,47 @@ pub fn read_boundary<const D: usize>(
     };
     Ok((rows, a as u64))
 }
+
+/// Move the rows whose array `name` has one of `values` (`--boundary-where`) out of `rows`:
+/// (the other rows, with their carried-through columns; the boundary rows, positions and
+/// volumes). The messages are the serial run's.
+pub fn split_where<const D: usize>(
+    rows: Rows<D>,
+    spec: Option<&(String, Vec<String>)>,
+    path: &Path,
+) -> Result<(Rows<D>, Rows<D>), Error> {
+    let Some((name, values)) = spec else {
+        return Ok((rows, Rows::default()));
+    };
+    let column = rows.extra.get(name).ok_or_else(|| {
+        Error::InvalidInput(format!(
+            "{}: --boundary-where names the array `{name}`, which the file does not have \
+             (its other arrays: {})",
+            path.display(),
+            if rows.extra.names.is_empty() {
+                "none".to_string()
+            } else {
+                rows.extra.names.join(", ")
+            }
+        ))
+    })?;
+    let n = rows.positions.len();
+    let is_boundary: Vec<bool> = (0..n).map(|i| column.matches(i, values)).collect();
+    let keep: Vec<bool> = is_boundary.iter().map(|b| !b).collect();
+    let mut wall = Rows::default();
+    for (i, &b) in is_boundary.iter().enumerate() {
+        if b {
+            wall.positions.push(rows.positions[i]);
+            wall.volumes.push(rows.volumes[i]);
+        }
+    }
+    let (mut positions, mut volumes) = (rows.positions, rows.volumes);
+    io::retain_rows(&mut positions, &keep);
+    io::retain_rows(&mut volumes, &keep);
+    let main = Rows {
+        positions,
+        volumes,
+        extra: rows.extra.select_rows(&keep),
+    };
+    Ok((main, wall))
+}

@@ -57,6 +57,9 @@ pub struct Spec {
     pub kind: KernelKind,
     /// Support radius h (length).
     pub h: f64,
+    /// Rows of the main input that are boundary particles: an array name and its values
+    /// (`--boundary-where NAME=V[,V...]`).
+    pub boundary_where: Option<(String, Vec<String>)>,
 }
 
 /// Sizes of a rank's part, for the report of a run (docs/mpi.md).
@@ -88,11 +91,25 @@ impl<'c, const D: usize> Part<'c, D> {
     /// Read, decompose and exchange (collective).
     pub fn load(comm: &'c Comm, spec: &Spec) -> Result<Self, Error> {
         let kernel = comm.agree(Kernel::<D>::new(spec.kind, spec.h))?;
-        let rows = input::read_main::<D>(comm, &spec.input, &spec.source, spec.volume)?;
-        let extra = same_columns(comm, rows.extra, rows.positions.len())?;
+        let mut rows = input::read_main::<D>(comm, &spec.input, &spec.source, spec.volume)?;
+        rows.extra = same_columns(comm, rows.extra, rows.positions.len())?;
+        // rows of the main input that are boundary particles come first among the boundary
+        // particles, in row order, then the boundary files' (as in the serial run)
+        let (rows, wall) = comm.agree(input::split_where(
+            rows,
+            spec.boundary_where.as_ref(),
+            &spec.input,
+        ))?;
+        let extra = rows.extra;
+        let n_wall = wall.positions.len();
+        let wfirst = comm.exclusive_sum(n_wall as u64);
+        let n_wall_all = comm.sum_u64(&[n_wall as u64])[0];
         let (boundary, bfirst) =
             input::read_boundary::<D>(comm, &spec.boundary, &spec.source, spec.volume)?;
-        let (bpos, bvol) = (boundary.positions, boundary.volumes);
+        let mut bpos = wall.positions;
+        bpos.extend(boundary.positions);
+        let mut bvol = wall.volumes;
+        bvol.extend(boundary.volumes);
         let home = rows.positions.len() as u64;
         let counts = comm.all_gather_u64(home);
         let mut starts = vec![0u64];
@@ -126,8 +143,10 @@ impl<'c, const D: usize> Part<'c, D> {
         let id = |i: usize| {
             if i < n_home {
                 first + i as u64
+            } else if i < n_home + n_wall {
+                n_main + wfirst + (i - n_home) as u64
             } else {
-                n_main + bfirst + (i - n_home) as u64
+                n_main + n_wall_all + bfirst + (i - n_home - n_wall) as u64
             }
         };
         let local = exchange::distribute(
