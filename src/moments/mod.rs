@@ -38,11 +38,13 @@
 
 pub mod input;
 mod pair_kernel;
+mod search;
 mod table;
 
 pub use input::MomentsInput;
 pub use pair_kernel::compute_variable;
 use pair_kernel::{PairKernel, Uniform, Variable};
+pub use search::{NeighborSearch, compute_subset};
 
 use crate::dim;
 use crate::error::Error;
@@ -177,13 +179,15 @@ pub fn compute_into<const D: usize>(
     cheap: bool,
     out: &mut Diagnostics,
 ) -> Result<(), Error> {
-    compute_impl(cells, volumes, None, kernel, cheap, out)
+    compute_impl(cells, cells.rank(), volumes, None, kernel, cheap, out)
 }
 
 /// [`compute_into`] with an optional support radius per particle (input order; the cell list
-/// and `kernel` then have the largest of them).
-fn compute_impl<const D: usize>(
-    cells: &CellList<D>,
+/// and `kernel` then have the largest of them), for the particles at the sorted positions
+/// `rank` (in output order).
+fn compute_impl<const D: usize, S: NeighborSearch<D>>(
+    cells: &S,
+    rank: &[u32],
     volumes: &[f64],
     support: Option<&[f64]>,
     kernel: &Kernel<D>,
@@ -208,6 +212,7 @@ fn compute_impl<const D: usize>(
     let support_sorted: Option<Vec<f64>> =
         support.map(|h| order.par_iter().map(|&a| h[a as usize]).collect());
     let nn = (D + 1) * (D + 1);
+    let n = rank.len();
     out.dim = D;
     out.m.resize(n * nn, 0.0);
     out.det_err.resize(n, 0.0);
@@ -227,7 +232,7 @@ fn compute_impl<const D: usize>(
     let job = Job {
         cells,
         vol: &vol_sorted,
-        rank: cells.rank(),
+        rank,
         support: support_sorted.as_deref(),
         h0: kernel.support_radius(),
         c_k: kernel.kind().c_k(D),
@@ -240,8 +245,8 @@ fn compute_impl<const D: usize>(
 }
 
 /// The parallel per-particle loop, monomorphised per kernel shape.
-struct Job<'a, const D: usize> {
-    cells: &'a CellList<D>,
+struct Job<'a, const D: usize, N: NeighborSearch<D>> {
+    cells: &'a N,
     vol: &'a [f64],
     rank: &'a [u32],
     support: Option<&'a [f64]>,
@@ -252,7 +257,7 @@ struct Job<'a, const D: usize> {
     out: &'a mut Diagnostics,
 }
 
-impl<const D: usize> KernelVisitor<D> for Job<'_, D> {
+impl<const D: usize, N: NeighborSearch<D>> KernelVisitor<D> for Job<'_, D, N> {
     type Output = ();
 
     fn visit<S: Shape>(self, kernel: TypedKernel<D, S>) {
@@ -278,8 +283,8 @@ impl<const D: usize> KernelVisitor<D> for Job<'_, D> {
     }
 }
 
-fn run_job<const D: usize, K: PairKernel>(
-    cells: &CellList<D>,
+fn run_job<const D: usize, N: NeighborSearch<D>, K: PairKernel>(
+    cells: &N,
     vol: &[f64],
     rank: &[u32],
     kernel: &K,
@@ -358,8 +363,8 @@ fn cheap_matrix<const D: usize>(acc: &Acc<D>, c: f64) -> [f64; 16] {
 }
 
 #[inline(always)]
-fn accumulate<const D: usize, K: PairKernel>(
-    cells: &CellList<D>,
+fn accumulate<const D: usize, N: NeighborSearch<D>, K: PairKernel>(
+    cells: &N,
     vol: &[f64],
     kernel: &K,
     s: usize,
