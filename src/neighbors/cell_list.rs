@@ -194,8 +194,8 @@ impl<const D: usize> CellList<D> {
 
     /// Call `f` with the sorted-index ranges of the candidate particles of sorted particle `s`:
     /// one contiguous range per row of up to 3 neighbouring cells (3 rows in 2D, 9 in 3D).
-    /// Rows and end cells that lie entirely at h or farther from the particle are left out
-    /// (about a quarter of the candidates in 3D); the particles that remain are visited in the
+    /// In 3D, rows and end cells that lie entirely at h or farther from the particle are left
+    /// out (about a quarter of the candidates); the particles that remain are visited in the
     /// same order, so every sum over the neighbours is unchanged bit for bit.
     #[inline]
     pub fn for_each_candidate_range(&self, s: usize, mut f: impl FnMut(std::ops::Range<usize>)) {
@@ -230,6 +230,17 @@ impl<const D: usize> CellList<D> {
             };
             (g - self.slack).max(0.0)
         };
+        if D == 2 {
+            // in 2D the pruning saves about one cell in nine, no more than its own cost
+            for y in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
+                let base = y * nx;
+                f(
+                    self.cell_start[base + x_lo] as usize
+                        ..self.cell_start[base + x_hi + 1] as usize,
+                );
+            }
+            return;
+        }
         let h2 = self.h2;
         for z in z_lo..=z_hi {
             let gz = if D == 3 { gap(2, cz, z) } else { 0.0 };
