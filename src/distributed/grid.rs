@@ -216,22 +216,8 @@ impl<const D: usize> NeighborSearch<D> for LocalGrid<D> {
 
     #[inline]
     fn for_each_neighbor(&self, s: usize, mut visit: impl FnMut(usize, [f64; D], f64)) {
-        let xa = self.sorted[s];
-        let h2 = self.h2;
         self.for_each_candidate_range(s, |range| {
-            let start = range.start;
-            for (k, xb) in self.sorted[range].iter().enumerate() {
-                let mut r = [0.0; D];
-                let mut r2 = 0.0;
-                for k in 0..D {
-                    r[k] = xa[k] - xb[k];
-                    r2 += r[k] * r[k];
-                }
-                let t = start + k;
-                if r2 < h2 && t != s {
-                    visit(t, r, r2);
-                }
-            }
+            crate::neighbors::visit_range(&self.sorted, s, self.h2, range, &mut visit)
         });
     }
 }

@@ -173,22 +173,8 @@ impl<const D: usize> CellList<D> {
     /// The visiting order is fixed (see the type's docs).
     #[inline]
     pub fn for_each_neighbor(&self, s: usize, mut visit: impl FnMut(usize, [f64; D], f64)) {
-        let xa = self.sorted[s];
-        let h2 = self.h2;
         self.for_each_candidate_range(s, |range| {
-            let start = range.start;
-            for (k, xb) in self.sorted[range].iter().enumerate() {
-                let mut r = [0.0; D];
-                let mut r2 = 0.0;
-                for k in 0..D {
-                    r[k] = xa[k] - xb[k];
-                    r2 += r[k] * r[k];
-                }
-                let t = start + k;
-                if r2 < h2 && t != s {
-                    visit(t, r, r2);
-                }
-            }
+            visit_range(&self.sorted, s, self.h2, range, &mut visit)
         });
     }
 
@@ -291,6 +277,33 @@ impl<const D: usize> CellList<D> {
     /// Squared search radius h².
     pub fn h2(&self) -> f64 {
         self.h2
+    }
+}
+
+/// Visit the particles of the sorted-index `range` within √h2 of sorted particle `s` (itself
+/// excluded) in order, calling `visit(t, r_st, r²)`: the inner loop of every cell-list
+/// traversal (this one's and the per-rank grid's of `distributed`), so both sum alike.
+#[inline(always)]
+pub(crate) fn visit_range<const D: usize>(
+    sorted: &[[f64; D]],
+    s: usize,
+    h2: f64,
+    range: std::ops::Range<usize>,
+    visit: &mut impl FnMut(usize, [f64; D], f64),
+) {
+    let xa = sorted[s];
+    let start = range.start;
+    for (k, xb) in sorted[range].iter().enumerate() {
+        let mut r = [0.0; D];
+        let mut r2 = 0.0;
+        for d in 0..D {
+            r[d] = xa[d] - xb[d];
+            r2 += r[d] * r[d];
+        }
+        let t = start + k;
+        if r2 < h2 && t != s {
+            visit(t, r, r2);
+        }
     }
 }
 
