@@ -160,15 +160,15 @@ impl<const D: usize> Acceleration<'_, D> {
                 for d in 0..D {
                     vr += (v_a[d] - n.v[d]) * r_ab[d];
                 }
-                if vr < 0.0 {
-                    let k = if self.mixed {
-                        support_ratio(&p.support_radius, a, b, self.base_support)
-                    } else {
-                        1.0
-                    };
-                    coef +=
-                        -(self.viscosity * k) * vr / ((r2 + eta2 * k * k) * 0.5 * (rho_a + rho_b));
-                }
+                let k = if self.mixed {
+                    support_ratio(&p.support_radius, a, b, self.base_support)
+                } else {
+                    1.0
+                };
+                // evaluated for every pair and selected (no branch on the sign of v_ab·r_ab)
+                let viscous = coef
+                    - (self.viscosity * k) * vr / ((r2 + eta2 * k * k) * 0.5 * (rho_a + rho_b));
+                coef = if vr < 0.0 { viscous } else { coef };
             }
             let f = -n.mass * coef * s;
             for d in 0..D {

@@ -339,13 +339,33 @@ pub fn fluid_row<const D: usize, S: Shape>(
     s_out: &mut Vec<f64>,
 ) {
     let xa = x[a];
+    if support.is_some() {
+        for &b in cand {
+            let r2 = distance2(xa, x[b as usize]);
+            if let Some((_, s)) = pair_kernel(k, support, h0, a, b as usize, r2) {
+                b_out.push(b);
+                s_out.push(s);
+            }
+        }
+        return;
+    }
+    // Uniform h: every candidate is written and the row advances only for |r_ab| < h, so
+    // the loop has no data-dependent branch (the kernel of a discarded candidate is unused).
+    let start = b_out.len();
+    b_out.resize(start + cand.len(), 0);
+    s_out.resize(start + cand.len(), 0.0);
+    let (bs, ss) = (&mut b_out[start..], &mut s_out[start..]);
+    let h2 = h0 * h0;
+    let mut n = 0;
     for &b in cand {
         let r2 = distance2(xa, x[b as usize]);
-        if let Some((_, s)) = pair_kernel(k, support, h0, a, b as usize, r2) {
-            b_out.push(b);
-            s_out.push(s);
-        }
+        let (_, s) = k.value_and_gradient_factor(r2);
+        bs[n] = b;
+        ss[n] = s;
+        n += usize::from(r2 < h2);
     }
+    b_out.truncate(start + n);
+    s_out.truncate(start + n);
 }
 
 /// r_ab = r_a − r_b (m).
