@@ -44,8 +44,11 @@ fn benches(c: &mut Criterion) {
             b.iter_batched(
                 || copy(&s),
                 |mut s| {
-                    let dt = s.stable_dt();
-                    s.step(dt).expect("stable");
+                    // on a worker of the pool, as `sphmoments run` steps
+                    rayon::scope(|_| {
+                        let dt = s.stable_dt();
+                        s.step(dt).expect("stable");
+                    });
                     black_box(s.time)
                 },
                 BatchSize::LargeInput,
@@ -62,9 +65,11 @@ fn benches(c: &mut Criterion) {
         b.iter_batched(
             || (copy(&s), state.clone()),
             |(mut s, mut st)| {
-                let dt = s.stable_dt();
-                s.step(dt).expect("stable");
-                adaptivity::adapt(&mut s, &params, &mut st).expect("adaptation");
+                rayon::scope(|_| {
+                    let dt = s.stable_dt();
+                    s.step(dt).expect("stable");
+                    adaptivity::adapt(&mut s, &params, &mut st).expect("adaptation");
+                });
                 black_box(s.particles.len())
             },
             BatchSize::LargeInput,

@@ -60,6 +60,11 @@ impl SolverBench {
 
 /// Run `steps` steps of the Colagrossi case at H/dx = `resolution` (after one warm-up step).
 pub fn solver_benchmark(resolution: f64, steps: u64) -> Result<SolverBench, Error> {
+    // on a worker of the pool, as a run ([`super::run_case`])
+    rayon::scope(|_| solver_benchmark_in_pool(resolution, steps))
+}
+
+fn solver_benchmark_in_pool(resolution: f64, steps: u64) -> Result<SolverBench, Error> {
     let case = Case::parse(COLAGROSSI, Path::new("dambreak_colagrossi_2d.toml"))?.with_overrides(
         Some(resolution),
         None,
@@ -165,6 +170,15 @@ impl AdaptivityBench {
 /// `criterion = true` the trigger is the criterion's refine flag in that region, so moments and
 /// flags are evaluated at every adaptation).
 pub fn adaptivity_benchmark(
+    resolution: f64,
+    steps: u64,
+    criterion: bool,
+) -> Result<AdaptivityBench, Error> {
+    // on a worker of the pool, as a run ([`super::run_case`])
+    rayon::scope(|_| adaptivity_benchmark_in_pool(resolution, steps, criterion))
+}
+
+fn adaptivity_benchmark_in_pool(
     resolution: f64,
     steps: u64,
     criterion: bool,
