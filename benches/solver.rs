@@ -45,7 +45,7 @@ fn benches(c: &mut Criterion) {
                 || copy(&s),
                 |mut s| {
                     // on a worker of the pool, as `sphmoments run` steps
-                    rayon::scope(|_| {
+                    sphmoments::solver::in_pool(|| {
                         let dt = s.stable_dt();
                         s.step(dt).expect("stable");
                     });
@@ -65,7 +65,7 @@ fn benches(c: &mut Criterion) {
         b.iter_batched(
             || (copy(&s), state.clone()),
             |(mut s, mut st)| {
-                rayon::scope(|_| {
+                sphmoments::solver::in_pool(|| {
                     let dt = s.stable_dt();
                     s.step(dt).expect("stable");
                     adaptivity::adapt(&mut s, &params, &mut st).expect("adaptation");

@@ -60,8 +60,7 @@ impl SolverBench {
 
 /// Run `steps` steps of the Colagrossi case at H/dx = `resolution` (after one warm-up step).
 pub fn solver_benchmark(resolution: f64, steps: u64) -> Result<SolverBench, Error> {
-    // on a worker of the pool, as a run ([`super::run_case`])
-    rayon::scope(|_| solver_benchmark_in_pool(resolution, steps))
+    super::in_pool(|| solver_benchmark_in_pool(resolution, steps))
 }
 
 fn solver_benchmark_in_pool(resolution: f64, steps: u64) -> Result<SolverBench, Error> {
@@ -174,8 +173,7 @@ pub fn adaptivity_benchmark(
     steps: u64,
     criterion: bool,
 ) -> Result<AdaptivityBench, Error> {
-    // on a worker of the pool, as a run ([`super::run_case`])
-    rayon::scope(|_| adaptivity_benchmark_in_pool(resolution, steps, criterion))
+    super::in_pool(|| adaptivity_benchmark_in_pool(resolution, steps, criterion))
 }
 
 fn adaptivity_benchmark_in_pool(

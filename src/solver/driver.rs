@@ -36,10 +36,7 @@ pub struct RunOptions {
 
 /// Run a case (dimension chosen by the case file).
 pub fn run_case(case: &Case, options: &RunOptions) -> Result<RunSummary, Error> {
-    // The whole run on a worker of the thread pool: each parallel loop of a step then starts
-    // from a worker instead of waking the pool from outside and sleeping until it is done
-    // (two thread switches per loop, dozens of loops per step).
-    rayon::scope(|_| match case.file.dimension {
+    super::in_pool(|| match case.file.dimension {
         2 => run_dim::<2>(case, options),
         _ => run_dim::<3>(case, options),
     })

@@ -105,6 +105,15 @@ impl<const D: usize> Params<D> {
     }
 }
 
+/// Run `f` on a worker of the rayon thread pool (directly when already on one). A step runs
+/// about a dozen parallel loops; started from outside the pool, each would hand its work over
+/// and put the calling thread to sleep until it is done (two thread switches per loop), which
+/// costs as much as the loop itself for a small set. Runs and benchmarks therefore drive their
+/// whole stepping loop through this. Results do not depend on which thread runs what.
+pub fn in_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    rayon::scope(|_| f())
+}
+
 /// Wall-clock time spent per phase (s).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Timings {

@@ -85,3 +85,16 @@ fn a_move_beyond_half_the_skin_triggers_a_rebuild() {
     assert_eq!(s.rebuilds, before);
     check_pairs_against_brute_force(&s);
 }
+
+/// `in_pool` runs its closure on a worker of the thread pool (so a step's loops start there),
+/// from outside the pool and from inside it.
+#[test]
+fn in_pool_runs_on_a_worker() {
+    assert!(rayon::current_thread_index().is_none());
+    let (outer, inner) = super::in_pool(|| {
+        let outer = rayon::current_thread_index();
+        (outer, super::in_pool(rayon::current_thread_index))
+    });
+    assert!(outer.is_some());
+    assert_eq!(inner, outer);
+}
