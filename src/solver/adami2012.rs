@@ -17,8 +17,7 @@ use super::eos::Tait;
 use super::pair_loop::{distance2, pair_kernel, separation};
 use super::particles::Particles;
 use super::verlet::VerletList;
-use crate::kernel::{Kernel, KernelVisitor, Shape, TypedKernel};
-use rayon::prelude::*;
+use crate::kernel::{Shape, TypedKernel};
 
 pub use crate::case::WallCondition;
 
@@ -43,7 +42,8 @@ impl<const D: usize> Default for WallState<D> {
     }
 }
 
-/// The wall stage: computes [`WallState`] for wall particles (fluid rows get the default).
+/// The wall stage: computes the [`WallState`] of wall particles (run by
+/// [`super::momentum::pack_with_walls`], which packs the momentum records on the way).
 pub struct WallStage<'a, const D: usize> {
     /// Particles (cell-sorted).
     pub particles: &'a Particles<D>,
@@ -54,23 +54,26 @@ pub struct WallStage<'a, const D: usize> {
 }
 
 impl<const D: usize> WallStage<'_, D> {
-    /// The state of every wall particle (fluid rows get the default) from its fluid
-    /// candidates in `list` within h₀ = the kernel's h, or h_ab with `support` (h_a per
-    /// particle, m) for mixed resolution.
-    pub fn run(
+    /// The state of wall particle `w` from its fluid candidates in `list` within h₀ = the
+    /// kernel's h `h0` (m), or h_ab with `support` (h_a per particle, m) for mixed resolution.
+    /// (The list holds no wall–wall pairs: every candidate of a wall is fluid.)
+    #[inline(always)]
+    pub fn wall_state<S: Shape>(
         &self,
+        k: &TypedKernel<D, S>,
         list: &VerletList<D>,
-        kernel: &Kernel<D>,
         support: Option<&[f64]>,
-        out: &mut Vec<WallState<D>>,
-    ) {
-        kernel.dispatch(Walls {
-            stage: self,
-            list,
-            support,
-            h0: kernel.support_radius(),
-            out,
+        h0: f64,
+        w: usize,
+    ) -> WallState<D> {
+        let p = self.particles;
+        let xw = p.position[w];
+        let fluid = list.row(w).iter().filter_map(|&f| {
+            let f = f as usize;
+            let r2 = distance2(xw, p.position[f]);
+            pair_kernel(k, support, h0, w, f, r2).map(|(wk, _)| (f, wk))
         });
+        self.state(w, fluid)
     }
 
     /// The state of wall particle `w` from its fluid neighbours `(f, W_wf)`.
@@ -106,39 +109,6 @@ impl<const D: usize> WallStage<'_, D> {
             density: self.eos.density(pressure),
             velocity: sum_v.map(|v| v / sum_w),
         }
-    }
-}
-
-struct Walls<'s, 'a, const D: usize> {
-    stage: &'s WallStage<'a, D>,
-    list: &'s VerletList<D>,
-    support: Option<&'s [f64]>,
-    h0: f64,
-    out: &'s mut Vec<WallState<D>>,
-}
-
-impl<const D: usize> KernelVisitor<D> for Walls<'_, '_, D> {
-    type Output = ();
-    fn visit<S: Shape>(self, k: TypedKernel<D, S>) {
-        let (stage, list, support, h0) = (self.stage, self.list, self.support, self.h0);
-        let p = stage.particles;
-        (0..p.len())
-            .into_par_iter()
-            .with_min_len(256)
-            .map(|w| {
-                if !p.is_wall[w] {
-                    return WallState::default();
-                }
-                let xw = p.position[w];
-                // the list holds no wall–wall pairs: every candidate is fluid
-                let fluid = list.row(w).iter().filter_map(|&f| {
-                    let f = f as usize;
-                    let r2 = distance2(xw, p.position[f]);
-                    pair_kernel(&k, support, h0, w, f, r2).map(|(wk, _)| (f, wk))
-                });
-                stage.state(w, fluid)
-            })
-            .collect_into_vec(self.out);
     }
 }
 

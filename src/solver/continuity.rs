@@ -143,23 +143,41 @@ pub struct RateNeighbor<const D: usize> {
     pub wall: bool,
 }
 
-/// The continuity loop's [`RateNeighbor`] records of all particles.
-pub fn pack<const D: usize>(
-    p: &Particles<D>,
+/// The half kick v += τ a of the fluid particles (τ in s, see [`super::integrator`]) and then
+/// the continuity loop's [`RateNeighbor`] records of all particles, with the kicked velocity:
+/// one pass over the particles instead of two.
+pub fn kick_and_pack<const D: usize>(
+    p: &mut Particles<D>,
+    acceleration: &[[f64; D]],
+    tau: f64,
     gradient: &[[f64; D]],
     out: &mut Vec<RateNeighbor<D>>,
 ) {
-    (0..p.len())
-        .into_par_iter()
+    let Particles {
+        position,
+        velocity,
+        density,
+        mass,
+        is_wall,
+        ..
+    } = p;
+    velocity
+        .par_iter_mut()
+        .enumerate()
         .with_min_len(1024)
-        .map(|a| {
-            let wall = p.is_wall[a];
+        .map(|(a, v)| {
+            let wall = is_wall[a];
+            if !wall {
+                for d in 0..D {
+                    v[d] += tau * acceleration[a][d];
+                }
+            }
             RateNeighbor {
-                x: p.position[a],
-                v: if wall { [0.0; D] } else { p.velocity[a] },
+                x: position[a],
+                v: if wall { [0.0; D] } else { *v },
                 gradient: gradient[a],
-                rho: p.density[a],
-                volume: p.mass[a] / p.density[a],
+                rho: density[a],
+                volume: mass[a] / density[a],
                 wall,
             }
         })

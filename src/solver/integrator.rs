@@ -10,7 +10,9 @@
 //! limit; the viscous term sees the half-step velocity, as in Adami et al. (2012). Walls do
 //! not move.
 
+use super::eos::Tait;
 use super::particles::Particles;
+use super::verlet::Displacement;
 use rayon::prelude::*;
 
 /// Kick: v += τ a for fluid particles (τ in s).
@@ -28,20 +30,104 @@ pub fn kick<const D: usize>(particles: &mut Particles<D>, acceleration: &[[f64; 
         });
 }
 
-/// Drift: x += Δt v, ρ += Δt dρ/dt for fluid particles (Δt in s).
-pub fn drift<const D: usize>(particles: &mut Particles<D>, density_rate: &[f64], dt: f64) {
-    let is_wall = &particles.is_wall;
-    let velocity = &particles.velocity;
-    particles
-        .position
+/// Drift: x += Δt v, ρ += Δt dρ/dt for fluid particles (Δt in s); then the pressure of every
+/// particle from its new density (walls are overwritten by the wall stage). Returns true when
+/// some fluid particle moved beyond the Verlet list's reach (`displacement`): the pairs must be
+/// searched anew. One pass over the particles instead of three (drift, reach check, EOS).
+pub fn drift<const D: usize>(
+    particles: &mut Particles<D>,
+    density_rate: &[f64],
+    dt: f64,
+    eos: &Tait,
+    displacement: Displacement<'_, D>,
+) -> bool {
+    let Particles {
+        position,
+        velocity,
+        density,
+        pressure,
+        is_wall,
+        ..
+    } = particles;
+    position
         .par_iter_mut()
-        .zip(particles.density.par_iter_mut())
+        .zip(density.par_iter_mut())
+        .zip(pressure.par_iter_mut())
         .enumerate()
-        .filter(|(a, _)| !is_wall[*a])
-        .for_each(|(a, (x, rho))| {
-            for d in 0..D {
-                x[d] += dt * velocity[a][d];
+        .with_min_len(1024)
+        .map(|(a, ((x, rho), p))| {
+            let moved = !is_wall[a] && {
+                for d in 0..D {
+                    x[d] += dt * velocity[a][d];
+                }
+                *rho += dt * density_rate[a];
+                displacement.too_far(a, x)
+            };
+            *p = eos.pressure(*rho);
+            moved
+        })
+        .reduce(|| false, |x, y| x || y)
+}
+
+/// What the closing kick of a step reports of the fluid particles.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KickReport {
+    /// Largest |v| (m/s) after the kick.
+    pub v_max: f64,
+    /// Largest |a| (m/s²) of the accelerations used.
+    pub a_max: f64,
+    /// The lowest index of a fluid particle that `healthy` rejects.
+    pub first_unhealthy: Option<usize>,
+}
+
+/// Kick as [`kick`], reporting on the way the maxima of the next time step (exact, independent
+/// of the thread count, as [`super::time_step::maxima`]) and the first fluid particle for which
+/// `healthy(x_a, v_a, ρ_a)` is false (the run's health check).
+pub fn kick_and_report<const D: usize>(
+    particles: &mut Particles<D>,
+    acceleration: &[[f64; D]],
+    tau: f64,
+    healthy: impl Fn(&[f64; D], &[f64; D], f64) -> bool + Sync,
+) -> KickReport {
+    let norm = |x: &[f64; D]| x.iter().map(|c| c * c).sum::<f64>().sqrt();
+    let Particles {
+        position,
+        velocity,
+        density,
+        is_wall,
+        ..
+    } = particles;
+    let none = KickReport {
+        v_max: 0.0,
+        a_max: 0.0,
+        first_unhealthy: None,
+    };
+    velocity
+        .par_iter_mut()
+        .enumerate()
+        .with_min_len(1024)
+        .map(|(a, v)| {
+            if is_wall[a] {
+                return none;
             }
-            *rho += dt * density_rate[a];
-        });
+            for d in 0..D {
+                v[d] += tau * acceleration[a][d];
+            }
+            KickReport {
+                v_max: norm(v),
+                a_max: norm(&acceleration[a]),
+                first_unhealthy: (!healthy(&position[a], v, density[a])).then_some(a),
+            }
+        })
+        .reduce(
+            || none,
+            |x, y| KickReport {
+                v_max: x.v_max.max(y.v_max),
+                a_max: x.a_max.max(y.a_max),
+                first_unhealthy: match (x.first_unhealthy, y.first_unhealthy) {
+                    (Some(i), Some(j)) => Some(i.min(j)),
+                    (i, j) => i.or(j),
+                },
+            },
+        )
 }

@@ -105,24 +105,73 @@ impl<const D: usize> Params<D> {
     }
 }
 
-/// Run `f` on a worker of the rayon thread pool (directly when already on one). A step runs
-/// about a dozen parallel loops; started from outside the pool, each would hand its work over
-/// and put the calling thread to sleep until it is done (two thread switches per loop), which
-/// costs as much as the loop itself for a small set. Runs and benchmarks therefore drive their
-/// whole stepping loop through this. Results do not depend on which thread runs what.
+/// Run `f` on a worker of the rayon thread pool (directly when already on one), with the
+/// pool's other workers kept busy-waiting for its parallel loops until `f` returns.
+///
+/// A step runs about half a dozen parallel loops, some of them only a few microseconds long.
+/// Started from outside the pool, each loop would hand its work over and put the calling
+/// thread to sleep until it is done (two thread switches per loop); and a rayon worker that
+/// finds no work for a few microseconds goes to sleep, so that every loop after a serial
+/// moment (or after a loop that ended unevenly) first has to wake it. Both cost as much as the
+/// loop itself for a small set. Runs and benchmarks therefore drive their whole stepping loop
+/// through this: the other workers poll for the pool's jobs ([`rayon::yield_now`]) instead of
+/// sleeping, and give their core to the operating system ([`std::thread::yield_now`]) when
+/// there is none, so a run holds its threads' cores while it lasts, as an OpenMP code with an
+/// active wait policy does. Only one call at a time keeps workers busy: a call made while
+/// another is active (a nested one, or one from another thread) runs its loops as plain rayon
+/// loops, so that two sets of waiting workers can never wait on each other. Results do not
+/// depend on which thread runs what.
 pub fn in_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
-    rayon::scope(|_| f())
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    /// Calls of `in_pool` under way.
+    static ACTIVE: AtomicUsize = AtomicUsize::new(0);
+    /// Decrements [`ACTIVE`] however the call ends (a panic included).
+    struct Leave;
+    impl Drop for Leave {
+        fn drop(&mut self) {
+            ACTIVE.fetch_sub(1, Ordering::AcqRel);
+        }
+    }
+    let first = ACTIVE.fetch_add(1, Ordering::AcqRel) == 0;
+    let _leave = Leave;
+    let done = AtomicBool::new(false);
+    let done = &done;
+    rayon::scope(|s| {
+        let me = rayon::current_thread_index();
+        if first && rayon::current_num_threads() > 1 {
+            s.spawn_broadcast(move |_, ctx| {
+                if Some(ctx.index()) == me {
+                    return;
+                }
+                let mut idle = 0u32;
+                while !done.load(Ordering::Acquire) {
+                    if rayon::yield_now() == Some(rayon::Yield::Executed) {
+                        idle = 0;
+                    } else if idle < 64 {
+                        idle += 1;
+                        std::hint::spin_loop();
+                    } else {
+                        std::thread::yield_now();
+                    }
+                }
+            });
+        }
+        let result = f();
+        done.store(true, Ordering::Release);
+        result
+    })
 }
 
 /// Wall-clock time spent per phase (s).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Timings {
-    /// Verlet list: displacement checks and rebuilds (cell list, reordering).
+    /// Verlet list rebuilds (cell list, reordering).
     pub neighbors: f64,
-    /// Equation of state, walls, continuity, momentum with the density gradient and the step
-    /// pairs' kernel values.
+    /// Continuity (with the half kick before it), walls, momentum with the density gradient
+    /// and the step pairs' kernel values.
     pub forces: f64,
-    /// Kicks, drift, time-step limit, checks.
+    /// Drift (with the equation of state and the Verlet list's reach check), the closing kick
+    /// with the time-step maxima and the health check.
     pub integration: f64,
 }
 
@@ -156,6 +205,9 @@ pub struct Solver<const D: usize> {
     momentum_neighbors: Vec<momentum::Neighbor<D>>,
     rate_neighbors: Vec<continuity::RateNeighbor<D>>,
     walls: Vec<WallState<D>>,
+    /// Largest fluid |v| and |a| as the last step left them (m/s, m/s²), for
+    /// [`Solver::stable_dt`]; `None` after the particles were edited.
+    maxima: Option<(f64, f64)>,
     /// Smallest and largest support radius of the particles (m).
     h_range: (f64, f64),
 }
@@ -164,7 +216,7 @@ impl<const D: usize> Solver<D> {
     /// A solver at t = 0: sorts the particles and evaluates the initial forces.
     pub fn new(params: Params<D>, particles: Particles<D>) -> Result<Self, Error> {
         let mut s = Self::from_state(params, particles, Vec::new(), 0.0, 0)?;
-        s.forces()?;
+        s.forces_from_positions()?;
         Ok(s)
     }
 
@@ -197,6 +249,7 @@ impl<const D: usize> Solver<D> {
             momentum_neighbors: Vec::new(),
             rate_neighbors: Vec::new(),
             walls: Vec::new(),
+            maxima: None,
             h_range: (0.0, 0.0),
         };
         s.refresh()?;
@@ -214,6 +267,7 @@ impl<const D: usize> Solver<D> {
                 self.acceleration.len()
             )));
         }
+        self.maxima = None;
         self.h_range = self.particles.support_range();
         if n == 0 || !(self.h_range.0 > 0.0 && self.h_range.1.is_finite()) {
             self.h_range = (self.params.support_radius, self.params.support_radius);
@@ -233,6 +287,7 @@ impl<const D: usize> Solver<D> {
     /// Remove the particles whose `keep` flag is false, with their accelerations (call
     /// [`Solver::refresh`] afterwards).
     pub fn retain(&mut self, keep: &[bool]) {
+        self.maxima = None;
         self.particles.retain(keep);
         crate::io::retain_rows(&mut self.acceleration, keep);
     }
@@ -240,6 +295,7 @@ impl<const D: usize> Solver<D> {
     /// Particles and the accelerations of the last evaluation, for adaptivity to edit
     /// together; call [`Solver::refresh`] afterwards.
     pub fn state_mut(&mut self) -> (&mut Particles<D>, &mut Vec<[f64; D]>) {
+        self.maxima = None;
         (&mut self.particles, &mut self.acceleration)
     }
 
@@ -298,37 +354,64 @@ impl<const D: usize> Solver<D> {
         &self.acceleration
     }
 
-    /// The stable time step (s) for the current state ([`time_step`]).
+    /// The stable time step (s) for the current state ([`time_step`]); the maxima of |v| and
+    /// |a| come from the last step's closing kick (recomputed after the particles were edited
+    /// through [`Solver::state_mut`] or [`Solver::refresh`]).
     pub fn stable_dt(&self) -> f64 {
-        let p = &self.particles;
-        let (v_max, a_max) = time_step::maxima(&p.velocity, &self.acceleration, &p.is_wall);
+        let (v_max, a_max) = self.maxima.unwrap_or_else(|| {
+            let p = &self.particles;
+            time_step::maxima(&p.velocity, &self.acceleration, &p.is_wall)
+        });
         self.params.limits(self.h_range.0).dt(v_max, a_max)
     }
 
-    /// One kick–drift–kick step of length `dt` (s), see [`integrator`].
+    /// One kick–drift–kick step of length `dt` (s), see [`integrator`]: five passes over the
+    /// particles (half kick with the continuity records, continuity, drift with the EOS,
+    /// walls with the momentum records, momentum with the density gradient) and the closing
+    /// half kick with the checks.
     pub fn step(&mut self, dt: f64) -> Result<(), Error> {
+        if !self.verlet.is_current_for(self.particles.len()) {
+            self.refresh()?;
+        }
+        self.maxima = None;
         let t0 = Instant::now();
-        integrator::kick(&mut self.particles, &self.acceleration, 0.5 * dt);
+        self.density_rate(0.5 * dt);
         let t1 = Instant::now();
-        self.density_rate()?;
+        let moved = integrator::drift(
+            &mut self.particles,
+            &self.density_rate,
+            dt,
+            &self.params.eos,
+            self.verlet.displacement(),
+        );
         let t2 = Instant::now();
-        integrator::drift(&mut self.particles, &self.density_rate, dt);
-        self.timings.integration += (t1 - t0).as_secs_f64() + t2.elapsed().as_secs_f64();
-        self.timings.forces += (t2 - t1).as_secs_f64();
-        self.forces()?;
+        self.forces(moved)?;
         let t3 = Instant::now();
-        integrator::kick(&mut self.particles, &self.acceleration, 0.5 * dt);
+        let rho0 = self.params.eos.rest_density;
+        let limit = self.params.max_density_deviation;
+        let healthy = |x: &[f64; D], v: &[f64; D], rho: f64| {
+            rho.is_finite()
+                && (rho / rho0 - 1.0).abs() <= limit
+                && x.iter().all(|x| x.is_finite())
+                && v.iter().all(|v| v.is_finite())
+        };
+        let report =
+            integrator::kick_and_report(&mut self.particles, &self.acceleration, 0.5 * dt, healthy);
+        self.maxima = Some((report.v_max, report.a_max));
         self.time += dt;
         self.steps += 1;
-        let check = self.check();
-        self.timings.integration += t3.elapsed().as_secs_f64();
-        check
+        self.timings.forces += (t1 - t0).as_secs_f64();
+        self.timings.integration += (t2 - t1).as_secs_f64() + t3.elapsed().as_secs_f64();
+        match report.first_unhealthy {
+            None => Ok(()),
+            Some(a) => Err(self.unhealthy(a)),
+        }
     }
 
-    /// Continuity at the current positions (pairs of the last force evaluation):
-    /// dρ/dt, with the density gradient of the momentum loop (or its own loop when the
-    /// particle set changed since).
-    fn density_rate(&mut self) -> Result<(), Error> {
+    /// Continuity at the current positions (pairs of the last force evaluation), after the
+    /// half kick of `tau` (s): dρ/dt with the half-step velocity, with the density gradient of
+    /// the momentum loop (or its own loop when the particle set changed since).
+    fn density_rate(&mut self, tau: f64) {
         if !self.gradient_valid {
             let stage = DensityGradient {
                 particles: &self.particles,
@@ -336,9 +419,15 @@ impl<const D: usize> Solver<D> {
             pair_loop::run(&stage, &self.step_pairs, &mut self.gradient);
             self.gradient_valid = true;
         }
+        continuity::kick_and_pack(
+            &mut self.particles,
+            &self.acceleration,
+            tau,
+            &self.gradient,
+            &mut self.rate_neighbors,
+        );
         let (prm, p, pairs) = (&self.params, &self.particles, &self.step_pairs);
         let diffusion = prm.delta * prm.smoothing_length() * prm.eos.speed_of_sound;
-        continuity::pack(p, &self.gradient, &mut self.rate_neighbors);
         let rate = DensityRate {
             particles: p,
             neighbors: &self.rate_neighbors,
@@ -347,31 +436,49 @@ impl<const D: usize> Solver<D> {
             mixed: self.is_mixed(),
         };
         pair_loop::run(&rate, pairs, &mut self.density_rate);
-        Ok(())
     }
 
-    /// Neighbours at the new positions, then EOS → wall state → momentum and density gradient
-    /// (which also forms the step's compact pairs).
-    fn forces(&mut self) -> Result<(), Error> {
+    /// An evaluation without a drift before it (the first one, or after positions were
+    /// edited): the pressures from the densities and the Verlet list's reach check, then
+    /// [`Solver::forces`].
+    fn forces_from_positions(&mut self) -> Result<(), Error> {
         let t0 = Instant::now();
-        if self.verlet.needs_rebuild(&self.particles.position) {
+        let moved = self.verlet.needs_rebuild(&self.particles.position);
+        let p = &mut self.particles;
+        eos::pressure(&self.params.eos, &p.density, &mut p.pressure);
+        self.timings.integration += t0.elapsed().as_secs_f64();
+        self.forces(moved)
+    }
+
+    /// Forces at the new positions, whose pressures the drift has set: the neighbours anew when
+    /// `moved` (some particle left the Verlet list's reach), then wall states → momentum and
+    /// density gradient (which also forms the step's compact pairs).
+    fn forces(&mut self, moved: bool) -> Result<(), Error> {
+        let t0 = Instant::now();
+        if moved {
             self.rebuild_neighbors(false)?;
         }
         let t1 = Instant::now();
         let prm = self.params;
         let mixed = self.is_mixed();
-        let p = &mut self.particles;
-        eos::pressure(&prm.eos, &p.density, &mut p.pressure);
+        let p = &self.particles;
         let walls = WallStage {
             particles: p,
             gravity: prm.gravity,
             eos: prm.eos,
         };
         let support = mixed.then_some(p.support_radius.as_slice());
-        walls.run(&self.verlet, &self.kernel, support, &mut self.walls);
-        adami2012::apply(&self.walls, p);
+        momentum::pack_with_walls(
+            &walls,
+            &self.verlet,
+            &self.kernel,
+            support,
+            prm.wall,
+            &mut self.walls,
+            &mut self.momentum_neighbors,
+        );
+        adami2012::apply(&self.walls, &mut self.particles);
         let p = &self.particles;
-        momentum::pack(p, &self.walls, prm.wall, &mut self.momentum_neighbors);
         let acc = Acceleration {
             particles: p,
             neighbors: &self.momentum_neighbors,
@@ -421,29 +528,19 @@ impl<const D: usize> Solver<D> {
         Ok(cells)
     }
 
-    /// A NaN or a density deviation beyond the limit stops the run (step, time, particle).
-    fn check(&self) -> Result<(), Error> {
+    /// The error that stops the run at fluid particle `a`, which has a NaN or a density
+    /// deviation beyond the limit (step, time, particle).
+    fn unhealthy(&self, a: usize) -> Error {
         let p = &self.particles;
-        let rho0 = self.params.eos.rest_density;
-        let limit = self.params.max_density_deviation;
-        let healthy = |a: usize| {
-            p.density[a].is_finite()
-                && (p.density[a] / rho0 - 1.0).abs() <= limit
-                && p.position[a].iter().all(|x| x.is_finite())
-                && p.velocity[a].iter().all(|v| v.is_finite())
-        };
-        let bad = (0..p.len()).find(|&a| !p.is_wall[a] && !healthy(a));
-        match bad {
-            None => Ok(()),
-            Some(a) => Err(Error::Simulation(format!(
-                "step {}, t = {:.6e} s: particle {} has density {} kg/m^{D} (rest {rho0}, limit ±{:.0} %), position {:?}",
-                self.steps,
-                self.time,
-                p.id[a],
-                p.density[a],
-                100.0 * limit,
-                p.position[a]
-            ))),
-        }
+        Error::Simulation(format!(
+            "step {}, t = {:.6e} s: particle {} has density {} kg/m^{D} (rest {}, limit ±{:.0} %), position {:?}",
+            self.steps,
+            self.time,
+            p.id[a],
+            p.density[a],
+            self.params.eos.rest_density,
+            100.0 * self.params.max_density_deviation,
+            p.position[a]
+        ))
     }
 }

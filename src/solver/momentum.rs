@@ -16,7 +16,7 @@
 //! use h_s,ab = h_ab/2. The pair force m_a m_b (…)∇_a W_ab is then antisymmetric in a and b,
 //! so linear momentum is conserved exactly (up to rounding) with any mix of masses and h.
 
-use super::adami2012::{WallCondition, WallState};
+use super::adami2012::{WallCondition, WallStage, WallState};
 use super::continuity::{GradientSums, renormalise};
 use super::pair_loop::{PairLoop, StepPairs, fluid_row, support_ratio};
 use super::particles::Particles;
@@ -45,34 +45,87 @@ pub struct Neighbor<const D: usize> {
     pub wall: bool,
 }
 
-/// The momentum loop's [`Neighbor`] records of all particles (after the wall states are set).
-pub fn pack<const D: usize>(
-    p: &Particles<D>,
-    walls: &[WallState<D>],
+/// The state of every wall particle ([`WallStage`]; fluid rows get the default) into `walls`
+/// and the momentum loop's [`Neighbor`] records of all particles into `out`, walls with their
+/// new p_w and ρ_w: one pass over the particles instead of two. The particle arrays still hold
+/// the walls' previous p and ρ; [`super::adami2012::apply`] copies the new ones in.
+pub fn pack_with_walls<const D: usize>(
+    stage: &WallStage<'_, D>,
+    list: &VerletList<D>,
+    kernel: &Kernel<D>,
+    support: Option<&[f64]>,
     wall: WallCondition,
+    walls: &mut Vec<WallState<D>>,
     out: &mut Vec<Neighbor<D>>,
 ) {
-    (0..p.len())
-        .into_par_iter()
-        .with_min_len(1024)
-        .map(|a| {
-            let rho = p.density[a];
-            let is_wall = p.is_wall[a];
-            Neighbor {
-                x: p.position[a],
-                v: match (is_wall, wall) {
-                    (false, _) => p.velocity[a],
-                    (true, WallCondition::NoSlip) => walls[a].velocity.map(|v| -v),
-                    (true, _) => [0.0; D],
-                },
-                rho,
-                pressure_term: p.pressure[a] / (rho * rho),
-                mass: p.mass[a],
-                volume: p.mass[a] / rho,
-                wall: is_wall,
-            }
-        })
-        .collect_into_vec(out);
+    kernel.dispatch(Pack {
+        stage,
+        list,
+        support,
+        h0: kernel.support_radius(),
+        wall,
+        walls,
+        out,
+    });
+}
+
+struct Pack<'s, 'a, const D: usize> {
+    stage: &'s WallStage<'a, D>,
+    list: &'s VerletList<D>,
+    support: Option<&'s [f64]>,
+    h0: f64,
+    wall: WallCondition,
+    walls: &'s mut Vec<WallState<D>>,
+    out: &'s mut Vec<Neighbor<D>>,
+}
+
+impl<const D: usize> KernelVisitor<D> for Pack<'_, '_, D> {
+    type Output = ();
+    fn visit<S: Shape>(self, k: TypedKernel<D, S>) {
+        let (stage, list, support, h0, wall) =
+            (self.stage, self.list, self.support, self.h0, self.wall);
+        let p = stage.particles;
+        let n = p.len();
+        let zero = Neighbor {
+            x: [0.0; D],
+            v: [0.0; D],
+            rho: 0.0,
+            pressure_term: 0.0,
+            mass: 0.0,
+            volume: 0.0,
+            wall: false,
+        };
+        self.walls.resize(n, WallState::default());
+        self.out.resize(n, zero);
+        self.walls
+            .par_iter_mut()
+            .zip(self.out.par_iter_mut())
+            .enumerate()
+            .with_min_len(256)
+            .for_each(|(a, (state, record))| {
+                let is_wall = p.is_wall[a];
+                let (rho, pressure, v) = if is_wall {
+                    *state = stage.wall_state(&k, list, support, h0, a);
+                    let v = match wall {
+                        WallCondition::NoSlip => state.velocity.map(|v| -v),
+                        _ => [0.0; D],
+                    };
+                    (state.density, state.pressure, v)
+                } else {
+                    *state = WallState::default();
+                    (p.density[a], p.pressure[a], p.velocity[a])
+                };
+                *record = Neighbor {
+                    x: p.position[a],
+                    v,
+                    rho,
+                    pressure_term: pressure / (rho * rho),
+                    mass: p.mass[a],
+                    volume: p.mass[a] / rho,
+                    wall: is_wall,
+                };
+            });
+    }
 }
 
 /// Stage computing dv_a/dt (m/s²) and ⟨∇ρ⟩ᴸ_a (kg/m^{D+1}) of fluid particles (zero on

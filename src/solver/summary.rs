@@ -5,11 +5,12 @@ use serde::Serialize;
 /// Wall time per phase (s).
 #[derive(Clone, Copy, Debug, Default, Serialize)]
 pub struct PhaseTimes {
-    /// Verlet list: displacement checks and rebuilds (cell list, reordering).
+    /// Verlet list rebuilds (cell list, reordering).
     pub neighbors: f64,
-    /// EOS, walls, continuity, momentum (with the step pairs' kernel values).
+    /// First half kick with continuity, walls, momentum (with the step pairs' kernel values).
     pub forces: f64,
-    /// Kicks, drift, time step, checks.
+    /// Drift with the EOS and the displacement check, closing kick with the time-step maxima
+    /// and the health check.
     pub integration: f64,
     /// Moments diagnostics and criterion flags at the outputs.
     pub criterion: f64,

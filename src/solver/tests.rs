@@ -75,13 +75,13 @@ fn a_move_beyond_half_the_skin_triggers_a_rebuild() {
         .unwrap();
     // move one fluid particle by 0.6 skin (a pair could otherwise be missed)
     s.particles.position[a][0] += 0.6 * super::SKIN * s.params.support_radius;
-    s.forces().unwrap();
+    s.forces_from_positions().unwrap();
     assert_eq!(s.rebuilds, before + 1);
     check_pairs_against_brute_force(&s);
     // and a move below it keeps the list
     let before = s.rebuilds;
     s.particles.position[a][1] += 0.2 * super::SKIN * s.params.support_radius;
-    s.forces().unwrap();
+    s.forces_from_positions().unwrap();
     assert_eq!(s.rebuilds, before);
     check_pairs_against_brute_force(&s);
 }
@@ -97,4 +97,35 @@ fn in_pool_runs_on_a_worker() {
     });
     assert!(outer.is_some());
     assert_eq!(inner, outer);
+}
+
+/// Calls of `in_pool` from several threads at once, each with parallel loops and a nested
+/// call inside, all finish with the right sums (only one of them keeps workers busy-waiting,
+/// so none waits on another's waiting workers).
+#[test]
+fn concurrent_in_pool_calls_finish() {
+    use rayon::prelude::*;
+    let runs: Vec<u64> = std::thread::scope(|t| {
+        let handles: Vec<_> = (0..4u64)
+            .map(|k| {
+                t.spawn(move || {
+                    super::in_pool(|| {
+                        (0..200u64)
+                            .map(|i| {
+                                let outer: u64 = (0..1000u64).into_par_iter().map(|j| j * k).sum();
+                                let inner =
+                                    super::in_pool(|| (0..10u64).into_par_iter().sum::<u64>());
+                                outer + inner + i
+                            })
+                            .sum()
+                    })
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for (k, total) in runs.iter().enumerate() {
+        let k = k as u64;
+        assert_eq!(*total, 200 * (499_500 * k + 45) + 199 * 200 / 2);
+    }
 }

@@ -106,24 +106,52 @@ impl<const D: usize> VerletList<D> {
     /// particles, same order as at the rebuild): some particle moved more than skin/2, or the
     /// number of particles changed.
     pub fn needs_rebuild(&self, positions: &[[f64; D]]) -> bool {
-        if positions.len() != self.reference.len()
-            || self.chunks.is_empty() && !positions.is_empty()
-        {
+        if !self.is_current_for(positions.len()) {
             return true;
         }
-        let limit = 0.5 * self.skin * SKIN_USE;
-        let limit2 = limit * limit;
+        let displacement = self.displacement();
         positions
             .par_iter()
             .with_min_len(4 * CHUNK)
-            .zip(self.reference.par_iter())
-            .any(|(x, x0)| {
-                let mut d2 = 0.0;
-                for k in 0..D {
-                    d2 += (x[k] - x0[k]) * (x[k] - x0[k]);
-                }
-                d2 >= limit2 || d2.is_nan()
-            })
+            .enumerate()
+            .any(|(a, x)| displacement.too_far(a, x))
+    }
+
+    /// True when the list was built for `n` particles (it may still be out of reach, see
+    /// [`Self::displacement`]).
+    pub fn is_current_for(&self, n: usize) -> bool {
+        n == self.reference.len() && (n == 0 || !self.chunks.is_empty())
+    }
+
+    /// The displacement test of [`Self::needs_rebuild`] for one particle at a time, for a loop
+    /// that moves the particles (the drift) to apply on the way.
+    pub fn displacement(&self) -> Displacement<'_, D> {
+        let limit = 0.5 * self.skin * SKIN_USE;
+        Displacement {
+            reference: &self.reference,
+            limit2: limit * limit,
+        }
+    }
+}
+
+/// Whether a particle has moved beyond the reach of a [`VerletList`] since its rebuild.
+#[derive(Clone, Copy, Debug)]
+pub struct Displacement<'a, const D: usize> {
+    reference: &'a [[f64; D]],
+    limit2: f64,
+}
+
+impl<const D: usize> Displacement<'_, D> {
+    /// True when particle `a`, now at `x` (m), is skin/2 or farther from where it was at the
+    /// rebuild (or its position is not a number).
+    #[inline(always)]
+    pub fn too_far(&self, a: usize, x: &[f64; D]) -> bool {
+        let x0 = &self.reference[a];
+        let mut d2 = 0.0;
+        for k in 0..D {
+            d2 += (x[k] - x0[k]) * (x[k] - x0[k]);
+        }
+        d2 >= self.limit2 || d2.is_nan()
     }
 }
 
