@@ -6,7 +6,6 @@
 //! distance h·(1 ± 1e−12).
 
 mod cell_list;
-#[cfg(feature = "mpi")]
 pub(crate) use cell_list::visit_range;
 pub mod periodic;
 pub mod resolution;

@@ -349,8 +349,9 @@ pub fn fluid_row<const D: usize, S: Shape>(
         }
         return;
     }
-    // Uniform h: every candidate is written and the row advances only for |r_ab| < h, so
-    // the loop has no data-dependent branch (the kernel of a discarded candidate is unused).
+    // Uniform h: every candidate is written (b and r²) and the row advances only for
+    // |r_ab| < h, so the loop has no data-dependent branch; then the kernel of the pairs
+    // alone, in a loop without control flow that the compiler vectorises.
     let start = b_out.len();
     b_out.resize(start + cand.len(), 0);
     s_out.resize(start + cand.len(), 0.0);
@@ -359,10 +360,12 @@ pub fn fluid_row<const D: usize, S: Shape>(
     let mut n = 0;
     for &b in cand {
         let r2 = distance2(xa, x[b as usize]);
-        let (_, s) = k.value_and_gradient_factor(r2);
         bs[n] = b;
-        ss[n] = s;
+        ss[n] = r2;
         n += usize::from(r2 < h2);
+    }
+    for s in &mut ss[..n] {
+        *s = k.value_and_gradient_factor(*s).1;
     }
     b_out.truncate(start + n);
     s_out.truncate(start + n);

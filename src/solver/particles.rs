@@ -4,7 +4,7 @@
 ///
 /// The arrays are kept sorted by neighbour-search cell (see [`Particles::permute`]); `id` is
 /// the particle's index in the initial set-up, so outputs can be matched across time.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Debug, Default, PartialEq)]
 pub struct Particles<const D: usize> {
     /// Position (m).
     pub position: Vec<[f64; D]>,
@@ -25,6 +25,35 @@ pub struct Particles<const D: usize> {
     pub support_radius: Vec<f64>,
     /// Refinement bookkeeping (level, family, age, calm count).
     pub refinement: Vec<Refinement>,
+}
+
+/// `clone_from` reuses the target's arrays (the run keeps a copy of the last good state at
+/// every step; a fresh clone would allocate, and page in, every array each time).
+impl<const D: usize> Clone for Particles<D> {
+    fn clone(&self) -> Self {
+        let mut copy = Self::default();
+        copy.clone_from(self);
+        copy
+    }
+
+    fn clone_from(&mut self, other: &Self) {
+        // two halves of about the same number of bytes on two threads
+        rayon::join(
+            || {
+                self.position.clone_from(&other.position);
+                self.velocity.clone_from(&other.velocity);
+            },
+            || {
+                self.density.clone_from(&other.density);
+                self.pressure.clone_from(&other.pressure);
+                self.mass.clone_from(&other.mass);
+                self.is_wall.clone_from(&other.is_wall);
+                self.id.clone_from(&other.id);
+                self.support_radius.clone_from(&other.support_radius);
+                self.refinement.clone_from(&other.refinement);
+            },
+        );
+    }
 }
 
 /// Refinement bookkeeping of one particle (no effect on the physics).

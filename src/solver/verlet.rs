@@ -14,7 +14,7 @@
 //! cell list's fixed neighbour order, so every per-particle sum is independent of the thread
 //! count.
 
-use crate::neighbors::CellList;
+use crate::neighbors::{CellList, visit_range};
 use rayon::prelude::*;
 
 /// Particles per rayon task.
@@ -33,6 +33,8 @@ pub struct VerletList<const D: usize> {
     reference: Vec<[f64; D]>,
     /// Skin (m).
     skin: f64,
+    /// Rebuild scratch: the number of fluid particles before each sorted index.
+    fluid_upto: Vec<u32>,
 }
 
 impl<const D: usize> VerletList<D> {
@@ -76,6 +78,19 @@ impl<const D: usize> VerletList<D> {
         self.reference.extend_from_slice(cells.sorted_positions());
         self.chunks.resize_with(n.div_ceil(CHUNK), Default::default);
         self.chunks.truncate(n.div_ceil(CHUNK));
+        // fluid particles among the first s sorted ones: a wall particle skips the rows of
+        // cells that hold walls only (all their candidates would be wall–wall pairs), which in
+        // a 3D tank is most of the walls' traversal; the candidates are the same
+        let fluid_upto = &mut self.fluid_upto;
+        fluid_upto.clear();
+        fluid_upto.push(0);
+        let mut count = 0;
+        fluid_upto.extend(is_wall.iter().map(|&w| {
+            count += u32::from(!w);
+            count
+        }));
+        let fluid_upto = &*fluid_upto;
+        let (sorted, h2) = (cells.sorted_positions(), cells.h2());
         self.chunks
             .par_iter_mut()
             .enumerate()
@@ -85,7 +100,7 @@ impl<const D: usize> VerletList<D> {
                 cand.clear();
                 for a in c * CHUNK..((c + 1) * CHUNK).min(n) {
                     let wall = is_wall[a];
-                    cells.for_each_neighbor(a, |b, _, r2| {
+                    let mut visit = |b: usize, _: [f64; D], r2: f64| {
                         if wall && is_wall[b] {
                             return;
                         }
@@ -96,6 +111,12 @@ impl<const D: usize> VerletList<D> {
                             }
                         }
                         cand.push(b as u32);
+                    };
+                    cells.for_each_candidate_range(a, |range| {
+                        if wall && fluid_upto[range.end] == fluid_upto[range.start] {
+                            return;
+                        }
+                        visit_range(sorted, a, h2, range, &mut visit);
                     });
                     offsets.push(cand.len() as u32);
                 }
