@@ -35,7 +35,6 @@ impl Dimension {
 }
 
 /// Determinant of the n×n row-major matrix `m` (n = 2, 3 or 4).
-#[inline]
 pub fn det(m: &[f64], n: usize) -> f64 {
     match n {
         2 => Matrix2::from_row_slice(&m[..4]).determinant(),
@@ -47,7 +46,6 @@ pub fn det(m: &[f64], n: usize) -> f64 {
 
 /// Eigenvalues (ascending) of the symmetric part of the d×d row-major block `b` (d = 2 or 3).
 /// The block is symmetrised as (B + Bᵀ)/2 first.
-#[inline]
 pub fn sym_eigenvalues(b: &[f64], d: usize) -> [f64; 3] {
     match d {
         2 => {
@@ -70,7 +68,6 @@ pub fn sym_eigenvalues(b: &[f64], d: usize) -> [f64; 3] {
 }
 
 /// Inverse of the d×d row-major block (d = 2 or 3), `None` when singular.
-#[inline]
 pub fn inverse(b: &[f64], d: usize) -> Option<[f64; 9]> {
     let mut out = [0.0; 9];
     match d {

@@ -362,100 +362,6 @@ fn cheap_matrix<const D: usize>(acc: &Acc<D>, c: f64) -> [f64; 16] {
     mc
 }
 
-/// Neighbours are taken in blocks of this many: the kernel values of a block are computed in
-/// one loop without control flow (which the compiler vectorises), then added to the sums in
-/// the visiting order, so the sums are the same bit for bit as one neighbour at a time.
-const BLOCK: usize = 32;
-
-/// A particle's sums over its neighbours (scalar locals rather than the output array, so that
-/// they stay in registers).
-struct Sums<const D: usize> {
-    m00: f64,
-    /// −Σ V r^j W
-    first: [f64; D],
-    /// Σ V ∂_i W
-    grad: [f64; D],
-    /// −Σ V r^j ∂_i W
-    block: [[f64; D]; D],
-    /// Σ V W r^i r^j (cheap matrix)
-    s2: [[f64; D]; D],
-    sum_r: [f64; D],
-    vsum_r: [f64; D],
-    vsum: f64,
-    n_h: u32,
-}
-
-/// Up to [`BLOCK`] visited neighbours: sorted index, r_ab, r² (then W and s).
-struct Pending<const D: usize> {
-    t: [usize; BLOCK],
-    r: [[f64; D]; BLOCK],
-    r2: [f64; BLOCK],
-    w: [f64; BLOCK],
-    gs: [f64; BLOCK],
-    n: usize,
-}
-
-impl<const D: usize> Sums<D> {
-    /// Add the pending neighbours of sorted particle `s` in order, emptying `p`.
-    #[inline(always)]
-    fn flush<K: PairKernel>(
-        &mut self,
-        p: &mut Pending<D>,
-        vol: &[f64],
-        kernel: &K,
-        s: usize,
-        cheap: bool,
-    ) {
-        let n = p.n;
-        if K::ALWAYS_WITHIN {
-            for k in 0..n {
-                (p.w[k], p.gs[k]) = kernel.pair(s, p.t[k], p.r2[k]).unwrap_or((0.0, 0.0));
-            }
-        }
-        for k in 0..n {
-            let (w, gs) = if K::ALWAYS_WITHIN {
-                (p.w[k], p.gs[k])
-            } else {
-                match kernel.pair(s, p.t[k], p.r2[k]) {
-                    Some(pair) => pair,
-                    None => continue,
-                }
-            };
-            let (t, r) = (p.t[k], p.r[k]);
-            let vb = vol[t];
-            let vw = vb * w;
-            let g = vb * gs; // V_b ∇_a W_ab = g · r_ab
-            self.m00 += vw;
-            for j in 0..D {
-                self.first[j] -= vw * r[j];
-                self.sum_r[j] += r[j];
-            }
-            if K::WEIGHTED_OFFSET {
-                for j in 0..D {
-                    self.vsum_r[j] += vb * r[j];
-                }
-                self.vsum += vb;
-            }
-            for i in 0..D {
-                let gi = g * r[i]; // V_b ∂_i W_ab
-                self.grad[i] += gi;
-                for j in 0..D {
-                    self.block[i][j] -= r[j] * gi;
-                }
-            }
-            if cheap {
-                for i in 0..D {
-                    for j in 0..D {
-                        self.s2[i][j] += vw * r[i] * r[j];
-                    }
-                }
-            }
-            self.n_h += 1;
-        }
-        p.n = 0;
-    }
-}
-
 #[inline(always)]
 fn accumulate<const D: usize, N: NeighborSearch<D>, K: PairKernel>(
     cells: &N,
@@ -464,52 +370,66 @@ fn accumulate<const D: usize, N: NeighborSearch<D>, K: PairKernel>(
     s: usize,
     cheap: bool,
 ) -> Acc<D> {
-    let mut sums = Sums::<D> {
-        m00: vol[s] * kernel.w0(s), // self term V_a W(0)
-        first: [0.0; D],
-        grad: [0.0; D],
-        block: [[0.0; D]; D],
-        s2: [[0.0; D]; D],
-        sum_r: [0.0; D],
-        vsum_r: [0.0; D],
-        vsum: 0.0,
-        n_h: 0,
-    };
-    let mut pending = Pending::<D> {
-        t: [0; BLOCK],
-        r: [[0.0; D]; BLOCK],
-        r2: [0.0; BLOCK],
-        w: [0.0; BLOCK],
-        gs: [0.0; BLOCK],
-        n: 0,
-    };
+    // Scalar locals (not the output array) so that the sums stay in registers.
+    let mut m00 = vol[s] * kernel.w0(s); // self term V_a W(0)
+    let mut first = [0.0; D]; // −Σ V r^j W
+    let mut grad = [0.0; D]; // Σ V ∂_i W
+    let mut block = [[0.0; D]; D]; // −Σ V r^j ∂_i W
+    let mut s2 = [[0.0; D]; D]; // Σ V W r^i r^j (cheap matrix)
+    let mut sum_r = [0.0; D];
+    let mut vsum_r = [0.0; D];
+    let mut vsum = 0.0;
+    let mut n_h = 0u32;
     cells.for_each_neighbor(s, |t, r, r2| {
-        let k = pending.n;
-        pending.t[k] = t;
-        pending.r[k] = r;
-        pending.r2[k] = r2;
-        pending.n = k + 1;
-        if pending.n == BLOCK {
-            sums.flush(&mut pending, vol, kernel, s, cheap);
+        let Some((w, gs)) = kernel.pair(s, t, r2) else {
+            return;
+        };
+        let vb = vol[t];
+        let vw = vb * w;
+        let g = vb * gs; // V_b ∇_a W_ab = g · r_ab
+        m00 += vw;
+        for j in 0..D {
+            first[j] -= vw * r[j];
+            sum_r[j] += r[j];
         }
+        if K::WEIGHTED_OFFSET {
+            for j in 0..D {
+                vsum_r[j] += vb * r[j];
+            }
+            vsum += vb;
+        }
+        for i in 0..D {
+            let gi = g * r[i]; // V_b ∂_i W_ab
+            grad[i] += gi;
+            for j in 0..D {
+                block[i][j] -= r[j] * gi;
+            }
+        }
+        if cheap {
+            for i in 0..D {
+                for j in 0..D {
+                    s2[i][j] += vw * r[i] * r[j];
+                }
+            }
+        }
+        n_h += 1;
     });
-    sums.flush(&mut pending, vol, kernel, s, cheap);
     let side = D + 1;
     let mut acc = Acc::<D> {
         m: [0.0; 16],
         s2: [0.0; 9],
-        sum_r: sums.sum_r,
-        n_h: sums.n_h,
-        vsum_r: sums.vsum_r,
-        vsum: sums.vsum,
+        sum_r,
+        n_h,
+        vsum_r,
+        vsum,
     };
-    acc.m[0] = sums.m00;
+    acc.m[0] = m00;
     for i in 0..D {
-        acc.m[1 + i] = sums.first[i];
-        acc.m[(1 + i) * side] = sums.grad[i];
+        acc.m[1 + i] = first[i];
+        acc.m[(1 + i) * side] = grad[i];
         for j in 0..D {
-            acc.m[(1 + i) * side + 1 + j] = sums.block[i][j];
-            acc.s2[i * D + j] = sums.s2[i][j];
+            acc.m[(1 + i) * side + 1 + j] = block[i][j];
+            acc.s2[i * D + j] = s2[i][j];
         }
     }
     acc

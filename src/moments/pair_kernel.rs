@@ -54,8 +54,6 @@ pub fn compute_variable<const D: usize>(
 pub(super) trait PairKernel: Sync {
     /// Accumulate the volume-weighted offset Σ V_b r_ab, Σ V_b ([`super::Diagnostics::mean_offset`]).
     const WEIGHTED_OFFSET: bool = false;
-    /// [`Self::pair`] never returns `None` for a neighbour the search visits (one h).
-    const ALWAYS_WITHIN: bool = false;
     /// (W, s) with ∇_a W = s r_ab for the pair (s, t) of sorted indices, `None` when
     /// |r_ab| ≥ h_ab.
     fn pair(&self, s: usize, t: usize, r2: f64) -> Option<(f64, f64)>;
@@ -72,7 +70,6 @@ pub(super) struct Uniform<const D: usize, S: Shape> {
 }
 
 impl<const D: usize, S: Shape> PairKernel for Uniform<D, S> {
-    const ALWAYS_WITHIN: bool = true;
     #[inline(always)]
     fn pair(&self, _: usize, _: usize, r2: f64) -> Option<(f64, f64)> {
         Some(self.k.value_and_gradient_factor(r2))
