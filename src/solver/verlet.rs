@@ -10,7 +10,8 @@
 //! ([`VerletList::needs_rebuild`]), after the particle set changed, and after every output.
 //!
 //! Wall–wall pairs are left out (no stage of the solver uses them), so a wall particle far from
-//! the fluid has an empty row and costs nothing between rebuilds. Rows list candidates in the
+//! the fluid has an empty row and costs nothing between rebuilds; at a rebuild it skips the rows
+//! of cells that hold no fluid particle. Rows list candidates in the
 //! cell list's fixed neighbour order, so every per-particle sum is independent of the thread
 //! count.
 
