@@ -168,9 +168,7 @@ pub fn kick_and_pack<const D: usize>(
         .map(|(a, v)| {
             let wall = is_wall[a];
             if !wall {
-                for d in 0..D {
-                    v[d] += tau * acceleration[a][d];
-                }
+                super::integrator::kick(v, &acceleration[a], tau);
             }
             RateNeighbor {
                 x: position[a],

@@ -12,22 +12,18 @@
 
 use super::eos::Tait;
 use super::particles::Particles;
+use super::time_step::norm;
 use super::verlet::Displacement;
 use rayon::prelude::*;
 
-/// Kick: v += τ a for fluid particles (τ in s).
-pub fn kick<const D: usize>(particles: &mut Particles<D>, acceleration: &[[f64; D]], tau: f64) {
-    let is_wall = &particles.is_wall;
-    particles
-        .velocity
-        .par_iter_mut()
-        .enumerate()
-        .filter(|(a, _)| !is_wall[*a])
-        .for_each(|(a, v)| {
-            for d in 0..D {
-                v[d] += tau * acceleration[a][d];
-            }
-        });
+/// Kick of one fluid particle: v += τ a (τ in s). Applied by
+/// [`super::continuity::kick_and_pack`] (the first half kick) and [`kick_and_report`] (the
+/// closing one), each in one pass with other per-particle work.
+#[inline(always)]
+pub fn kick<const D: usize>(v: &mut [f64; D], a: &[f64; D], tau: f64) {
+    for d in 0..D {
+        v[d] += tau * a[d];
+    }
 }
 
 /// Drift: x += Δt v, ρ += Δt dρ/dt for fluid particles (Δt in s); then the pressure of every
@@ -80,8 +76,8 @@ pub struct KickReport {
     pub first_unhealthy: Option<usize>,
 }
 
-/// Kick as [`kick`], reporting on the way the maxima of the next time step (exact, independent
-/// of the thread count, as [`super::time_step::maxima`]) and the first fluid particle for which
+/// The closing half kick of the fluid particles ([`kick`]), reporting on the way the maxima of
+/// the next time step (exact, independent of the thread count, as [`super::time_step::maxima`]) and the first fluid particle for which
 /// `healthy(x_a, v_a, ρ_a)` is false (the run's health check).
 pub fn kick_and_report<const D: usize>(
     particles: &mut Particles<D>,
@@ -89,7 +85,6 @@ pub fn kick_and_report<const D: usize>(
     tau: f64,
     healthy: impl Fn(&[f64; D], &[f64; D], f64) -> bool + Sync,
 ) -> KickReport {
-    let norm = |x: &[f64; D]| x.iter().map(|c| c * c).sum::<f64>().sqrt();
     let Particles {
         position,
         velocity,
@@ -110,9 +105,7 @@ pub fn kick_and_report<const D: usize>(
             if is_wall[a] {
                 return none;
             }
-            for d in 0..D {
-                v[d] += tau * acceleration[a][d];
-            }
+            kick(v, &acceleration[a], tau);
             KickReport {
                 v_max: norm(v),
                 a_max: norm(&acceleration[a]),

@@ -25,13 +25,18 @@ pub struct Limits {
     pub cfl: f64,
 }
 
+/// Euclidean norm |x| (the maxima's, so that every caller gets the same bits).
+#[inline(always)]
+pub fn norm<const D: usize>(x: &[f64; D]) -> f64 {
+    x.iter().map(|c| c * c).sum::<f64>().sqrt()
+}
+
 /// Largest |v| and |a| over the fluid particles (exact maxima: independent of thread count).
 pub fn maxima<const D: usize>(
     velocity: &[[f64; D]],
     acceleration: &[[f64; D]],
     is_wall: &[bool],
 ) -> (f64, f64) {
-    let norm = |x: &[f64; D]| x.iter().map(|c| c * c).sum::<f64>().sqrt();
     (0..velocity.len())
         .into_par_iter()
         .filter(|&a| !is_wall[a])
