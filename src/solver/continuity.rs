@@ -165,6 +165,7 @@ pub fn kick_and_pack<const D: usize>(
         .par_iter_mut()
         .enumerate()
         .with_min_len(1024)
+        .with_max_len(1024)
         .map(|(a, v)| {
             let wall = is_wall[a];
             if !wall {

@@ -51,6 +51,7 @@ pub fn drift<const D: usize>(
         .zip(pressure.par_iter_mut())
         .enumerate()
         .with_min_len(1024)
+        .with_max_len(1024)
         .map(|(a, ((x, rho), p))| {
             let moved = !is_wall[a] && {
                 for d in 0..D {
@@ -101,6 +102,7 @@ pub fn kick_and_report<const D: usize>(
         .par_iter_mut()
         .enumerate()
         .with_min_len(1024)
+        .with_max_len(1024)
         .map(|(a, v)| {
             if is_wall[a] {
                 return none;

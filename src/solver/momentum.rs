@@ -102,6 +102,7 @@ impl<const D: usize> KernelVisitor<D> for Pack<'_, '_, D> {
             .zip(self.out.par_iter_mut())
             .enumerate()
             .with_min_len(256)
+            .with_max_len(256)
             .for_each(|(a, (state, record))| {
                 let is_wall = p.is_wall[a];
                 let (rho, pressure, v) = if is_wall {

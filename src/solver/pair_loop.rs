@@ -16,7 +16,13 @@ use crate::kernel::{Kernel, KernelVisitor, Shape, TypedKernel};
 use rayon::prelude::*;
 
 /// Particles per rayon task and per pair-list chunk.
-const CHUNK: usize = 256;
+///
+/// Every per-particle loop of a step gives each task at most one chunk, the kicks and the drift
+/// (whose fluid particles all cost alike) at most four (`with_max_len`). Left to itself, rayon splits a loop into only a few pieces per thread and
+/// then lets a thread steal only pieces that have not started; since a wall row costs next to
+/// nothing and a fluid row costs its pairs, one thread could be left with most of the fluid
+/// (3D dam break: about a fifth of both threads' time idle; 4 % with one chunk per task).
+pub(crate) const CHUNK: usize = 256;
 
 /// One directed pair (a, b): the neighbour index and the kernel values.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -122,6 +128,7 @@ impl<const D: usize> KernelVisitor<D> for Builder<'_, D> {
         self.chunks
             .par_iter_mut()
             .enumerate()
+            .with_max_len(1)
             .for_each(|(c, part)| {
                 part.clear();
                 for a in c * CHUNK..((c + 1) * CHUNK).min(n) {
@@ -246,6 +253,7 @@ impl<const D: usize> StepPairs<D> {
             .zip(first.par_chunks_mut(CHUNK))
             .zip(second.par_chunks_mut(CHUNK))
             .enumerate()
+            .with_max_len(1)
             .for_each(|(c, ((part, x), y))| {
                 part.offsets.clear();
                 part.offsets.push(0);
@@ -300,6 +308,7 @@ impl<const D: usize> KernelVisitor<D> for StepBuilder<'_, D> {
         self.chunks
             .par_iter_mut()
             .enumerate()
+            .with_max_len(1)
             .for_each(|(c, part)| {
                 part.offsets.clear();
                 part.offsets.push(0);
@@ -408,6 +417,7 @@ pub fn run<const D: usize, L: PairLoop<D>>(stage: &L, pairs: &StepPairs<D>, out:
     (0..pairs.len())
         .into_par_iter()
         .with_min_len(CHUNK)
+        .with_max_len(CHUNK)
         .map(|a| stage.particle(pairs, a))
         .collect_into_vec(out);
 }

@@ -95,6 +95,7 @@ impl<const D: usize> VerletList<D> {
         self.chunks
             .par_iter_mut()
             .enumerate()
+            .with_max_len(1)
             .for_each(|(c, (offsets, cand))| {
                 offsets.clear();
                 offsets.push(0);
