@@ -292,18 +292,46 @@ pub(crate) fn visit_range<const D: usize>(
     visit: &mut impl FnMut(usize, [f64; D], f64),
 ) {
     let xa = sorted[s];
-    let start = range.start;
-    for (k, xb) in sorted[range].iter().enumerate() {
+    let separation = |xb: &[f64; D]| {
         let mut r = [0.0; D];
         let mut r2 = 0.0;
         for d in 0..D {
             r[d] = xa[d] - xb[d];
             r2 += r[d] * r[d];
         }
-        let t = start + k;
-        if r2 < h2 && t != s {
-            visit(t, r, r2);
+        (r, r2)
+    };
+    if D == 2 {
+        // about a third of a 2D row's candidates are neighbours: the direct loop is faster
+        for (k, xb) in sorted[range.clone()].iter().enumerate() {
+            let (r, r2) = separation(xb);
+            let t = range.start + k;
+            if r2 < h2 && t != s {
+                visit(t, r, r2);
+            }
         }
+        return;
+    }
+    // 3D, in blocks of 64 candidates: first a bit mask of the neighbours (|r_ab| < h) in a
+    // loop without a data-dependent branch (the direct loop mispredicts its test about once
+    // per neighbour, a hundred times per particle), then the set bits in order, with r_ab and
+    // r² recomputed by the same operations (so the same bits as the direct loop)
+    let mut start = range.start;
+    while start < range.end {
+        let end = (start + 64).min(range.end);
+        let mut mask = 0u64;
+        for (k, xb) in sorted[start..end].iter().enumerate() {
+            mask |= u64::from(separation(xb).1 < h2) << k;
+        }
+        while mask != 0 {
+            let t = start + mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            if t != s {
+                let (r, r2) = separation(&sorted[t]);
+                visit(t, r, r2);
+            }
+        }
+        start = end;
     }
 }
 
