@@ -232,3 +232,55 @@ fn adaptive_resume_is_bitwise_identical_with_changing_particle_counts() {
         );
     }
 }
+
+/// `SPHMOMENTS_BUSY_WAIT=0` (workers sleep between the parallel loops) changes the scheduling
+/// only: two threads without it and one thread write the same files, byte for byte, as the
+/// default run on two threads.
+#[test]
+fn busy_wait_off_gives_the_same_bits() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = case_path();
+    let args = [
+        "run",
+        case.to_str().unwrap(),
+        "--resolution",
+        "10",
+        "--end-time",
+        "0.1",
+        "--output-interval",
+        "0.05",
+        "--no-figures",
+        "--out",
+    ];
+    let mut outs = Vec::new();
+    for (name, threads, busy) in [
+        ("default", "2", None),
+        ("off", "2", Some("0")),
+        ("one", "1", Some("off")),
+    ] {
+        let out = dir.path().join(name);
+        let mut cmd = bin();
+        cmd.args(args).arg(&out).env("RAYON_NUM_THREADS", threads);
+        match busy {
+            Some(v) => cmd.env("SPHMOMENTS_BUSY_WAIT", v),
+            None => cmd.env_remove("SPHMOMENTS_BUSY_WAIT"),
+        };
+        let o = cmd.output().unwrap();
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        outs.push(out);
+    }
+    for f in ["snapshot_0002.vtu", "probes.csv", "checkpoint.bin"] {
+        let reference = bytes(outs[0].join(f));
+        for out in &outs[1..] {
+            assert!(
+                reference == bytes(out.join(f)),
+                "{f} differs in {}",
+                out.display()
+            );
+        }
+    }
+}

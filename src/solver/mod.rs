@@ -120,7 +120,8 @@ impl<const D: usize> Params<D> {
 /// active wait policy does. Only one call at a time keeps workers busy: a call made while
 /// another is active (a nested one, or one from another thread) runs its loops as plain rayon
 /// loops, so that two sets of waiting workers can never wait on each other. Results do not
-/// depend on which thread runs what.
+/// depend on which thread runs what. On a shared machine, the environment variable
+/// `SPHMOMENTS_BUSY_WAIT=0` turns the waiting off (see [`busy_wait_enabled`]).
 pub fn in_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
     /// Calls of `in_pool` under way.
@@ -132,7 +133,7 @@ pub fn in_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
             ACTIVE.fetch_sub(1, Ordering::AcqRel);
         }
     }
-    let first = ACTIVE.fetch_add(1, Ordering::AcqRel) == 0;
+    let first = ACTIVE.fetch_add(1, Ordering::AcqRel) == 0 && busy_wait_enabled();
     let _leave = Leave;
     let done = AtomicBool::new(false);
     let done = &done;
@@ -159,6 +160,23 @@ pub fn in_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
         let result = f();
         done.store(true, Ordering::Release);
         result
+    })
+}
+
+/// Whether [`in_pool`] keeps the pool's other workers busy-waiting: true unless the
+/// environment variable `SPHMOMENTS_BUSY_WAIT` is `0`, `false`, `no` or `off` (read once per
+/// process). Without it a run gives idle cores back at once (for a machine shared with other
+/// work), at the cost of waking the workers for every parallel loop; results are the same bit
+/// for bit.
+pub fn busy_wait_enabled() -> bool {
+    static ENABLED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *ENABLED.get_or_init(|| {
+        std::env::var("SPHMOMENTS_BUSY_WAIT").map_or(true, |v| {
+            !matches!(
+                v.trim().to_ascii_lowercase().as_str(),
+                "0" | "false" | "no" | "off"
+            )
+        })
     })
 }
 
