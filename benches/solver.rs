@@ -2,15 +2,18 @@
 //! Sec. III-D case, compiled in) at H/dx = 50 and 100, uniform and with the criterion-driven
 //! adaptivity of `cases/dambreak_colagrossi_2d_adaptive.toml` (one step plus one adaptation).
 //! Each iteration steps a copy of the state after 200 steps (rebuilt by `Solver::from_state`,
-//! untimed), so the particle arrangement is a flowing one, not the set-up lattice.
+//! untimed), so the particle arrangement is a flowing one, not the set-up lattice. The
+//! iterations run on a worker of the pool inside one `solver::in_pool` call, as a run does, and
+//! only the steps are timed.
 
-use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group, criterion_main};
 use sphmoments::case::{COLAGROSSI, Case};
 use sphmoments::solver::adaptivity::{self, State};
 use sphmoments::solver::{Solver, setup};
 use sphmoments::study::adaptivity::COLAGROSSI_ADAPTIVE;
 use std::hint::black_box;
 use std::path::Path;
+use std::time::{Duration, Instant};
 
 fn warmed(text: &str, resolution: f64) -> (Case, sphmoments::solver::Solver<2>) {
     let case = Case::parse(text, Path::new("bench.toml"))
@@ -41,18 +44,22 @@ fn benches(c: &mut Criterion) {
         let mut g = c.benchmark_group(format!("colagrossi_hdx{resolution}"));
         g.sample_size(10);
         g.bench_function("step", |b| {
-            b.iter_batched(
-                || copy(&s),
-                |mut s| {
-                    // on a worker of the pool, as `sphmoments run` steps
-                    sphmoments::solver::in_pool(|| {
+            b.iter_custom(|iters| {
+                // on a worker of the pool with its other workers waiting, as `sphmoments run`
+                // steps; only the steps are timed (not the copies, nor starting the waiting)
+                sphmoments::solver::in_pool(|| {
+                    let mut total = Duration::ZERO;
+                    for _ in 0..iters {
+                        let mut s = copy(&s);
+                        let t = Instant::now();
                         let dt = s.stable_dt();
                         s.step(dt).expect("stable");
-                    });
-                    black_box(s.time)
-                },
-                BatchSize::LargeInput,
-            )
+                        total += t.elapsed();
+                        black_box(s.time);
+                    }
+                    total
+                })
+            })
         });
         g.finish();
     }
@@ -62,18 +69,21 @@ fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("colagrossi_adaptive_hdx25");
     g.sample_size(10);
     g.bench_function("step_and_adapt", |b| {
-        b.iter_batched(
-            || (copy(&s), state.clone()),
-            |(mut s, mut st)| {
-                sphmoments::solver::in_pool(|| {
+        b.iter_custom(|iters| {
+            sphmoments::solver::in_pool(|| {
+                let mut total = Duration::ZERO;
+                for _ in 0..iters {
+                    let (mut s, mut st) = (copy(&s), state.clone());
+                    let t = Instant::now();
                     let dt = s.stable_dt();
                     s.step(dt).expect("stable");
                     adaptivity::adapt(&mut s, &params, &mut st).expect("adaptation");
-                });
-                black_box(s.particles.len())
-            },
-            BatchSize::LargeInput,
-        )
+                    total += t.elapsed();
+                    black_box(s.particles.len());
+                }
+                total
+            })
+        })
     });
     g.finish();
 }
