@@ -13,7 +13,7 @@
 //! Mixed resolution: every kernel value is W(r_ab, h_ab) with h_ab = (h_a + h_b)/2 (symmetric,
 //! see [`super::pair_loop`]), and the diffusion of a pair uses h_s,ab = h_ab/2.
 
-use super::pair_loop::{PairLoop, StepPairs, separation, support_ratio};
+use super::pair_loop::{PASS_TASK, PairLoop, StepPairs, separation, support_ratio};
 use super::particles::Particles;
 use rayon::prelude::*;
 
@@ -164,8 +164,8 @@ pub fn kick_and_pack<const D: usize>(
     velocity
         .par_iter_mut()
         .enumerate()
-        .with_min_len(1024)
-        .with_max_len(1024)
+        .with_min_len(PASS_TASK)
+        .with_max_len(PASS_TASK)
         .map(|(a, v)| {
             let wall = is_wall[a];
             if !wall {

@@ -11,6 +11,7 @@
 //! not move.
 
 use super::eos::Tait;
+use super::pair_loop::PASS_TASK;
 use super::particles::Particles;
 use super::time_step::norm;
 use super::verlet::Displacement;
@@ -50,8 +51,8 @@ pub fn drift<const D: usize>(
         .zip(density.par_iter_mut())
         .zip(pressure.par_iter_mut())
         .enumerate()
-        .with_min_len(1024)
-        .with_max_len(1024)
+        .with_min_len(PASS_TASK)
+        .with_max_len(PASS_TASK)
         .map(|(a, ((x, rho), p))| {
             let moved = !is_wall[a] && {
                 for d in 0..D {
@@ -101,8 +102,8 @@ pub fn kick_and_report<const D: usize>(
     velocity
         .par_iter_mut()
         .enumerate()
-        .with_min_len(1024)
-        .with_max_len(1024)
+        .with_min_len(PASS_TASK)
+        .with_max_len(PASS_TASK)
         .map(|(a, v)| {
             if is_wall[a] {
                 return none;

@@ -18,7 +18,7 @@
 
 use super::adami2012::{WallCondition, WallStage, WallState};
 use super::continuity::{GradientSums, renormalise};
-use super::pair_loop::{PairLoop, StepPairs, fluid_row, support_ratio};
+use super::pair_loop::{CHUNK, PairLoop, StepPairs, fluid_row, support_ratio};
 use super::particles::Particles;
 use super::verlet::VerletList;
 use crate::kernel::{Kernel, KernelVisitor, Shape, TypedKernel};
@@ -101,8 +101,8 @@ impl<const D: usize> KernelVisitor<D> for Pack<'_, '_, D> {
             .par_iter_mut()
             .zip(self.out.par_iter_mut())
             .enumerate()
-            .with_min_len(256)
-            .with_max_len(256)
+            .with_min_len(CHUNK)
+            .with_max_len(CHUNK)
             .for_each(|(a, (state, record))| {
                 let is_wall = p.is_wall[a];
                 let (rho, pressure, v) = if is_wall {

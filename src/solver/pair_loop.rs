@@ -17,12 +17,17 @@ use rayon::prelude::*;
 
 /// Particles per rayon task and per pair-list chunk.
 ///
-/// Every per-particle loop of a step gives each task at most one chunk, the kicks and the drift
-/// (whose fluid particles all cost alike) at most four (`with_max_len`). Left to itself, rayon splits a loop into only a few pieces per thread and
-/// then lets a thread steal only pieces that have not started; since a wall row costs next to
-/// nothing and a fluid row costs its pairs, one thread could be left with most of the fluid
-/// (3D dam break: about a fifth of both threads' time idle; 4 % with one chunk per task).
+/// Every per-particle loop of a step gives each task at most one chunk (`with_max_len`), the
+/// kicks and the drift at most [`PASS_TASK`]. Left to itself, rayon splits a loop into only a
+/// few pieces per thread and lets a thread steal only pieces that have not started; since a
+/// wall row costs next to nothing and a fluid row costs its pairs, one thread could be left with
+/// most of the fluid (3D dam break: about a fifth of both threads' time idle; 4 % with one
+/// chunk per task).
 pub(crate) const CHUNK: usize = 256;
+
+/// Particles per rayon task of the passes whose fluid particles all cost alike (the kicks and
+/// the drift): the least and the most, so that stealing still balances them.
+pub(crate) const PASS_TASK: usize = 4 * CHUNK;
 
 /// One directed pair (a, b): the neighbour index and the kernel values.
 #[derive(Clone, Copy, Debug, PartialEq)]
