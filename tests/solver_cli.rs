@@ -1,5 +1,6 @@
 //! `sphmoments run` end to end: outputs, bitwise-identical resume, Ctrl-C checkpoint, and a
-//! diverging run stopped with step, time and particle after writing the last good state.
+//! diverging run stopped with step, time and particle after writing the last good state; and
+//! `sphmoments bench solver`'s table and its refusal of zero steps or repetitions.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -283,4 +284,44 @@ fn busy_wait_off_gives_the_same_bits() {
             );
         }
     }
+}
+
+#[test]
+fn bench_solver_prints_one_row_per_resolution_and_rejects_zero_counts() {
+    let o = bin()
+        .args(["bench", "solver", "--resolution", "12,16"])
+        .args(["--steps", "4", "--repeat", "2"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout).unwrap();
+    for resolution in ["12", "16"] {
+        let row: Vec<&str> = text
+            .lines()
+            .find(|l| l.starts_with(&format!("| {resolution} | ")))
+            .unwrap_or_else(|| panic!("no row for H/dx = {resolution} in\n{text}"))
+            .split('|')
+            .map(str::trim)
+            .collect();
+        // | H/dx | particles | steps | particle-steps/s | ... | step / traversal baseline |
+        let particles: f64 = row[2].parse().unwrap();
+        assert_eq!(row[3], "4", "timed steps");
+        let rate: f64 = row[4].parse().unwrap();
+        assert!(rate.is_finite() && rate > 0.0, "particle-steps/s {rate}");
+        assert!(particles > 0.0);
+        let over_baseline: f64 = row[row.len() - 2].parse().unwrap();
+        assert!(over_baseline.is_finite() && over_baseline > 0.0);
+    }
+    for bad in [["--steps", "0"], ["--repeat", "0"]] {
+        let o = bin()
+            .args(["bench", "solver", "--resolution", "12"])
+            .args(bad)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{bad:?} must be refused");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains("0 is not in 1.."), "{bad:?}: {err}");
+    }
+    let e = sphmoments::solver::bench::solver_benchmark(12.0, 4, 0).unwrap_err();
+    assert!(e.to_string().contains("at least one"), "{e}");
 }

@@ -24,8 +24,8 @@ enum What {
         #[arg(long, default_value = "wendland-c2", value_parser = super::parse_kernel)]
         kernel: KernelKind,
         /// Repetitions; the best time of each phase is reported.
-        #[arg(long, default_value_t = 3)]
-        repeat: usize,
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..))]
+        repeat: u64,
     },
     /// WCSPH steps of the Colagrossi dam break: particle-steps/s (walls counted), time split.
     Solver {
@@ -33,8 +33,12 @@ enum What {
         #[arg(long, default_value = "50,100", value_delimiter = ',')]
         resolution: Vec<f64>,
         /// Steps timed per resolution (after one warm-up step).
-        #[arg(long, default_value_t = 200)]
+        #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u64).range(1..))]
         steps: u64,
+        /// Repetitions of the timed steps, each from a fresh set-up; the fastest is reported (the
+        /// adaptivity rows run once).
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..))]
+        repeat: u64,
     },
 }
 
@@ -51,8 +55,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             let mut rows = Vec::new();
             for &n in &n {
                 let b = match dim {
-                    2 => moments_benchmark::<2>(n, kernel, repeat)?,
-                    _ => moments_benchmark::<3>(n, kernel, repeat)?,
+                    2 => moments_benchmark::<2>(n, kernel, repeat as usize)?,
+                    _ => moments_benchmark::<3>(n, kernel, repeat as usize)?,
                 };
                 println!("{}", row(&b));
                 rows.push(b);
@@ -64,11 +68,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 println!("log-log slope of time vs N: {slope:.3} (1 = linear)");
             }
         }
-        What::Solver { resolution, steps } => {
+        What::Solver {
+            resolution,
+            steps,
+            repeat,
+        } => {
             println!("threads: {}", rayon::current_num_threads());
             println!("{}", crate::solver::bench::table_header());
             for &r in &resolution {
-                let b = crate::solver::bench::solver_benchmark(r, steps)?;
+                let b = crate::solver::bench::solver_benchmark(r, steps, repeat as usize)?;
                 println!("{}", crate::solver::bench::table_row(&b));
             }
             println!();

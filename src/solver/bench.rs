@@ -58,9 +58,26 @@ impl SolverBench {
     }
 }
 
-/// Run `steps` steps of the Colagrossi case at H/dx = `resolution` (after one warm-up step).
-pub fn solver_benchmark(resolution: f64, steps: u64) -> Result<SolverBench, Error> {
-    super::in_pool(|| solver_benchmark_in_pool(resolution, steps))
+/// Run `steps` steps of the Colagrossi case at H/dx = `resolution` (after one warm-up step),
+/// `repeat` times from the same initial state; the repetition with the shortest wall time is
+/// reported (with its own split into phases). Every repetition does the same computation, bit
+/// for bit. `steps` and `repeat` must be at least 1.
+pub fn solver_benchmark(resolution: f64, steps: u64, repeat: usize) -> Result<SolverBench, Error> {
+    if steps == 0 || repeat == 0 {
+        return Err(Error::InvalidInput(format!(
+            "bench solver needs at least one step and one repetition (got steps = {steps}, repeat = {repeat})"
+        )));
+    }
+    super::in_pool(|| {
+        let mut best: Option<SolverBench> = None;
+        for _ in 0..repeat {
+            let b = solver_benchmark_in_pool(resolution, steps)?;
+            if best.as_ref().is_none_or(|x| b.t_total < x.t_total) {
+                best = Some(b);
+            }
+        }
+        Ok(best.expect("repeat >= 1"))
+    })
 }
 
 fn solver_benchmark_in_pool(resolution: f64, steps: u64) -> Result<SolverBench, Error> {
