@@ -45,19 +45,9 @@ fn generate(dir: &Path, args: &[&str]) {
     ok(&serial(&[&["generate"], args].concat(), dir), "generate");
 }
 
-/// A `.npz` with the zip entries' modification times blanked (they record the minute written).
+/// A file's bytes (`.npz` entries carry a fixed time, so those compare byte for byte too).
 fn bytes(path: &Path) -> Vec<u8> {
-    let mut b = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    if path.extension().is_some_and(|e| e == "npz") {
-        for i in 0..b.len().saturating_sub(16) {
-            match &b[i..i + 4] {
-                b"PK\x03\x04" => b[i + 10..i + 14].fill(0),
-                b"PK\x01\x02" => b[i + 12..i + 16].fill(0),
-                _ => {}
-            }
-        }
-    }
-    b
+    std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 /// The command `args` writing `-o out.EXT` gives the serial file's bytes for P = 1…4.
