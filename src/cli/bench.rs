@@ -24,8 +24,8 @@ enum What {
         #[arg(long, default_value = "wendland-c2", value_parser = super::parse_kernel)]
         kernel: KernelKind,
         /// Repetitions; the best time of each phase is reported.
-        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..))]
-        repeat: u64,
+        #[arg(long, default_value_t = 3, value_parser = at_least_one())]
+        repeat: usize,
     },
     /// WCSPH steps of the Colagrossi dam break: particle-steps/s (walls counted), time split.
     Solver {
@@ -37,8 +37,8 @@ enum What {
         steps: u64,
         /// Repetitions of the timed steps, each from a fresh set-up; the fastest is reported (the
         /// adaptivity rows run once).
-        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..))]
-        repeat: u64,
+        #[arg(long, default_value_t = 3, value_parser = at_least_one())]
+        repeat: usize,
     },
 }
 
@@ -55,8 +55,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             let mut rows = Vec::new();
             for &n in &n {
                 let b = match dim {
-                    2 => moments_benchmark::<2>(n, kernel, repeat as usize)?,
-                    _ => moments_benchmark::<3>(n, kernel, repeat as usize)?,
+                    2 => moments_benchmark::<2>(n, kernel, repeat)?,
+                    _ => moments_benchmark::<3>(n, kernel, repeat)?,
                 };
                 println!("{}", row(&b));
                 rows.push(b);
@@ -76,7 +76,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             println!("threads: {}", rayon::current_num_threads());
             println!("{}", crate::solver::bench::table_header());
             for &r in &resolution {
-                let b = crate::solver::bench::solver_benchmark(r, steps, repeat as usize)?;
+                let b = crate::solver::bench::solver_benchmark(r, steps, repeat)?;
                 println!("{}", crate::solver::bench::table_row(&b));
             }
             println!();
@@ -91,6 +91,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// A count of at least 1 (`--repeat`), refused by clap otherwise.
+fn at_least_one() -> clap::builder::RangedU64ValueParser<usize> {
+    clap::builder::RangedU64ValueParser::<usize>::new().range(1..)
 }
 
 fn header() -> String {
