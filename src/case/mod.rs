@@ -26,6 +26,7 @@
 //! artificial_viscosity = 0.1            # Monaghan α
 //! cfl = 1.0                             # factor on the time-step limits
 //! max_density_deviation = 0.3           # stop when |ρ/ρ₀ − 1| exceeds it
+//! max_excluded_fraction = 0.01          # stop when the fluid mass that left the tank exceeds it
 //! [output]
 //! end_time = 1.978                      # s
 //! output_interval = 0.0989              # s between snapshots
@@ -159,6 +160,9 @@ pub struct NumericsSpec {
     pub cfl: f64,
     /// Stop when |ρ/ρ₀ − 1| exceeds it (0.3; weakly compressible flow stays near 0.01).
     pub max_density_deviation: f64,
+    /// Stop when the fluid mass excluded from the run (particles that left the tank or ended
+    /// inside a wall) exceeds this fraction of the fluid mass at t = 0 (0.01).
+    pub max_excluded_fraction: f64,
 }
 
 impl Default for NumericsSpec {
@@ -168,6 +172,7 @@ impl Default for NumericsSpec {
             artificial_viscosity: 0.1,
             cfl: 1.0,
             max_density_deviation: 0.3,
+            max_excluded_fraction: 0.01,
         }
     }
 }
@@ -358,6 +363,12 @@ impl Case {
         nonneg("numerics.artificial_viscosity", n.artificial_viscosity)?;
         positive("numerics.cfl", n.cfl)?;
         positive("numerics.max_density_deviation", n.max_density_deviation)?;
+        if !(n.max_excluded_fraction >= 0.0 && n.max_excluded_fraction <= 1.0) {
+            return Err(format!(
+                "`numerics.max_excluded_fraction` must lie in [0, 1], got {}",
+                n.max_excluded_fraction
+            ));
+        }
         positive("output.end_time", f.output.end_time)?;
         positive("output.output_interval", f.output.output_interval)?;
         positive("output.probe_interval", f.output.probe_interval)?;

@@ -57,6 +57,30 @@ pub struct Totals {
     pub mass_start: f64,
     /// Fluid linear momentum at t = 0 (kg m/s per m^{3−D}), D values.
     pub momentum_start: Vec<f64>,
+    /// Fluid particles excluded from the run so far (left the tank or ended inside a wall).
+    pub excluded: Vec<Excluded>,
+}
+
+/// A fluid particle excluded from the run (`summary.json`, `excluded_particles`).
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Excluded {
+    /// Particle id.
+    pub id: u32,
+    /// Time of the exclusion (s).
+    pub time: f64,
+    /// Position when excluded (m), D values.
+    pub position: Vec<f64>,
+    /// Velocity when excluded (m/s), D values.
+    pub velocity: Vec<f64>,
+    /// Mass (kg per m^{3−D}).
+    pub mass: f64,
+}
+
+impl Totals {
+    /// Σ of the excluded particles' masses in the order of exclusion (kg per m^{3−D}).
+    pub fn excluded_mass(&self) -> f64 {
+        self.excluded.iter().fold(0.0, |s, e| s + e.mass)
+    }
 }
 
 fn put_f64s(w: &mut impl Write, v: impl Iterator<Item = f64> + Clone) -> std::io::Result<()> {
@@ -142,6 +166,14 @@ impl<const D: usize> Checkpoint<D> {
             }
             put_f64s(w, [t.mass_start].into_iter())?;
             put_f64s(w, t.momentum_start.iter().copied())?;
+            // trailer (absent in files of earlier versions: nothing excluded or corrected)
+            w.write_all(&(t.excluded.len() as u64).to_le_bytes())?;
+            for e in &t.excluded {
+                w.write_all(&u64::from(e.id).to_le_bytes())?;
+                put_f64s(w, [e.time, e.mass].into_iter())?;
+                put_f64s(w, e.position.iter().copied())?;
+                put_f64s(w, e.velocity.iter().copied())?;
+            }
             Ok(())
         })
     }
@@ -276,6 +308,31 @@ impl<const D: usize> Checkpoint<D> {
             .and_then(|v| v.first().copied())
             .ok_or_else(|| bad("totals"))?;
         totals.momentum_start = r.f64s().ok_or_else(|| bad("totals"))?;
+        if r.at < r.b.len() {
+            let n = r.u64().ok_or_else(|| bad("excluded"))?;
+            for _ in 0..n {
+                let id = r.u64().and_then(|i| u32::try_from(i).ok());
+                let tm = r.f64s().filter(|v| v.len() == 2);
+                let (Some(id), Some(tm)) = (id, tm) else {
+                    return Err(bad("excluded"));
+                };
+                let position = r.f64s().filter(|v| v.len() == D);
+                let velocity = r.f64s().filter(|v| v.len() == D);
+                let (Some(position), Some(velocity)) = (position, velocity) else {
+                    return Err(bad("excluded"));
+                };
+                totals.excluded.push(Excluded {
+                    id,
+                    time: tm[0],
+                    position,
+                    velocity,
+                    mass: tm[1],
+                });
+            }
+        }
+        if r.at != r.b.len() {
+            return Err(bad("trailing bytes"));
+        }
         Ok(Self {
             case_toml,
             time,

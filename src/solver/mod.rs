@@ -38,6 +38,7 @@ pub mod particles;
 pub mod probes;
 pub mod setup;
 pub mod summary;
+pub mod tank;
 pub mod time_step;
 pub mod verlet;
 
@@ -85,6 +86,10 @@ pub struct Params<const D: usize> {
     pub cfl: f64,
     /// A run stops when some |ρ/ρ₀ − 1| exceeds this (dimensionless).
     pub max_density_deviation: f64,
+    /// The tank's walls: their normals for the wall's acoustic dissipation
+    /// ([`momentum::wall_dissipation`]) and the exclusion of fluid particles that leave the tank
+    /// or end inside a wall ([`Solver::exclude_lost`]); `None`: neither.
+    pub tank: Option<tank::TankWalls<D>>,
 }
 
 impl<const D: usize> Params<D> {
@@ -180,6 +185,21 @@ pub fn busy_wait_enabled() -> bool {
     })
 }
 
+/// A fluid particle excluded from the run ([`Solver::exclude_lost`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LostParticle<const D: usize> {
+    /// Particle id.
+    pub id: u32,
+    /// Time of the exclusion (s).
+    pub time: f64,
+    /// Position (m) when excluded.
+    pub position: [f64; D],
+    /// Velocity (m/s) when excluded.
+    pub velocity: [f64; D],
+    /// Mass (kg per m^{3−D}).
+    pub mass: f64,
+}
+
 /// Wall-clock time spent per phase (s).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Timings {
@@ -228,6 +248,9 @@ pub struct Solver<const D: usize> {
     maxima: Option<(f64, f64)>,
     /// Smallest and largest support radius of the particles (m).
     h_range: (f64, f64),
+    /// Unit normal of each wall particle into the tank (zero on fluid rows; empty without
+    /// [`Params::tank`]), in the current particle order.
+    wall_normal: Vec<[f64; D]>,
 }
 
 impl<const D: usize> Solver<D> {
@@ -269,6 +292,7 @@ impl<const D: usize> Solver<D> {
             walls: Vec::new(),
             maxima: None,
             h_range: (0.0, 0.0),
+            wall_normal: Vec::new(),
         };
         s.refresh()?;
         Ok(s)
@@ -332,6 +356,17 @@ impl<const D: usize> Solver<D> {
         self.verlet
             .rebuild(&cells, &self.particles.is_wall, support, skin);
         self.rebuilds += 1;
+        if let Some(tank) = self.params.tank {
+            let p = &self.particles;
+            self.wall_normal.clear();
+            self.wall_normal.extend((0..p.len()).map(|a| {
+                if p.is_wall[a] {
+                    tank.inward_normal(&p.position[a])
+                } else {
+                    [0.0; D]
+                }
+            }));
+        }
         Ok(())
     }
 
@@ -506,6 +541,8 @@ impl<const D: usize> Solver<D> {
             base_support: prm.support_radius,
             mixed,
             wall: prm.wall,
+            wall_normal: &self.wall_normal,
+            sound_speed: prm.eos.speed_of_sound,
         };
         acc.run(
             &self.verlet,
@@ -544,6 +581,39 @@ impl<const D: usize> Solver<D> {
             }
         }
         Ok(cells)
+    }
+
+    /// Remove the fluid particles that have left the tank (beyond its walls' outer faces or
+    /// below the floor) or lie inside a wall ([`tank::TankWalls::is_in_wall`]: among the wall
+    /// particles), with their accelerations, and return them (in id
+    /// order). Nothing is removed without [`Params::tank`]. After a removal the cell order and
+    /// the pairs are rebuilt ([`Solver::refresh`]).
+    pub fn exclude_lost(&mut self) -> Result<Vec<LostParticle<D>>, Error> {
+        let Some(tank) = self.params.tank else {
+            return Ok(Vec::new());
+        };
+        let p = &self.particles;
+        let lost = |a: usize| {
+            !p.is_wall[a] && (tank.is_outside(&p.position[a]) || tank.is_in_wall(&p.position[a]))
+        };
+        if !(0..p.len()).any(lost) {
+            return Ok(Vec::new());
+        }
+        let keep: Vec<bool> = (0..p.len()).map(|a| !lost(a)).collect();
+        let mut out: Vec<LostParticle<D>> = (0..p.len())
+            .filter(|&a| !keep[a])
+            .map(|a| LostParticle {
+                id: p.id[a],
+                time: self.time,
+                position: p.position[a],
+                velocity: p.velocity[a],
+                mass: p.mass[a],
+            })
+            .collect();
+        out.sort_unstable_by_key(|l| l.id);
+        self.retain(&keep);
+        self.refresh()?;
+        Ok(out)
     }
 
     /// The error that stops the run at fluid particle `a`, which has a NaN or a density

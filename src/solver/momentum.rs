@@ -111,7 +111,8 @@ impl<const D: usize> KernelVisitor<D> for Pack<'_, '_, D> {
                         WallCondition::NoSlip => state.velocity.map(|v| -v),
                         _ => [0.0; D],
                     };
-                    (state.density, state.pressure, v)
+                    // a wall pushes, never pulls: p_w⁺ = max(p_w, 0) in the pressure term
+                    (state.density, state.pressure.max(0.0), v)
                 } else {
                     *state = WallState::default();
                     (p.density[a], p.pressure[a], p.velocity[a])
@@ -149,6 +150,27 @@ pub struct Acceleration<'a, const D: usize> {
     pub mixed: bool,
     /// Wall velocity condition.
     pub wall: WallCondition,
+    /// Unit normal of each wall particle into the fluid (zero on fluid rows), for the
+    /// wall's acoustic dissipation; empty: none.
+    pub wall_normal: &'a [[f64; D]],
+    /// Speed of sound c₀ (m/s), for the wall's acoustic dissipation.
+    pub sound_speed: f64,
+}
+
+/// The wall's acoustic pressure against a fluid particle approaching it at normal speed
+/// u_n (m/s): Δp = ρ_a c₀ u_n min(6 u_n / c₀, 1) for u_n > 0, else 0 (Pa). It is the
+/// dissipative part of the Riemann-solver pressure p* between the particle and its mirror image
+/// behind the wall (relative normal speed 2u_n), with the low-dissipation limiter of Zhang, Hu &
+/// Adams (2017, J. Comput. Phys. 335:605–620), as SPHinXsys applies it at walls: quadratic in
+/// u_n for slow approach, the acoustic impedance ρc₀u_n for fast impact, nothing for tangential
+/// motion or motion away from the wall.
+#[inline(always)]
+pub fn wall_dissipation(rho_a: f64, sound_speed: f64, u_n: f64) -> f64 {
+    if u_n > 0.0 {
+        rho_a * sound_speed * u_n * (6.0 * u_n / sound_speed).min(1.0)
+    } else {
+        0.0
+    }
 }
 
 impl<const D: usize> PairLoop<D> for Acceleration<'_, D> {
@@ -192,6 +214,8 @@ impl<const D: usize> Acceleration<'_, D> {
         }
         let me = &self.neighbors[a];
         let (rho_a, v_a, p_a) = (me.rho, me.v, me.pressure_term);
+        // against a wall: p_a⁺/ρ_a² (with p_w⁺, so that a wall never pulls a fluid particle)
+        let p_a_wall = p_a.max(0.0);
         let mut gradient = GradientSums::<D>::default();
         let eta2 = 0.01 * self.smoothing_length * self.smoothing_length;
         let no_slip = self.wall == WallCondition::NoSlip;
@@ -205,7 +229,15 @@ impl<const D: usize> Acceleration<'_, D> {
             }
             let r2: f64 = r_ab.iter().map(|x| x * x).sum();
             let rho_b = n.rho;
-            let mut coef = p_a + n.pressure_term;
+            let mut coef = if n.wall { p_a_wall } else { p_a } + n.pressure_term;
+            if n.wall && !self.wall_normal.is_empty() {
+                let nw = &self.wall_normal[b];
+                let mut vn = 0.0;
+                for d in 0..D {
+                    vn += v_a[d] * nw[d];
+                }
+                coef += wall_dissipation(rho_a, self.sound_speed, -vn) / (rho_b * rho_b);
+            }
             if !n.wall {
                 gradient.add(r_ab, s, (rho_b - rho_a) * n.volume, n.volume);
             }

@@ -37,6 +37,15 @@ impl<const D: usize> Geometry<D> {
             .map(|l| (l / self.spacing).round().max(1.0) as usize)
     }
 
+    /// The tank's walls (inner size rounded to whole cells, thickness = layers × dx).
+    pub fn walls(&self) -> super::tank::TankWalls<D> {
+        super::tank::TankWalls {
+            size: self.tank_size(),
+            thickness: self.wall_layers as f64 * self.spacing,
+            spacing: self.spacing,
+        }
+    }
+
     /// Tank size after rounding to whole cells (m).
     pub fn tank_size(&self) -> [f64; D] {
         self.tank_cells().map(|n| n as f64 * self.spacing)
@@ -151,6 +160,7 @@ pub fn params<const D: usize>(case: &Case) -> Params<D> {
         wall: f.geometry.walls,
         cfl: f.numerics.cfl,
         max_density_deviation: f.numerics.max_density_deviation,
+        tank: Some(geometry::<D>(case).walls()),
     }
 }
 

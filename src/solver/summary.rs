@@ -74,6 +74,13 @@ pub struct RunSummary {
     pub momentum: [Vec<f64>; 2],
     /// Fluid particles outside the tank's bounding box (walls extended to infinity upward).
     pub particles_outside: usize,
+    /// Fluid particles excluded since t = 0: they left the tank (beyond a wall's outer face or
+    /// below the floor) or ended inside a wall, and were removed from the run.
+    pub excluded: usize,
+    /// Their mass (kg per m^{3−D}): `mass[0]` = `mass[1]` + `excluded_mass` up to rounding.
+    pub excluded_mass: f64,
+    /// Each excluded particle: id, time, position, velocity, mass.
+    pub excluded_particles: Vec<super::checkpoint::Excluded>,
     /// Why the run failed (status `failed`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub failure: Option<String>,
