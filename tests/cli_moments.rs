@@ -1,5 +1,5 @@
 //! `sphmoments moments` and `sphmoments kernels` through the real binary: good input gives the
-//! DESIGN.md §3 columns; every kind of bad input gives a one-line error naming file, line and
+//! docs/conventions.md § 6 columns; every kind of bad input gives a one-line error naming file, line and
 //! column, exit code 2, no panic and no output file.
 
 use std::path::{Path, PathBuf};

@@ -167,7 +167,7 @@ fn continuum_gradient_identities() {
 
 #[test]
 fn truncated_gaussian_deficit_matches_closed_form() {
-    // 1 − α_d e^{−a} |B_d|, with the 2D value 0.99889 quoted in DESIGN.md §1.
+    // 1 − α_d e^{−a} |B_d|, with the 2D value 0.99889 in docs/conventions.md § 4.
     let g = KernelKind::Gaussian;
     for d in 1..=3 {
         let closed = 1.0 - g.alpha(d) * (-GAUSSIAN_A).exp() * ball_volume(d);
@@ -230,7 +230,7 @@ fn compact_support() {
 
 #[test]
 fn second_moments_match_exact_rationals() {
-    // c_K = d / μ̂₂ in closed form (PHYSICS.md §2, column c_moment)
+    // c_K = d / μ̂₂ in closed form (docs/conventions.md § 2)
     let exact: &[(KernelKind, [f64; 3])] = &[
         (KernelKind::WendlandC2, [14.0, 72.0 / 5.0, 15.0]),
         (
@@ -240,6 +240,10 @@ fn second_moments_match_exact_rationals() {
         (KernelKind::WendlandC6, [91.0 / 4.0, 70.0 / 3.0, 24.0]),
         (KernelKind::Poly6, [9.0, 10.0, 11.0]),
         (KernelKind::CubicSpline, [12.0, 392.0 / 31.0, 40.0 / 3.0]),
+        (
+            KernelKind::QuinticSpline,
+            [18.0, 51624.0 / 2771.0, 135.0 / 7.0],
+        ),
     ];
     for (kind, c) in exact {
         for d in 1..=3 {
@@ -252,11 +256,9 @@ fn second_moments_match_exact_rationals() {
             );
         }
     }
-    // Quintic and Gaussian: quoted to 4–5 digits in PHYSICS.md §2
-    let quoted: &[(KernelKind, [f64; 3], f64)] = &[
-        (KernelKind::QuinticSpline, [18.000, 18.630, 19.286], 1e-3),
-        (KernelKind::Gaussian, [18.0075, 18.0200, 18.0453], 1e-4),
-    ];
+    // Gaussian: the decimals of docs/conventions.md § 2 (closed form with erf)
+    let quoted: &[(KernelKind, [f64; 3], f64)] =
+        &[(KernelKind::Gaussian, [18.00752, 18.02002, 18.04525], 1e-5)];
     for (kind, c, tol) in quoted {
         for d in 1..=3 {
             assert!(
@@ -286,7 +288,7 @@ fn second_moments_match_exact_rationals() {
 
 #[test]
 fn alpha_closed_forms_match_reference_table() {
-    // PHYSICS.md §1.1 (decimal values, verified there by sympy)
+    // docs/conventions.md § 2 (decimal values of the closed forms)
     let table: &[(KernelKind, f64, f64)] = &[
         (KernelKind::WendlandC2, 2.228169203, 3.342253805),
         (KernelKind::WendlandC4, 2.864788976, 4.923856052),

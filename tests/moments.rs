@@ -1,4 +1,4 @@
-//! The moments matrix (paper Eq. 3, DESIGN.md §2) against mathematics: lattice interiors give the
+//! The moments matrix (paper Eq. 3, docs/conventions.md § 5) against mathematics: lattice interiors give the
 //! identity, a flat free surface gives the continuum half-space values, a brute-force
 //! re-implementation of the formulas agrees, and the matrix transforms correctly.
 
@@ -136,7 +136,7 @@ fn sum_r_vanishes_for_symmetric_neighbourhoods() {
     assert!(d3.sum_r[closest(&cb, [0.0; 3])] < 1e-14);
 }
 
-/// Direct re-implementation of DESIGN.md §2 over a brute-force neighbour loop.
+/// Direct re-implementation of docs/conventions.md § 5 over a brute-force neighbour loop.
 fn reference<const D: usize>(
     pos: &[[f64; D]],
     vol: &[f64],
@@ -402,7 +402,7 @@ fn compute_into_reuses_buffers_without_changing_results() {
     assert_eq!(reused, fresh);
 }
 
-/// Brute-force DESIGN.md §2 with a support radius per particle: pair kernel W(r, (h_a + h_b)/2),
+/// Brute-force docs/conventions.md § 5 with a support radius per particle: pair kernel W(r, (h_a + h_b)/2),
 /// self term V_a W(0, h_a).
 fn reference_variable<const D: usize>(
     pos: &[[f64; D]],

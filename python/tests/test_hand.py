@@ -1,4 +1,4 @@
-"""Three particles computed by hand in NumPy from the kernel formula (DESIGN.md §1–2)."""
+"""Three particles computed by hand in NumPy from the kernel formula (docs/conventions.md § 1, § 5)."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 //! The `sphmoments` command line: parses arguments (clap) and calls the library.
 //!
-//! Exit codes (DESIGN.md §4): 0 success, 2 bad input or usage, 1 internal failure.
+//! Exit codes (docs/conventions.md § 6): 0 success, 2 bad input or usage, 1 internal failure.
 
 mod bench;
 mod classify;

@@ -1,6 +1,6 @@
 //! Free-surface detection of Marrone et al. (2010), "Fast free-surface detection and level-set
-//! function definition in SPH solvers", J. Comput. Phys. 229:3652–3663 (algorithm as collected in
-//! PHYSICS.md §3).
+//! function definition in SPH solvers", J. Comput. Phys. 229:3652–3663 (the algorithm as
+//! reconstructed from public implementations, docs/criterion.md § The method, precisely).
 //!
 //! 1. λ_a = smallest eigenvalue of B_a⁻¹ = −Σ_b V_b r_ab ⊗ ∇_a W_ab (the lower-right block of M,
 //!    `Diagnostics::lambda_min`); λ ≈ 1 in the bulk, ≈ ½ at a flat surface, → 0 when isolated.

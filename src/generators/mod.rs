@@ -119,7 +119,7 @@ impl<const D: usize> ParticleSet<D> {
         }
     }
 
-    /// The set as a table: `x,y[,z],volume,spacing[,boundary_distance]` (DESIGN.md §3).
+    /// The set as a table: `x,y[,z],volume,spacing[,boundary_distance]` (docs/conventions.md § 6).
     pub fn to_table(&self) -> Table {
         let mut t = Table::default();
         for (k, name) in ["x", "y", "z"].iter().enumerate().take(D) {

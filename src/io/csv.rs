@@ -1,4 +1,4 @@
-//! CSV particle files (DESIGN.md §3).
+//! CSV particle files (docs/conventions.md § 6, docs/io.md).
 //!
 //! Input: a header line, then one row per particle; columns `x,y` (2D) or `x,y,z` (3D),
 //! optionally `volume`, or `mass` and `density`; any other column is carried through as text.

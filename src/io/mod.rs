@@ -1,7 +1,7 @@
 //! Particle files: tables of named columns, read from and written to disk.
 //!
 //! Every write goes to a temporary file in the target directory that is renamed into place, so
-//! an interrupted run never leaves a half-written file (DESIGN.md §3).
+//! an interrupted run never leaves a half-written file (docs/conventions.md § 6).
 //!
 //! Formats follow the file extension ([`read_particles`], [`write_view`]): CSV (`.csv`), VTK XML
 //! (`.vtu`, `.vtp` in; `.vtu` out), legacy VTK (`.vtk` in) and NumPy (`.npz` out).

@@ -1,4 +1,4 @@
-//! SPH kernels in the support-radius-h convention (paper Eq. 5–6, DESIGN.md §1).
+//! SPH kernels in the support-radius-h convention (paper Eq. 5–6, docs/conventions.md § 1).
 //!
 //! `W(r, h) = α_d / h^d · f(ζ)`, ζ = r/h, W = 0 for ζ ≥ 1, and
 //! `∇_a W_ab = (dW/dr) · r_ab / r` with r_ab = r_a − r_b (0 at r = 0).
@@ -25,7 +25,7 @@ pub use shapes::{GAUSSIAN_A, Shape, StaticShape};
 use crate::error::Error;
 use std::f64::consts::PI;
 
-/// The seven kernels of DESIGN.md §1 (CLI names in [`KernelKind::name`]).
+/// The seven kernels of docs/conventions.md § 2 (CLI names in [`KernelKind::name`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum KernelKind {
     /// Wendland C2, f = (1−ζ)⁴(1+4ζ) (Wendland 1995; the paper's main kernel, Eq. 5).
@@ -87,7 +87,7 @@ impl KernelKind {
         Self::ALL.map(|k| k.name()).join(", ")
     }
 
-    /// Closed-form normalisation α_d with ∫ W dV = 1 (DESIGN.md §1, PHYSICS.md §1.1–1.2).
+    /// Closed-form normalisation α_d with ∫ W dV = 1 (docs/conventions.md § 2).
     /// Dimension `dim` ∈ {1, 2, 3}; panics otherwise (programmer error).
     pub fn alpha(self, dim: usize) -> f64 {
         assert!((1..=3).contains(&dim), "dimension must be 1, 2 or 3");
@@ -269,7 +269,7 @@ impl<const D: usize> Kernel<D> {
         }
     }
 
-    /// Consistency factor c = c_K / h² (1/length²) of the cheap matrix (DESIGN.md §2).
+    /// Consistency factor c = c_K / h² (1/length²) of the cheap matrix (docs/conventions.md § 3).
     pub fn consistency_factor(&self) -> f64 {
         self.kind.c_k(D) * self.inv_h * self.inv_h
     }

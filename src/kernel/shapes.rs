@@ -1,7 +1,8 @@
 //! Kernel shape functions f(ζ) and their derivatives f′(ζ) on the support 0 ≤ ζ < 1.
 //!
 //! Every kernel is `W(r, h) = α_d / h^d · f(ζ)` with ζ = r/h and support radius h
-//! (paper Eq. 5 and DESIGN.md §1). The formulas here are the table of DESIGN.md §1;
+//! (paper Eq. 5; docs/conventions.md § 1). The formulas here are the table of
+//! docs/conventions.md § 2;
 //! their normalisations are in [`super::KernelKind::alpha`].
 
 use super::KernelKind;
@@ -65,7 +66,7 @@ impl KernelKind {
     /// Derivative f′(ζ) = df/dζ for 0 ≤ ζ < 1 and 0 for ζ ≥ 1 (dimensionless).
     ///
     /// The truncated Gaussian's jump at ζ = 1 is not a derivative term here: f′ is the classical
-    /// derivative inside the support (see DESIGN.md §1 on the resulting moment deficit).
+    /// derivative inside the support (see docs/conventions.md § 4 on the resulting moment deficit).
     #[inline(always)]
     pub fn shape_derivative(self, z: f64) -> f64 {
         if z >= 1.0 {

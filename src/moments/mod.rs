@@ -1,7 +1,7 @@
 //! The SPH interpolation moments matrix and the paper's per-particle diagnostics.
 //!
 //! For particle a with neighbours b (|r_ab| < h, **b = a included**), V_b = m_b/ρ_b and
-//! r_ab = r_a − r_b (paper Eq. 3, DESIGN.md §2; indices 0-based, i, j ∈ 0..d):
+//! r_ab = r_a − r_b (paper Eq. 3, docs/conventions.md § 5; indices 0-based, i, j ∈ 0..d):
 //!
 //! ```text
 //! M[0][0]     =  Σ_b V_b W_ab                 (Shepard sum)
@@ -52,7 +52,7 @@ use crate::kernel::{Kernel, KernelVisitor, Shape, TypedKernel};
 use crate::neighbors::CellList;
 use rayon::prelude::*;
 
-/// Per-particle diagnostics of a particle set, in input order (DESIGN.md §2).
+/// Per-particle diagnostics of a particle set, in input order (docs/conventions.md § 5–6).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Diagnostics {
     /// Spatial dimension d.
@@ -123,7 +123,7 @@ impl Diagnostics {
         }
     }
 
-    /// Names of the moments columns `m00, m01, …` in DESIGN.md §3 order.
+    /// Names of the moments columns `m00, m01, …` in row-major order (docs/conventions.md § 5).
     pub fn matrix_column_names(&self) -> Vec<String> {
         let n = self.side();
         (0..n * n).map(|k| format!("m{}{}", k / n, k % n)).collect()

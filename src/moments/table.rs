@@ -1,4 +1,4 @@
-//! The moments columns of DESIGN.md §3 as a [`Table`].
+//! The moments columns of docs/conventions.md § 6 as a [`Table`].
 
 use super::Diagnostics;
 use crate::io::view::component;
