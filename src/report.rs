@@ -1,5 +1,5 @@
 //! Report sections: each part of the project (kernels, study, criterion, solver) contributes a
-//! [`Section`] of Markdown text and figures to the `reproduce` report, written by [`write`] as
+//! [`Section`] of Markdown text and figures to the `reproduce` report, written by [`write()`] as
 //! `report.md` (figures linked) and a self-contained `report.html` (figures embedded as base64
 //! PNG, readable in a browser without the rest of the directory).
 

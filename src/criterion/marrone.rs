@@ -6,7 +6,7 @@
 //!    `Diagnostics::lambda_min`); λ ≈ 1 in the bulk, ≈ ½ at a flat surface, → 0 when isolated.
 //! 2. λ ≤ λ_iso (0.2): surface; λ_iso < λ ≤ λ_cand (0.75): candidate; else interior.
 //! 3. Normal of a candidate: ν = −B·Σ_b V_b ∇_a W_ab (B the inverse of the block, the sum the
-//!    column M[1+i][0]); n = ν/|ν| points out of the fluid (∇_a W_ab points from a to b).
+//!    column `M[1+i][0]`); n = ν/|ν| points out of the fluid (∇_a W_ab points from a to b).
 //! 4. Scan region with T = r_a + h_M n: a is **not** surface if some neighbour b has
 //!    |r_ba| ≥ √2 h_M and |r_b − T| < h_M, or |r_ba| < √2 h_M and |n·(r_b − T)| + |(r_b − T)_⊥| < h_M,
 //!    where (·)_⊥ is the part tangential to the surface (in 2D |τ·x|, in 3D the norm of the

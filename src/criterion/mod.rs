@@ -1,19 +1,19 @@
 //! The adaptivity criterion: which particles lie at a free surface, which are under-resolved,
 //! which have badly arranged neighbours, and so which to refine (paper Sec. III-C, III-D).
 //!
-//! Input: the per-particle [`Diagnostics`](crate::moments::Diagnostics) of a particle set, its
+//! Input: the per-particle [`Diagnostics`] of a particle set, its
 //! positions and the kernel support radius h (Marrone's scan region needs the positions). No
 //! solver type appears here, so any SPH code can call [`classify`].
 //!
 //! Two free-surface detectors:
-//! * **paper** ([`paper`]): the diagonal entries M[1+i][1+i] of the first-order block (the ones
+//! * **paper** ([`paper`]): the diagonal entries `M[1+i][1+i]` of the first-order block (the ones
 //!   "that take the distance into account", Sec. III-D) compared with their robust average over
 //!   the set; a truncated support removes the outer neighbours and lowers them;
 //! * **marrone** ([`marrone`]): Marrone et al. (2010), λ_min of the same block with the
 //!   thresholds 0.2 / 0.75 and the scan-region ("umbrella") test along the normal
 //!   n = −B·Σ_b V_b ∇W_ab / |…|.
 //!
-//! Then, with surface particles excluded (Sec. III-D): `low_resolution` from n_h and M[0][0],
+//! Then, with surface particles excluded (Sec. III-D): `low_resolution` from n_h and `M[0][0]`,
 //! `nonuniform` from ‖Σ r_ab‖, each against its robust average over the non-surface particles
 //! ([`RobustStat`]: median and 1.4826·MAD), and `refine = (low_resolution ∨ nonuniform) ∧ ¬surface`.
 //!
@@ -90,7 +90,7 @@ pub struct Params {
     /// Free-surface detector.
     pub surface_method: SurfaceMethod,
     /// Paper's method: a particle is surface when its first-order diagonal D_a = min_i
-    /// M[1+i][1+i] lies below (1 − `surface_drop`)·D_ref, D_ref the median over the bulk.
+    /// `M[1+i][1+i]` lies below (1 − `surface_drop`)·D_ref, D_ref the median over the bulk.
     pub surface_drop: f64,
     /// Paper's method: a surface particle must also be one-sided, imbalance e_a above this
     /// (0 disables the condition).
@@ -187,9 +187,9 @@ pub struct SurfaceResult {
 /// The statistics the criterion compared each particle with (over non-surface particles).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Statistics {
-    /// D = min_i M[1+i][1+i] (paper's surface reference, over the bulk of the first pass).
+    /// D = min_i `M[1+i][1+i]` (paper's surface reference, over the bulk of the first pass).
     pub diagonal: RobustStat,
-    /// M[0][0] (Shepard sum).
+    /// `M[0][0]` (Shepard sum).
     pub m00: RobustStat,
     /// n_h (as f64).
     pub n_h: RobustStat,

@@ -1,7 +1,7 @@
 //! The paper's criterion (Sec. III-C, III-D), made precise.
 //!
-//! * **Surface.** D_a = min_i M_a[1+i][1+i], the smallest diagonal entry of the first-order block
-//!   M[1+i][1+j] = −Σ_b V_b r_ab^j ∂_i W_ab (Eq. 3). With a full support D_a ≈ 1; a support cut by a
+//! * **Surface.** D_a = min_i `M_a[1+i][1+i]`, the smallest diagonal entry of the first-order block
+//!   `M[1+i][1+j]` = −Σ_b V_b r_ab^j ∂_i W_ab (Eq. 3). With a full support D_a ≈ 1; a support cut by a
 //!   plane through the particle removes the half of every diagonal entry (the integrand r_i² W'/r
 //!   is even), D_a ≈ ½. The reference D_ref is the median of D over the *bulk*: a first pass flags
 //!   D_a < (1 − t)·1 against the ideal value 1, the median is taken over the rest (the ideal 1
@@ -11,7 +11,7 @@
 //!   coarse but symmetric neighbourhood, whose D is low too (the paper combines the diagonal
 //!   with ‖Σ r_ab‖, Sec. III-D). An isolated particle (n_h = 0, D = 0) is surface.
 //!   Score: 1 − D_a/D_ref.
-//! * **Low resolution** (not judged for surface particles): n_h and M[0][0] against their bulk
+//! * **Low resolution** (not judged for surface particles): n_h and `M[0][0]` against their bulk
 //!   medians. Truncation lowers both together, a coarser spacing (with consistent volumes
 //!   V = m/ρ) lowers n_h only, so q_a = (n_h,a/n_h,ref)/(M00_a/M00_ref) separates them; flag
 //!   q_a < 1 − `resolution_drop`, score 1 − q_a.
@@ -28,7 +28,7 @@
 use super::{Local, Params, RobustStat, Scale, StatSource, SurfaceResult};
 use crate::moments::Diagnostics;
 
-/// D_a = min_i M_a[1+i][1+i] of every particle.
+/// D_a = min_i `M_a[1+i][1+i]` of every particle.
 pub fn min_diagonal(diag: &Diagnostics) -> Vec<f64> {
     (0..diag.len())
         .map(|a| {

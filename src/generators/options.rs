@@ -75,7 +75,7 @@ pub struct Options {
     pub two_resolution: Option<f64>,
     /// Free-surface cuts, applied in order.
     pub free_surface: Vec<FreeSurface>,
-    /// Sub-box X0,Y0[,Z0],X1,Y1[,Z1] (length) whose particles are rearranged at random.
+    /// Sub-box `X0,Y0[,Z0],X1,Y1[,Z1]` (length) whose particles are rearranged at random.
     pub perturb_region: Option<Vec<f64>>,
     /// Fraction of particles deleted at random (0 ≤ F < 1).
     pub remove_fraction: f64,

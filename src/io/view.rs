@@ -212,7 +212,7 @@ const CSV_ROWS_PER_PIECE: usize = 512;
 
 /// Write a view as CSV (header, one row per particle) to any writer.
 ///
-/// Rows are formatted in parallel, in pieces of [`CSV_ROWS_PER_PIECE`] rows, each into its own
+/// Rows are formatted in parallel, in pieces of `CSV_ROWS_PER_PIECE` rows, each into its own
 /// buffer; the pieces of one batch are written in order while the next batch is formatted, so
 /// the bytes are those of a row-by-row writer and only two batches of text are held at a time.
 pub fn write_csv_to(w: &mut (impl Write + Send), table: &TableView) -> std::io::Result<()> {

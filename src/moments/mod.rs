@@ -16,7 +16,7 @@
 //! * the cheap matrix (Eq. 13 with ∇W ≈ −c r W, c = c_K/h²):
 //!   `M_con = Σ_b V_b W_ab [[1, −r_abᵀ], [−c r_ab, c r_ab r_abᵀ]]`, `det_err_con = |det M_con − 1|`.
 //!
-//! The self term b = a contributes V_a W(0) to M[0][0] only. An isolated particle therefore has
+//! The self term b = a contributes V_a W(0) to `M[0][0]` only. An isolated particle therefore has
 //! M = diag(V_a W(0), 0, …, 0): det M = 0, det_err = 1, sum_r = 0, n_h = 0, lambda_min = 0.
 //!
 //! Each particle's sums run sequentially over its neighbours in the cell list's fixed order, so
@@ -94,7 +94,7 @@ impl Diagnostics {
         self.dim + 1
     }
 
-    /// Entry M[i][j] of particle a.
+    /// Entry `M[i][j]` of particle a.
     pub fn m(&self, a: usize, i: usize, j: usize) -> f64 {
         let n = self.side();
         self.m[a * n * n + i * n + j]

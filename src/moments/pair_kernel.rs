@@ -10,7 +10,7 @@ use crate::neighbors::CellList;
 /// Diagnostics with a support radius per particle (variable resolution, or another code's
 /// per-particle smoothing lengths): pair terms use the symmetric h_ab = (h_a + h_b)/2, so a
 /// pair counts when |r_ab| < h_ab; the self term is V_a W(0, h_a) and the cheap matrix uses
-/// c = c_K/h_a². With every h_a equal this is [`compute`] bit for bit.
+/// c = c_K/h_a². With every h_a equal this is [`super::compute`] bit for bit.
 ///
 /// `support` (length), one per particle, positive and finite.
 pub fn compute_variable<const D: usize>(

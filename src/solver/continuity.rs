@@ -187,7 +187,7 @@ pub fn kick_and_pack<const D: usize>(
 pub struct DensityRate<'a, const D: usize> {
     /// Particles (cell-sorted).
     pub particles: &'a Particles<D>,
-    /// The particles' [`RateNeighbor`] records ([`pack`], with ⟨∇ρ⟩ᴸ from
+    /// The particles' [`RateNeighbor`] records ([`kick_and_pack`], with ⟨∇ρ⟩ᴸ from
     /// [`DensityGradient`] or the momentum loop).
     pub neighbors: &'a [RateNeighbor<D>],
     /// δ h_s c₀ (m²/s): δ-SPH coefficient times the base smoothing length h_s = h₀/2 times the

@@ -1,5 +1,5 @@
 //! Figures and validation numbers of a run: surge front against Koshizuka & Oka (1996), wall
-//! pressure P1 against Buchner (2002), the paper's Fig. 5 (M[1][0] against M[0][1] with a fit)
+//! pressure P1 against Buchner (2002), the paper's Fig. 5 (`M[1][0]` against `M[0][1]` with a fit)
 //! and Fig. 6 (a snapshot with the particles marked for refinement and the surface particles).
 //!
 //! Experimental data are compiled in (copies of `cases/data/*.csv`, sources in their headers).
@@ -41,7 +41,7 @@ pub struct Validation {
     pub p1_plateau_mean: Option<f64>,
     /// Same, experiment (mean of the linear interpolant).
     pub p1_plateau_mean_experiment: Option<f64>,
-    /// Least-squares slope of M[1][0] against M[0][1] (1/m²), Fig. 5.
+    /// Least-squares slope of `M[1][0]` against `M[0][1]` (1/m²), Fig. 5.
     pub fig5_slope: Option<f64>,
     /// c_K / h² (1/m²), the slope predicted by ∇W ≈ −c r W.
     pub fig5_expected_slope: Option<f64>,

@@ -134,7 +134,7 @@ impl<const D: usize> KernelVisitor<D> for Pack<'_, '_, D> {
 pub struct Acceleration<'a, const D: usize> {
     /// Particles (cell-sorted); wall rows carry p_w and ρ_w.
     pub particles: &'a Particles<D>,
-    /// The particles' [`Neighbor`] records ([`pack`]).
+    /// The particles' [`Neighbor`] records ([`pack_with_walls`]).
     pub neighbors: &'a [Neighbor<D>],
     /// Gravity (m/s²).
     pub gravity: [f64; D],

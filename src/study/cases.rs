@@ -125,7 +125,7 @@ impl CaseRun {
         (0..self.diag.len()).filter(|&a| self.boundary_distance[a] > self.h)
     }
 
-    /// Points (M[0][1+i], M[1+i][0]) of every particle for axis i (Fig. 3).
+    /// Points (`M[0][1+i]`, `M[1+i][0]`) of every particle for axis i (Fig. 3).
     pub fn gradient_pairs(&self, i: usize) -> Vec<(f64, f64)> {
         (0..self.diag.len())
             .map(|a| (self.diag.m(a, 0, 1 + i), self.diag.m(a, 1 + i, 0)))

@@ -173,7 +173,7 @@ pub fn fig2(run: &CaseRun, out: &Path) -> Result<Figure, Error> {
     ))
 }
 
-/// Fig. 3: M[1][0] against M[0][1] with the fitted line, one panel per given run.
+/// Fig. 3: `M[1][0]` against `M[0][1]` with the fitted line, one panel per given run.
 pub fn fig3(runs: &[&CaseRun], out: &Path) -> Result<Figure, Error> {
     let mut charts = Vec::new();
     for run in runs {

@@ -1,8 +1,8 @@
 //! The paper's analysis (Heinzelmann et al., Sec. II-B to III-B) as a rerunnable study, and what
 //! goes beyond it: the moments matrix of built-in particle sets (2D and 3D; Cartesian, hexagonal
 //! / FCC, jittered, random Poisson-disk, with removed particles, with a free surface and a hole,
-//! two resolutions) for all seven kernels; Figures 1–4; the fitted slope of M[1][0] against
-//! M[0][1] versus c_K; det_err against the cheap det_err_con; the bound of ∇W ≈ −c r W per
+//! two resolutions) for all seven kernels; Figures 1–4; the fitted slope of `M[1][0]` against
+//! `M[0][1]` versus c_K; det_err against the cheap det_err_con; the bound of ∇W ≈ −c r W per
 //! kernel; block symmetry; and sweeps over h/dx, jitter and removed fraction.
 //!
 //! [`run`] writes every figure (PNG + SVG) and `report.md` into a directory and returns the same

@@ -1,4 +1,4 @@
-//! The study's tables, computed from the case runs: fitted slopes of M[1][0] against M[0][1]
+//! The study's tables, computed from the case runs: fitted slopes of `M[1][0]` against `M[0][1]`
 //! versus c_K, det_err against det_err_con, the ∇W ≈ −c r W bound, and block symmetry.
 
 use super::cases::CaseRun;
@@ -34,7 +34,7 @@ fn groups(runs: &[CaseRun]) -> impl Iterator<Item = (usize, KernelKind, Vec<&Cas
     })
 }
 
-/// Fits of M[1][0] against M[0][1] (x-parts, paper Fig. 3) for each (dimension, kernel).
+/// Fits of `M[1][0]` against `M[0][1]` (x-parts, paper Fig. 3) for each (dimension, kernel).
 pub fn slope_rows(runs: &[CaseRun]) -> Vec<SlopeRow> {
     let mut rows = Vec::new();
     for (dim, kernel, sel) in groups(runs) {
@@ -155,8 +155,8 @@ fn det_pairs(r: &CaseRun, interior_only: bool) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// Largest measured relative error of M[1+i][0] ≈ (c*/h²) M[0][1+i] over all particles of
-/// `runs` with `kernel`: max_a max_i |M[1+i][0] − (c*/h²) M[0][1+i]| /
+/// Largest measured relative error of `M[1+i][0]` ≈ (c*/h²) `M[0][1+i]` over all particles of
+/// `runs` with `kernel`: max_a max_i |`M[1+i][0]` − (c*/h²) `M[0][1+i]`| /
 /// (α_d sup|f′| Σ_{b≠a} V_b / h^{d+1}), to compare with δ* (see [`super::fit`]).
 pub fn measured_delta(runs: &[CaseRun], kernel: KernelKind, rel: &GradientRelation) -> f64 {
     let mut worst: f64 = 0.0;
