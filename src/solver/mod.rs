@@ -42,6 +42,8 @@ pub mod time_step;
 pub mod verlet;
 
 #[cfg(test)]
+mod physics_tests;
+#[cfg(test)]
 mod tests;
 
 pub use driver::{RunOptions, reproduce_case_section, reproduce_section, run_case};
