@@ -37,6 +37,7 @@
 //! (produced by the analysis layer's `study::criterion_evaluation`; this module imports no
 //! file I/O).
 
+mod input;
 pub mod marrone;
 pub mod paper;
 mod scale;

@@ -5,6 +5,8 @@
 //! Only the particles of interest are output: boundary particles and images take part in the
 //! sums of M_a but get no diagnostics of their own. The command line (`sphmoments moments`,
 //! `classify`) and the Python package assemble their inputs here, so both give the same numbers.
+//! The criterion's flags of such a set, `MomentsInput::classify`, belong to the layer above
+//! (`criterion/input.rs`): this module imports no criterion.
 
 use super::Diagnostics;
 use crate::error::Error;
@@ -181,40 +183,6 @@ impl<const D: usize> MomentsInput<D> {
         };
         d.truncate(n);
         Ok(d)
-    }
-}
-
-impl<const D: usize> MomentsInput<D> {
-    /// The criterion's flags of the particles of interest from their `diag` (from
-    /// [`Self::diagnostics`]): with per-particle support radii and the paper's surface detector,
-    /// [`crate::criterion::classify_variable`] (each particle's h_a and V_a, so that an edge
-    /// between two resolutions is not flagged; equal radii give `classify` with that h);
-    /// otherwise [`crate::criterion::classify`] with
-    /// [`Self::kernel`]'s h (Marrone's scan region takes one h: the median of per-particle
-    /// radii).
-    pub fn classify(
-        &self,
-        diag: &Diagnostics,
-        params: &crate::criterion::Params,
-    ) -> Result<crate::criterion::Classification, Error> {
-        let n = self.positions.len();
-        match &self.support {
-            Some(h) if params.surface_method == crate::criterion::SurfaceMethod::Paper => {
-                crate::criterion::classify_variable(
-                    &self.positions,
-                    diag,
-                    &h[..n],
-                    &self.volumes,
-                    params,
-                )
-            }
-            _ => crate::criterion::classify(
-                &self.positions,
-                diag,
-                self.kernel()?.support_radius(),
-                params,
-            ),
-        }
     }
 }
 
