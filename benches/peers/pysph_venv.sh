@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Print the path of the virtual environment holding PySPH for the peer scripts, creating it on
 # first use: $PYSPH_VENV, default target/peers/pysph-venv under the repository root.
-# Creating it builds PySPH from source with pip (about 6 minutes on 2 cores; needs a C compiler
-# with OpenMP and the Python headers, benches/peers/README.md).
+# Creating it builds PySPH from source with pip (several minutes; needs a C compiler with
+# OpenMP and the Python headers, benches/peers/README.md).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 venv=${PYSPH_VENV:-$root/target/peers/pysph-venv}
