@@ -1,7 +1,7 @@
 //! The SPH interpolation moments matrix and the paper's per-particle diagnostics.
 //!
 //! For particle a with neighbours b (|r_ab| < h, **b = a included**), V_b = m_b/ρ_b and
-//! r_ab = r_a − r_b (paper Eq. 3, DESIGN.md §2; indices 0-based, i, j ∈ 0..d):
+//! r_ab = r_a − r_b (paper Eq. 3, docs/conventions.md § 5; indices 0-based, i, j ∈ 0..d):
 //!
 //! ```text
 //! M[0][0]     =  Σ_b V_b W_ab                 (Shepard sum)
@@ -16,7 +16,7 @@
 //! * the cheap matrix (Eq. 13 with ∇W ≈ −c r W, c = c_K/h²):
 //!   `M_con = Σ_b V_b W_ab [[1, −r_abᵀ], [−c r_ab, c r_ab r_abᵀ]]`, `det_err_con = |det M_con − 1|`.
 //!
-//! The self term b = a contributes V_a W(0) to M[0][0] only. An isolated particle therefore has
+//! The self term b = a contributes V_a W(0) to `M[0][0]` only. An isolated particle therefore has
 //! M = diag(V_a W(0), 0, …, 0): det M = 0, det_err = 1, sum_r = 0, n_h = 0, lambda_min = 0.
 //!
 //! Each particle's sums run sequentially over its neighbours in the cell list's fixed order, so
@@ -52,7 +52,7 @@ use crate::kernel::{Kernel, KernelVisitor, Shape, TypedKernel};
 use crate::neighbors::CellList;
 use rayon::prelude::*;
 
-/// Per-particle diagnostics of a particle set, in input order (DESIGN.md §2).
+/// Per-particle diagnostics of a particle set, in input order (docs/conventions.md § 5–6).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Diagnostics {
     /// Spatial dimension d.
@@ -94,7 +94,7 @@ impl Diagnostics {
         self.dim + 1
     }
 
-    /// Entry M[i][j] of particle a.
+    /// Entry `M[i][j]` of particle a.
     pub fn m(&self, a: usize, i: usize, j: usize) -> f64 {
         let n = self.side();
         self.m[a * n * n + i * n + j]
@@ -123,7 +123,7 @@ impl Diagnostics {
         }
     }
 
-    /// Names of the moments columns `m00, m01, …` in DESIGN.md §3 order.
+    /// Names of the moments columns `m00, m01, …` in row-major order (docs/conventions.md § 5).
     pub fn matrix_column_names(&self) -> Vec<String> {
         let n = self.side();
         (0..n * n).map(|k| format!("m{}{}", k / n, k % n)).collect()
