@@ -197,11 +197,12 @@ fn adaptive_resume_is_bitwise_identical_with_changing_particle_counts() {
         "0.15",
         "--no-figures",
     ];
-    // splits start at t ≈ 0.4 s, merges after the impact: resume between them
-    run(&[&[c, "--end-time", "1.5"], &common[..]].concat(), &a);
+    // splits start at t ≈ 0.4 s, merges after the impact (t > 1.5 s), splashes over the right
+    // wall are excluded (from t ≈ 1.4 s): resume before all of it
+    run(&[&[c, "--end-time", "1.8"], &common[..]].concat(), &a);
     run(&[&[c, "--end-time", "0.9"], &common[..]].concat(), &b);
     let o = bin()
-        .args(["run", "--no-figures", "--end-time", "1.5", "--resume"])
+        .args(["run", "--no-figures", "--end-time", "1.8", "--resume"])
         .arg(&b)
         .output()
         .unwrap();
@@ -221,10 +222,14 @@ fn adaptive_resume_is_bitwise_identical_with_changing_particle_counts() {
         "particle_steps",
         "mass",
         "momentum",
+        "excluded",
+        "excluded_mass",
+        "excluded_particles",
     ] {
         assert_eq!(sa[key], sb[key], "summary {key}");
     }
     assert!(sa["splits"].as_u64().unwrap() > 0 && sa["merges"].as_u64().unwrap() > 0);
+    assert!(sa["excluded"].as_u64().unwrap() > 0);
     let vtu = String::from_utf8_lossy(&bytes(a.join("snapshot_0010.vtu"))).into_owned();
     for col in ["mass", "support_radius", "level"] {
         assert!(

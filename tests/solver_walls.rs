@@ -8,7 +8,8 @@ use std::path::Path;
 
 const SPEED: f64 = 20.0; // m/s
 
-/// A tank of 0.3 m (cube in 3D) with a `n`^D block of particles at spacing 0.01 m whose lower
+/// A tank 0.3 m wide (and deep in 3D) and 1 m high (a splash up a wall stays inside it) with
+/// a `n`^D block of particles at spacing 0.01 m whose lower
 /// corner is `corner` (m), speed of sound `c0` (m/s).
 fn case<const D: usize>(corner: [f64; D], n: usize, c0: f64) -> Case {
     let dx = 0.01;
@@ -46,7 +47,7 @@ moments = false
 length = 0.1
 time_factor = 1.0
 "#,
-        tank = v([0.3; D]),
+        tank = v(std::array::from_fn(|k| if k == D - 1 { 1.0 } else { 0.3 })),
         lo = v(corner),
         hi = v(top),
     );
@@ -73,7 +74,8 @@ fn shoot<const D: usize>(case: &Case, v: [f64; D], t_end: f64) -> (f64, f64) {
     while s.time < t_end {
         let dt = s.stable_dt();
         s.step(dt).unwrap();
-        assert!(s.exclude_lost().unwrap().is_empty(), "a particle was lost");
+        let lost = s.exclude_lost().unwrap();
+        assert!(lost.is_empty(), "particles lost in a wall: {lost:?}");
         let p = &s.particles;
         for a in (0..p.len()).filter(|&a| !p.is_wall[a]) {
             let x = p.position[a];
@@ -132,7 +134,7 @@ fn particles_shot_at_walls_do_not_cross_3d() {
 #[test]
 fn particles_leaving_the_tank_are_excluded_with_their_mass() {
     // a 3×3 block near the top of the right wall, thrown up and out over it
-    let c = case::<2>([0.25, 0.26], 3, 48.52);
+    let c = case::<2>([0.25, 0.96], 3, 48.52);
     let mut s: Solver<2> = setup::solver(&c).unwrap();
     let masses0 = {
         let p = &s.particles;

@@ -596,7 +596,8 @@ impl<const D: usize> Solver<D> {
         };
         let p = &self.particles;
         let lost = |a: usize| {
-            !p.is_wall[a] && (tank.is_outside(&p.position[a]) || tank.is_in_wall(&p.position[a]))
+            let x = &p.position[a];
+            !p.is_wall[a] && !tank.is_inside_tank(x) && (tank.is_outside(x) || tank.is_in_wall(x))
         };
         if !(0..p.len()).any(lost) {
             return Ok(Vec::new());

@@ -111,8 +111,7 @@ impl<const D: usize> KernelVisitor<D> for Pack<'_, '_, D> {
                         WallCondition::NoSlip => state.velocity.map(|v| -v),
                         _ => [0.0; D],
                     };
-                    // a wall pushes, never pulls: p_w⁺ = max(p_w, 0) in the pressure term
-                    (state.density, state.pressure.max(0.0), v)
+                    (state.density, state.pressure, v)
                 } else {
                     *state = WallState::default();
                     (p.density[a], p.pressure[a], p.velocity[a])
@@ -214,8 +213,6 @@ impl<const D: usize> Acceleration<'_, D> {
         }
         let me = &self.neighbors[a];
         let (rho_a, v_a, p_a) = (me.rho, me.v, me.pressure_term);
-        // against a wall: p_a⁺/ρ_a² (with p_w⁺, so that a wall never pulls a fluid particle)
-        let p_a_wall = p_a.max(0.0);
         let mut gradient = GradientSums::<D>::default();
         let eta2 = 0.01 * self.smoothing_length * self.smoothing_length;
         let no_slip = self.wall == WallCondition::NoSlip;
@@ -229,7 +226,7 @@ impl<const D: usize> Acceleration<'_, D> {
             }
             let r2: f64 = r_ab.iter().map(|x| x * x).sum();
             let rho_b = n.rho;
-            let mut coef = if n.wall { p_a_wall } else { p_a } + n.pressure_term;
+            let mut coef = p_a + n.pressure_term;
             if n.wall && !self.wall_normal.is_empty() {
                 let nw = &self.wall_normal[b];
                 let mut vn = 0.0;
@@ -296,5 +293,35 @@ impl<const D: usize> KernelVisitor<D> for Fused<'_, '_, D> {
                 stage.particle_row(a, &b_out[start..], &s_out[start..])
             },
         );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::wall_dissipation;
+
+    #[test]
+    fn wall_dissipation_is_the_limited_acoustic_impedance() {
+        let (rho, c) = (1000.0, 50.0);
+        // moving away from the wall, or along it: nothing
+        assert_eq!(wall_dissipation(rho, c, -3.0), 0.0);
+        assert_eq!(wall_dissipation(rho, c, 0.0), 0.0);
+        // slow approach: 6 ρ u², quadratic
+        for u in [1e-3, 0.1, 1.0] {
+            let dp = wall_dissipation(rho, c, u);
+            assert!((dp - 6.0 * rho * u * u).abs() <= 1e-12 * dp, "{u}: {dp}");
+        }
+        // fast approach (u ≥ c/6): the acoustic impedance ρ c u
+        for u in [c / 6.0, 10.0, 40.0] {
+            let dp = wall_dissipation(rho, c, u);
+            assert!((dp - rho * c * u).abs() <= 1e-12 * dp, "{u}: {dp}");
+        }
+        // monotone in u
+        let mut last = 0.0;
+        for k in 1..200 {
+            let dp = wall_dissipation(rho, c, 0.1 * k as f64);
+            assert!(dp > last);
+            last = dp;
+        }
     }
 }

@@ -35,6 +35,14 @@ impl<const D: usize> TankWalls<D> {
         if n > 0.0 { d.map(|c| c / n) } else { [0.0; D] }
     }
 
+    /// True when `x` (m) lies inside the tank, above the floor and between the side walls'
+    /// inner faces (at any height): neither outside nor in a wall. The cheap test first.
+    #[inline]
+    pub fn is_inside_tank(&self, x: &[f64; D]) -> bool {
+        let v = D - 1;
+        x[v] > 0.0 && (0..v).all(|k| x[k] > 0.0 && x[k] < self.size[k])
+    }
+
     /// True when `x` (m) lies outside the tank with its walls: below the floor's underside or
     /// beyond a side wall's outer face. A fluid particle there has left the domain for good.
     pub fn is_outside(&self, x: &[f64; D]) -> bool {
@@ -115,6 +123,8 @@ mod tests {
         assert!(t.is_outside(&[-0.31, 0.5]));
         assert!(t.is_outside(&[2.31, 0.5]));
         assert!(t.is_outside(&[1.0, -0.31]));
+        assert!(t.is_inside_tank(&[1.0, 5.0]) && t.is_inside_tank(&[0.01, 0.01]));
+        assert!(!t.is_inside_tank(&[2.01, 0.5]) && !t.is_inside_tank(&[1.0, -0.01]));
         // over the top of a wall, outside its outer face
         assert!(t.is_outside(&[2.4, 1.5]));
     }

@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 /// Snapshot times (case T scaling) of the level figures.
 pub fn snapshot_times(flow: Flow) -> [f64; 2] {
     match flow {
-        Flow::Colagrossi => [2.0, 5.5],
+        Flow::Colagrossi => [2.0, 6.0],
         Flow::Koshizuka => [1.5, 3.0],
     }
 }

@@ -44,9 +44,8 @@ pub struct Options {
     pub flow: Flow,
     /// Base resolution H/dx (the case's 25 by default; 10 with `--quick`).
     pub base_resolution: f64,
-    /// End time in the case's T scaling (Colagrossi: 5.5, past the plateau 3.2 ≤ T ≤ 5.3; the
-    /// uniform H/dx = 100 run loses a particle through the floor at T = 5.52, see
-    /// docs/adaptivity.md). None: the case's own end time.
+    /// End time in the case's T scaling (Colagrossi: 6, as the experiment's record, past the
+    /// plateau 3.2 ≤ T ≤ 5.3). None: the case's own end time.
     pub end_time: Option<f64>,
     /// Progress bars of the runs.
     pub progress: bool,
@@ -58,7 +57,7 @@ impl Options {
         Self {
             flow,
             base_resolution: if quick { 10.0 } else { 25.0 },
-            end_time: (flow == Flow::Colagrossi).then_some(5.5),
+            end_time: (flow == Flow::Colagrossi).then_some(6.0),
             progress: true,
         }
     }
