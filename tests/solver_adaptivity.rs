@@ -322,10 +322,18 @@ fn dam_break_with_a_refinement_region_keeps_p1_within_the_validation_bounds() {
         s.merges
     );
     assert!(s.fluid_count.max > s.fluid_count.start);
+    // refined particles that enter the coarse walls are excluded (docs/solver.md): the mass
+    // balance counts them, and they stay a small fraction
     assert!(
-        (s.mass[1] - s.mass[0]).abs() <= 1e-12 * s.mass[0],
-        "mass {:?}",
-        s.mass
+        (s.mass[1] + s.excluded_mass - s.mass[0]).abs() <= 1e-12 * s.mass[0],
+        "mass {:?} + excluded {}",
+        s.mass,
+        s.excluded_mass
+    );
+    assert!(
+        s.excluded_mass < 0.005 * s.mass[0],
+        "{} particles excluded",
+        s.excluded
     );
     let v = &s.validation;
     let (t, te) = (

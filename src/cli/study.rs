@@ -48,7 +48,7 @@ struct AdaptivityArgs {
     /// Base resolution H/dx (overrides --quick's and the default 25).
     #[arg(long, value_name = "H/dx")]
     resolution: Option<f64>,
-    /// End time in the case's dimensionless T (Colagrossi: 5.5; Koshizuka: the case's 3.25).
+    /// End time in the case's dimensionless T (Colagrossi: 6; Koshizuka: the case's 3.25).
     #[arg(long, value_name = "T")]
     end_time: Option<f64>,
 }

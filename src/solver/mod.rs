@@ -88,7 +88,7 @@ pub struct Params<const D: usize> {
     pub cfl: f64,
     /// A run stops when some |ρ/ρ₀ − 1| exceeds this (dimensionless).
     pub max_density_deviation: f64,
-    /// The tank's walls: their normals for the wall's acoustic dissipation
+    /// The tank's walls: the face normals for the wall's acoustic dissipation
     /// ([`momentum::wall_dissipation`]) and the exclusion of fluid particles that leave the tank
     /// or end inside a wall ([`Solver::exclude_lost`]); `None`: neither.
     pub tank: Option<tank::TankWalls<D>>,
@@ -250,9 +250,6 @@ pub struct Solver<const D: usize> {
     maxima: Option<(f64, f64)>,
     /// Smallest and largest support radius of the particles (m).
     h_range: (f64, f64),
-    /// Unit normal of each wall particle into the tank (zero on fluid rows; empty without
-    /// [`Params::tank`]), in the current particle order.
-    wall_normal: Vec<[f64; D]>,
 }
 
 impl<const D: usize> Solver<D> {
@@ -294,7 +291,6 @@ impl<const D: usize> Solver<D> {
             walls: Vec::new(),
             maxima: None,
             h_range: (0.0, 0.0),
-            wall_normal: Vec::new(),
         };
         s.refresh()?;
         Ok(s)
@@ -358,17 +354,6 @@ impl<const D: usize> Solver<D> {
         self.verlet
             .rebuild(&cells, &self.particles.is_wall, support, skin);
         self.rebuilds += 1;
-        if let Some(tank) = self.params.tank {
-            let p = &self.particles;
-            self.wall_normal.clear();
-            self.wall_normal.extend((0..p.len()).map(|a| {
-                if p.is_wall[a] {
-                    tank.inward_normal(&p.position[a])
-                } else {
-                    [0.0; D]
-                }
-            }));
-        }
         Ok(())
     }
 
@@ -543,7 +528,7 @@ impl<const D: usize> Solver<D> {
             base_support: prm.support_radius,
             mixed,
             wall: prm.wall,
-            wall_normal: &self.wall_normal,
+            tank: prm.tank,
             sound_speed: prm.eos.speed_of_sound,
         };
         acc.run(

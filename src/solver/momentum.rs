@@ -149,9 +149,9 @@ pub struct Acceleration<'a, const D: usize> {
     pub mixed: bool,
     /// Wall velocity condition.
     pub wall: WallCondition,
-    /// Unit normal of each wall particle into the fluid (zero on fluid rows), for the
-    /// wall's acoustic dissipation; empty: none.
-    pub wall_normal: &'a [[f64; D]],
+    /// The tank, whose nearest inner face gives a fluid particle the wall normal of the wall's
+    /// acoustic dissipation; `None`: no dissipation.
+    pub tank: Option<super::tank::TankWalls<D>>,
     /// Speed of sound c₀ (m/s), for the wall's acoustic dissipation.
     pub sound_speed: f64,
 }
@@ -213,6 +213,19 @@ impl<const D: usize> Acceleration<'_, D> {
         }
         let me = &self.neighbors[a];
         let (rho_a, v_a, p_a) = (me.rho, me.v, me.pressure_term);
+        // the wall's acoustic pressure against a particle approaching the nearest wall face at
+        // u_n = −v_a·n (inside the tank only; the same for all of a's wall pairs)
+        let dp_wall = match self.tank {
+            Some(t) if t.is_inside_tank(&me.x) => {
+                let n = t.nearest_face_normal(&me.x);
+                let mut vn = 0.0;
+                for d in 0..D {
+                    vn += v_a[d] * n[d];
+                }
+                wall_dissipation(rho_a, self.sound_speed, -vn)
+            }
+            _ => 0.0,
+        };
         let mut gradient = GradientSums::<D>::default();
         let eta2 = 0.01 * self.smoothing_length * self.smoothing_length;
         let no_slip = self.wall == WallCondition::NoSlip;
@@ -227,13 +240,8 @@ impl<const D: usize> Acceleration<'_, D> {
             let r2: f64 = r_ab.iter().map(|x| x * x).sum();
             let rho_b = n.rho;
             let mut coef = p_a + n.pressure_term;
-            if n.wall && !self.wall_normal.is_empty() {
-                let nw = &self.wall_normal[b];
-                let mut vn = 0.0;
-                for d in 0..D {
-                    vn += v_a[d] * nw[d];
-                }
-                coef += wall_dissipation(rho_a, self.sound_speed, -vn) / (rho_b * rho_b);
+            if n.wall {
+                coef += dp_wall / (rho_b * rho_b);
             }
             if !n.wall {
                 gradient.add(r_ab, s, (rho_b - rho_a) * n.volume, n.volume);

@@ -6,8 +6,8 @@
 //! centres, so the wall surface lies half a spacing in front of the first wall layer.
 //!
 //! Used by the wall's acoustic dissipation ([`super::momentum::wall_dissipation`], which needs
-//! each wall particle's normal) and by the exclusion of lost particles
-//! ([`super::Solver::exclude_lost`]).
+//! the normal of the wall face a fluid particle approaches) and by the exclusion of lost
+//! particles ([`super::Solver::exclude_lost`]).
 
 /// The tank's inner size and wall thickness (m).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -21,18 +21,22 @@ pub struct TankWalls<const D: usize> {
 }
 
 impl<const D: usize> TankWalls<D> {
-    /// Unit vector from a wall point `x` (m) towards the nearest point of the tank's inside
-    /// [0, L_0] × … × [0, ∞): the wall's normal into the fluid (diagonal at the corners); zero
-    /// for a point inside the tank.
-    pub fn inward_normal(&self, x: &[f64; D]) -> [f64; D] {
+    /// Unit normal into the tank of the inner wall face nearest to `x` (m): +e_k for the face
+    /// x_k = 0, −e_k for x_k = L_k (side walls), +e_{D−1} for the floor; on a tie the floor,
+    /// then the lower axis and the lower face.
+    pub fn nearest_face_normal(&self, x: &[f64; D]) -> [f64; D] {
         let v = D - 1;
-        let mut d = [0.0; D];
-        for k in 0..D {
-            let hi = if k == v { f64::INFINITY } else { self.size[k] };
-            d[k] = x[k].clamp(0.0, hi) - x[k];
+        let mut best = (x[v].abs(), v, 1.0);
+        for k in 0..v {
+            for (d, sign) in [(x[k].abs(), 1.0), ((self.size[k] - x[k]).abs(), -1.0)] {
+                if d < best.0 {
+                    best = (d, k, sign);
+                }
+            }
         }
-        let n = d.iter().map(|c| c * c).sum::<f64>().sqrt();
-        if n > 0.0 { d.map(|c| c / n) } else { [0.0; D] }
+        let mut n = [0.0; D];
+        n[best.1] = best.2;
+        n
     }
 
     /// True when `x` (m) lies inside the tank, above the floor and between the side walls'
@@ -84,35 +88,30 @@ mod tests {
     }
 
     #[test]
-    fn normals_point_into_the_tank() {
+    fn the_nearest_face_normal_points_into_the_tank() {
         let t = tank2();
-        let s = 0.5f64.sqrt();
         let cases = [
-            ([-0.05, 0.5], [1.0, 0.0]),
-            ([2.05, 0.5], [-1.0, 0.0]),
-            ([1.0, -0.05], [0.0, 1.0]),
-            ([-0.05, -0.05], [s, s]),
-            ([2.15, -0.15], [-s, s]),
-            // a side wall's top: the nearest inside point is beside it, not above
-            ([2.05, 0.95], [-1.0, 0.0]),
+            ([0.05, 0.5], [1.0, 0.0]),
+            ([1.95, 0.5], [-1.0, 0.0]),
+            ([1.0, 0.05], [0.0, 1.0]),
+            // near the bottom-right corner: the nearer face wins, the floor on a tie
+            ([1.97, 0.02], [0.0, 1.0]),
+            ([1.99, 0.02], [-1.0, 0.0]),
+            ([1.98, 0.02], [0.0, 1.0]),
+            // high up, beside the left wall
+            ([0.1, 5.0], [1.0, 0.0]),
         ];
         for (x, n) in cases {
-            let got = t.inward_normal(&x);
-            for k in 0..2 {
-                assert!((got[k] - n[k]).abs() < 1e-15, "{x:?}: {got:?}, want {n:?}");
-            }
+            assert_eq!(t.nearest_face_normal(&x), n, "{x:?}");
         }
-        assert_eq!(t.inward_normal(&[1.0, 0.5]), [0.0, 0.0]);
         let t3 = TankWalls {
             size: [2.0, 1.0, 1.0],
             thickness: 0.3,
             spacing: 0.1,
         };
-        let n = t3.inward_normal(&[2.1, -0.1, -0.1]);
-        let r = 1.0 / 3f64.sqrt();
-        for (a, b) in n.iter().zip([-r, r, r]) {
-            assert!((a - b).abs() < 1e-15);
-        }
+        assert_eq!(t3.nearest_face_normal(&[1.0, 0.95, 0.5]), [0.0, -1.0, 0.0]);
+        assert_eq!(t3.nearest_face_normal(&[1.0, 0.05, 0.5]), [0.0, 1.0, 0.0]);
+        assert_eq!(t3.nearest_face_normal(&[1.0, 0.5, 0.04]), [0.0, 0.0, 1.0]);
     }
 
     #[test]
