@@ -23,14 +23,9 @@ threads=${2:-2}
 dx=${3:-0.04}
 end=${4:-0.3}
 case=${CASE:-cases/dambreak_3d.toml}
-[ -f "$case" ] || { echo "solver3d_vs_pysph.sh: run from the repository root ($case not found)" >&2; exit 2; }
-[ -x "$bin" ] || { echo "solver3d_vs_pysph.sh: $bin is not an executable" >&2; exit 2; }
+name=solver3d_vs_pysph.sh
 here=$(cd "$(dirname "$0")" && pwd)
-venv=$("$here/pysph_venv.sh")
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-export OMP_NUM_THREADS=$threads RAYON_NUM_THREADS=$threads
-now() { date +%s.%N; }
+. "$here/common.sh"
 
 "$venv/bin/pysph" run dam_break_3d --dx "$dx" --tf 0.002 --openmp --disable-output -d "$work/warm" > /dev/null 2>&1
 t0=$(now)

@@ -19,14 +19,9 @@ set -euo pipefail
 bin=${1:?usage: benches/peers/solver_vs_pysph.sh BIN [THREADS]}
 threads=${2:-2}
 case=cases/dambreak_koshizuka_2d.toml
-[ -f "$case" ] || { echo "solver_vs_pysph.sh: run from the repository root ($case not found)" >&2; exit 2; }
-[ -x "$bin" ] || { echo "solver_vs_pysph.sh: $bin is not an executable" >&2; exit 2; }
+name=solver_vs_pysph.sh
 here=$(cd "$(dirname "$0")" && pwd)
-venv=$("$here/pysph_venv.sh")
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-export OMP_NUM_THREADS=$threads RAYON_NUM_THREADS=$threads
-now() { date +%s.%N; }
+. "$here/common.sh"
 
 # PySPH: a short run first compiles the example's kernels, so the timed run measures stepping.
 "$venv/bin/pysph" run dam_break_2d --tf 0.005 --openmp --disable-output -d "$work/warm" > /dev/null 2>&1

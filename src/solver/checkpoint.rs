@@ -166,7 +166,7 @@ impl<const D: usize> Checkpoint<D> {
             }
             put_f64s(w, [t.mass_start].into_iter())?;
             put_f64s(w, t.momentum_start.iter().copied())?;
-            // trailer (absent in files of earlier versions: nothing excluded or corrected)
+            // trailer (absent in files of earlier versions: nothing excluded)
             w.write_all(&(t.excluded.len() as u64).to_le_bytes())?;
             for e in &t.excluded {
                 w.write_all(&u64::from(e.id).to_le_bytes())?;

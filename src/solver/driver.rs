@@ -192,14 +192,12 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
         }
         run.totals.particle_steps += n_all;
         run.totals.fluid_particle_steps += fluid_now;
-        let excluded_before = run.totals.excluded.len();
-        if let Err(message) = exclude_lost(case, &mut solver, &mut run.totals)? {
+        if let Some(message) =
+            super::lost::exclude_and_record(case, &mut solver, &mut run.totals, &mut fluid_now)?
+        {
             failure = Some((message, solver.time));
             status = "failed";
             break;
-        }
-        if run.totals.excluded.len() != excluded_before {
-            fluid_now = solver.particles.n_fluid() as u64;
         }
         if let Some(ap) = &adapt
             && solver.steps.is_multiple_of(ap.every)
@@ -286,47 +284,6 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
         Some((message, _)) => Err(Error::Simulation(message)),
         None => Ok(summary),
     }
-}
-
-/// Exclude the fluid particles that left the tank or ended inside a wall
-/// ([`Solver::exclude_lost`]): each is named on stderr and recorded in `totals`. `Ok(Err(..))`
-/// with the message when the excluded mass exceeds the case's `max_excluded_fraction` of the
-/// fluid mass at t = 0 (the run then stops as failed).
-fn exclude_lost<const D: usize>(
-    case: &Case,
-    solver: &mut Solver<D>,
-    totals: &mut Totals,
-) -> Result<Result<(), String>, Error> {
-    let lost = solver.exclude_lost()?;
-    if lost.is_empty() {
-        return Ok(Ok(()));
-    }
-    for l in &lost {
-        eprintln!(
-            "excluded particle {} at t = {:.6} s: position {:?} m, velocity {:?} m/s (left the tank or inside a wall)",
-            l.id, l.time, l.position, l.velocity
-        );
-        totals.excluded.push(checkpoint::Excluded {
-            id: l.id,
-            time: l.time,
-            position: l.position.to_vec(),
-            velocity: l.velocity.to_vec(),
-            mass: l.mass,
-        });
-    }
-    let limit = case.file.numerics.max_excluded_fraction;
-    let fraction = totals.excluded_mass() / totals.mass_start;
-    if fraction > limit {
-        return Ok(Err(format!(
-            "step {}, t = {:.6e} s: {} fluid particles excluded so far, {:.4} % of the fluid mass, above `numerics.max_excluded_fraction` = {} %",
-            solver.steps,
-            solver.time,
-            totals.excluded.len(),
-            100.0 * fraction,
-            100.0 * limit
-        )));
-    }
-    Ok(Ok(()))
 }
 
 fn progress_bar(show: bool, end: f64, t: f64) -> indicatif::ProgressBar {

@@ -1,0 +1,110 @@
+//! Lost particles: a fluid particle that has left the tank (beyond a side wall's outer face or
+//! below the floor) or ended among the wall particles is excluded from the run, as DualSPHysics
+//! does with its excluded particles, instead of stopping the run (docs/solver.md, "Walls in
+//! violent flow").
+
+use super::Solver;
+use super::checkpoint::{Excluded, Totals};
+use crate::case::Case;
+use crate::error::Error;
+
+/// A fluid particle excluded from the run ([`Solver::exclude_lost`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LostParticle<const D: usize> {
+    /// Particle id.
+    pub id: u32,
+    /// Time of the exclusion (s).
+    pub time: f64,
+    /// Position (m) when excluded.
+    pub position: [f64; D],
+    /// Velocity (m/s) when excluded.
+    pub velocity: [f64; D],
+    /// Mass (kg per m^{3−D}).
+    pub mass: f64,
+}
+
+impl<const D: usize> From<&LostParticle<D>> for Excluded {
+    fn from(l: &LostParticle<D>) -> Self {
+        Self {
+            id: l.id,
+            time: l.time,
+            position: l.position.to_vec(),
+            velocity: l.velocity.to_vec(),
+            mass: l.mass,
+        }
+    }
+}
+
+impl<const D: usize> Solver<D> {
+    /// Remove the fluid particles that have left the tank (beyond its walls' outer faces or
+    /// below the floor) or lie inside a wall ([`super::tank::TankWalls::is_in_wall`]: among the wall
+    /// particles), with their accelerations, and return them (in id
+    /// order). Nothing is removed without [`super::Params::tank`]. After a removal the cell order and
+    /// the pairs are rebuilt ([`Solver::refresh`]).
+    pub fn exclude_lost(&mut self) -> Result<Vec<LostParticle<D>>, Error> {
+        let Some(tank) = self.params.tank else {
+            return Ok(Vec::new());
+        };
+        let p = &self.particles;
+        let lost = |a: usize| {
+            let x = &p.position[a];
+            !p.is_wall[a] && !tank.is_inside_tank(x) && (tank.is_outside(x) || tank.is_in_wall(x))
+        };
+        if !(0..p.len()).any(lost) {
+            return Ok(Vec::new());
+        }
+        let keep: Vec<bool> = (0..p.len()).map(|a| !lost(a)).collect();
+        let mut out: Vec<LostParticle<D>> = (0..p.len())
+            .filter(|&a| !keep[a])
+            .map(|a| LostParticle {
+                id: p.id[a],
+                time: self.time,
+                position: p.position[a],
+                velocity: p.velocity[a],
+                mass: p.mass[a],
+            })
+            .collect();
+        out.sort_unstable_by_key(|l| l.id);
+        self.retain(&keep);
+        self.refresh()?;
+        Ok(out)
+    }
+}
+
+/// The run's exclusion step (after every step of [`super::driver`]): exclude the fluid particles
+/// that left the tank or ended inside a wall
+/// ([`Solver::exclude_lost`]): each is named on stderr and recorded in `totals`, and
+/// `fluid_now` is the new fluid count. The message when the excluded mass exceeds the case's
+/// `max_excluded_fraction` of the fluid mass at t = 0 (the run then stops as failed).
+pub(super) fn exclude_and_record<const D: usize>(
+    case: &Case,
+    solver: &mut Solver<D>,
+    totals: &mut Totals,
+    fluid_now: &mut u64,
+) -> Result<Option<String>, Error> {
+    let lost = solver.exclude_lost()?;
+    if lost.is_empty() {
+        return Ok(None);
+    }
+    *fluid_now = solver.particles.n_fluid() as u64;
+    for l in &lost {
+        eprintln!(
+            "excluded particle {} at t = {:.6} s: position {:?} m, velocity {:?} m/s (left the tank or inside a wall)",
+            l.id, l.time, l.position, l.velocity
+        );
+        totals.excluded.push(l.into());
+    }
+    let limit = case.file.numerics.max_excluded_fraction;
+    let fraction = totals.excluded_mass() / totals.mass_start;
+    if fraction > limit {
+        return Ok(Some(format!(
+            "step {}, t = {:.6e} s: {} fluid particles excluded so far, {:.4} % of the fluid mass, above `numerics.max_excluded_fraction` = {} %",
+            solver.steps,
+            solver.time,
+            totals.excluded.len(),
+            100.0 * fraction,
+            100.0 * limit
+        )));
+    }
+    Ok(None)
+}
