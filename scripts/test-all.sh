@@ -54,6 +54,8 @@ fi
 # --- formatting, lints, documentation ----------------------------------------------------------
 cargo fmt --all -- --check
 cargo clippy --all-targets -- -D warnings
+# the core alone, as the Python package and other programs build it (without `progress`)
+cargo clippy -p sphmoments-core --all-targets -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
 
 # --- tests ---------------------------------------------------------------------------------------

@@ -14,21 +14,36 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The top-level modules declared in src/lib.rs (`pub mod x;`, `mod x;`).
+/// The source folders of the workspace's two library crates: the application (`src/`) and the
+/// core (`crates/sphmoments-core/src/`). The application re-exports the core's modules under the
+/// same names (and its `solver` re-exports the core's `solver`), so both form one module tree.
+fn source_roots() -> [PathBuf; 2] {
+    [
+        root().join("src"),
+        root().join("crates/sphmoments-core/src"),
+    ]
+}
+
+/// The top-level modules declared in the lib.rs files (`pub mod x;`, `mod x;`).
 fn top_level_modules() -> BTreeSet<String> {
-    let lib = std::fs::read_to_string(root().join("src/lib.rs")).unwrap();
-    lib.lines()
-        .map(|l| strip_comment(l).trim().to_string())
-        .filter_map(|l| {
-            let l = l.strip_prefix("pub ").unwrap_or(&l).to_string();
-            let name = l
-                .strip_prefix("mod ")?
-                .strip_suffix(';')?
-                .trim()
-                .to_string();
-            Some(name)
-        })
-        .collect()
+    let mut out = BTreeSet::new();
+    for src in source_roots() {
+        let lib = std::fs::read_to_string(src.join("lib.rs")).unwrap();
+        out.extend(
+            lib.lines()
+                .map(|l| strip_comment(l).trim().to_string())
+                .filter_map(|l| {
+                    let l = l.strip_prefix("pub ").unwrap_or(&l).to_string();
+                    let name = l
+                        .strip_prefix("mod ")?
+                        .strip_suffix(';')?
+                        .trim()
+                        .to_string();
+                    Some(name)
+                }),
+        );
+    }
+    out
 }
 
 /// Layer index (0 = bottom) of every module named in ARCHITECTURE.md's layer table.
@@ -110,66 +125,209 @@ fn module_path(rel: &Path) -> Vec<String> {
     parts
 }
 
-/// The identifiers that follow `prefix` in `code`: `crate::a::…` gives a, `crate::{a, b::c}`
-/// gives a and b.
-fn paths_after<'a>(code: &'a str, prefix: &str) -> Vec<(usize, &'a str)> {
+/// Every source file of both crates with its root-relative path and module path.
+fn source_files() -> Vec<(String, Vec<String>, String)> {
     let mut out = Vec::new();
-    let ident = |s: &'a str| {
-        let end = s
-            .find(|c: char| !(c.is_alphanumeric() || c == '_'))
-            .unwrap_or(s.len());
-        &s[..end]
-    };
-    for (at, _) in code.match_indices(prefix) {
-        let before = code[..at].chars().last();
-        if before.is_some_and(|c| c.is_alphanumeric() || "_:$".contains(c)) {
-            continue; // part of a longer path, e.g. `super::crate` or `$crate`
-        }
-        let rest = &code[at + prefix.len()..];
-        if let Some(group) = rest.strip_prefix('{') {
-            let body = &group[..group.find('}').unwrap_or(group.len())];
-            for item in body.split(',') {
-                out.push((at, ident(item.trim())));
-            }
-        } else {
-            out.push((at, ident(rest)));
+    for src in source_roots() {
+        let mut files = Vec::new();
+        rust_files(&src, &mut files);
+        files.sort();
+        let shown = src.strip_prefix(root()).unwrap().to_path_buf();
+        for file in files {
+            let rel = file.strip_prefix(&src).unwrap().to_path_buf();
+            let place = shown.join(&rel).display().to_string();
+            out.push((
+                place,
+                module_path(&rel),
+                std::fs::read_to_string(&file).unwrap(),
+            ));
         }
     }
     out
 }
 
-/// (importing module, imported module) → the first place it happens.
-fn imports(modules: &BTreeSet<String>) -> BTreeMap<(String, String), String> {
-    let mut files = Vec::new();
-    rust_files(&root().join("src"), &mut files);
-    files.sort();
+/// The absolute module paths that `code`, in the module `own`, names through `crate::…` and
+/// `super::…` (each path's identifiers up to a brace group's first level).
+fn named_paths(code: &str, own: &[String]) -> Vec<Vec<String>> {
+    let mut out = Vec::new();
+    let split = |base: &[String], tail: &str| {
+        let mut v = base.to_vec();
+        v.extend(
+            tail.split("::")
+                .map(str::trim)
+                .take_while(|t| !t.is_empty() && t.chars().all(|c| c.is_alphanumeric() || c == '_'))
+                .map(str::to_string),
+        );
+        v
+    };
+    for (at, _) in code.match_indices("crate::") {
+        if code[..at]
+            .chars()
+            .last()
+            .is_some_and(|c| c.is_alphanumeric() || "_:$".contains(c))
+        {
+            continue; // part of a longer path, e.g. `$crate`
+        }
+        out.extend(group_tails(&code[at + "crate::".len()..]).map(|t| split(&[], t)));
+    }
+    // `super::` chains (the longest at each place)
+    for (at, _) in code.match_indices("super::") {
+        if code[..at].ends_with("super::")
+            || code[..at]
+                .chars()
+                .last()
+                .is_some_and(|c| c.is_alphanumeric() || c == '_')
+        {
+            continue;
+        }
+        let mut rest = &code[at..];
+        let mut up = 0;
+        while let Some(r) = rest.strip_prefix("super::") {
+            rest = r;
+            up += 1;
+        }
+        if up > own.len() {
+            continue;
+        }
+        let base = &own[..own.len() - up];
+        out.extend(group_tails(rest).map(|t| split(base, t)));
+    }
+    out
+}
+
+/// `a::b` gives a::b; `{a, b::c}` gives a and b::c.
+fn group_tails(rest: &str) -> impl Iterator<Item = &str> {
+    let items: Vec<&str> = match rest.strip_prefix('{') {
+        Some(group) => group[..group.find('}').unwrap_or(group.len())]
+            .split(',')
+            .map(|i| i.split('{').next().unwrap_or("").trim_end_matches("::"))
+            .collect(),
+        None => vec![
+            rest.split(['{', ' ', ';', ',', '(', ')', '<', '>', '&', '[', ']', '!'])
+                .next()
+                .unwrap_or("")
+                .trim_end_matches("::"),
+        ],
+    };
+    items.into_iter()
+}
+
+/// (importing module, imported module) → the first place it happens, between the modules of
+/// one parent (`parent` = [] for the top level): each file counts as the child of `parent` that
+/// it lies in.
+fn imports_under(
+    parent: &[String],
+    children: &BTreeSet<String>,
+) -> BTreeMap<(String, String), String> {
     let mut edges = BTreeMap::new();
-    for file in files {
-        let rel = file.strip_prefix(root().join("src")).unwrap().to_path_buf();
-        let path = module_path(&rel);
-        let Some(own) = path.first().filter(|m| modules.contains(*m)) else {
-            continue; // lib.rs, main.rs
-        };
-        let text = std::fs::read_to_string(&file).unwrap();
+    for (place, path, text) in source_files() {
+        if !path.starts_with(parent) || path.len() <= parent.len() {
+            continue; // lib.rs, main.rs, or outside `parent`
+        }
+        let own = &path[parent.len()];
+        if !children.contains(own) {
+            continue;
+        }
         for (ln, line) in text.lines().enumerate() {
-            let code = strip_comment(line);
-            let mut found: Vec<&str> = paths_after(code, "crate::")
-                .into_iter()
-                .map(|(_, m)| m)
-                .collect();
-            // `super::super::m` from a file whose parent chain ends at the crate root
-            let depth = path.len();
-            let climb = "super::".repeat(depth);
-            found.extend(paths_after(code, &climb).into_iter().map(|(_, m)| m));
-            for m in found {
-                if m != own && modules.contains(m) {
-                    let place = format!("src/{}:{}", rel.display(), ln + 1);
-                    edges.entry((own.clone(), m.to_string())).or_insert(place);
+            for named in named_paths(strip_comment(line), &path) {
+                if !named.starts_with(parent) || named.len() <= parent.len() {
+                    continue;
+                }
+                let to = &named[parent.len()];
+                if to != own && children.contains(to) {
+                    edges
+                        .entry((own.clone(), to.clone()))
+                        .or_insert_with(|| format!("{place}:{}", ln + 1));
                 }
             }
         }
     }
     edges
+}
+
+/// Top-level imports.
+fn imports(modules: &BTreeSet<String>) -> BTreeMap<(String, String), String> {
+    imports_under(&[], modules)
+}
+
+/// Every module that has submodules, with the names of its direct submodules (from the folders
+/// of both crates).
+fn parents_with_children() -> BTreeMap<Vec<String>, BTreeSet<String>> {
+    let mut out: BTreeMap<Vec<String>, BTreeSet<String>> = BTreeMap::new();
+    for (_, path, _) in source_files() {
+        for k in 1..path.len() {
+            out.entry(path[..k].to_vec())
+                .or_default()
+                .insert(path[k].clone());
+        }
+    }
+    out
+}
+
+/// A circle in the directed graph `edges`, as the modules along it.
+fn find_circle(edges: &BTreeMap<(String, String), String>) -> Option<Vec<String>> {
+    let mut next: BTreeMap<&str, Vec<&str>> = BTreeMap::new();
+    for (from, to) in edges.keys() {
+        next.entry(from).or_default().push(to);
+    }
+    fn visit<'a>(
+        m: &'a str,
+        next: &BTreeMap<&'a str, Vec<&'a str>>,
+        state: &mut BTreeMap<&'a str, u8>,
+        stack: &mut Vec<&'a str>,
+    ) -> Option<Vec<&'a str>> {
+        state.insert(m, 1);
+        stack.push(m);
+        for &n in next.get(m).map(Vec::as_slice).unwrap_or(&[]) {
+            match state.get(n).copied().unwrap_or(0) {
+                1 => {
+                    let start = stack.iter().position(|&s| s == n).unwrap();
+                    let mut circle = stack[start..].to_vec();
+                    circle.push(n);
+                    return Some(circle);
+                }
+                0 => {
+                    if let Some(c) = visit(n, next, state, stack) {
+                        return Some(c);
+                    }
+                }
+                _ => {}
+            }
+        }
+        stack.pop();
+        state.insert(m, 2);
+        None
+    }
+    let mut state = BTreeMap::new();
+    let starts: Vec<&str> = next.keys().copied().collect();
+    for m in starts {
+        if state.get(m).copied().unwrap_or(0) == 0
+            && let Some(c) = visit(m, &next, &mut state, &mut Vec::new())
+        {
+            return Some(c.into_iter().map(str::to_string).collect());
+        }
+    }
+    None
+}
+
+/// The message for a circle: each import along it with its place.
+fn describe(circle: &[String], edges: &BTreeMap<(String, String), String>) -> String {
+    let places: Vec<String> = circle
+        .windows(2)
+        .map(|w| {
+            format!(
+                "{} → {}: {}",
+                w[0],
+                w[1],
+                edges[&(w[0].clone(), w[1].clone())]
+            )
+        })
+        .collect();
+    format!(
+        "import circle {}:\n{}",
+        circle.join(" → "),
+        places.join("\n")
+    )
 }
 
 #[test]
@@ -202,62 +360,82 @@ fn no_module_imports_one_of_a_higher_layer() {
 fn top_level_modules_import_each_other_without_a_circle() {
     let modules = top_level_modules();
     let edges = imports(&modules);
-    let mut next: BTreeMap<&str, Vec<&str>> = BTreeMap::new();
-    for (from, to) in edges.keys() {
-        next.entry(from).or_default().push(to);
+    if let Some(circle) = find_circle(&edges) {
+        panic!("{}", describe(&circle, &edges));
     }
-    // depth-first search; a grey node reached again closes a circle
-    fn visit<'a>(
-        m: &'a str,
-        next: &BTreeMap<&'a str, Vec<&'a str>>,
-        state: &mut BTreeMap<&'a str, u8>,
-        stack: &mut Vec<&'a str>,
-    ) -> Option<Vec<&'a str>> {
-        state.insert(m, 1);
-        stack.push(m);
-        for &n in next.get(m).map(Vec::as_slice).unwrap_or(&[]) {
-            match state.get(n).copied().unwrap_or(0) {
-                1 => {
-                    let start = stack.iter().position(|&s| s == n).unwrap();
-                    let mut circle = stack[start..].to_vec();
-                    circle.push(n);
-                    return Some(circle);
-                }
-                0 => {
-                    if let Some(c) = visit(n, next, state, stack) {
-                        return Some(c);
-                    }
-                }
-                _ => {}
-            }
+}
+
+/// The submodules of every module (`solver::figures` and `solver::summary`, …) import each
+/// other without a circle too.
+#[test]
+fn submodules_import_each_other_without_a_circle() {
+    let mut circles = Vec::new();
+    for (parent, children) in parents_with_children() {
+        if parent.is_empty() {
+            continue;
         }
-        stack.pop();
-        state.insert(m, 2);
-        None
+        let edges = imports_under(&parent, &children);
+        if let Some(circle) = find_circle(&edges) {
+            circles.push(format!(
+                "in `{}`: {}",
+                parent.join("::"),
+                describe(&circle, &edges)
+            ));
+        }
     }
-    let mut state = BTreeMap::new();
-    for m in &modules {
-        if state.get(m.as_str()).copied().unwrap_or(0) == 0 {
-            let circle = visit(m, &next, &mut state, &mut Vec::new());
-            if let Some(circle) = circle {
-                let places: Vec<String> = circle
-                    .windows(2)
-                    .map(|w| {
-                        format!(
-                            "{} → {}: {}",
-                            w[0],
-                            w[1],
-                            edges[&(w[0].to_string(), w[1].to_string())]
-                        )
-                    })
-                    .collect();
-                panic!(
-                    "import circle {}:\n{}",
-                    circle.join(" → "),
-                    places.join("\n")
-                );
-            }
+    assert!(circles.is_empty(), "{}", circles.join("\n"));
+}
+
+/// The core crate builds without the application's dependencies: no argument parser, plotting,
+/// fonts, terminal or signal handling, and indicatif only behind its `progress` feature.
+#[test]
+fn the_core_crate_has_none_of_the_application_dependencies() {
+    let manifest =
+        std::fs::read_to_string(root().join("crates/sphmoments-core/Cargo.toml")).unwrap();
+    let deps = manifest
+        .split("[dependencies]")
+        .nth(1)
+        .expect("[dependencies]")
+        .split("\n[")
+        .next()
+        .unwrap();
+    for line in deps
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with('#'))
+    {
+        let name = line.split(['=', ' ']).next().unwrap();
+        assert!(
+            ![
+                "clap",
+                "plotters",
+                "dejavu",
+                "ctrlc",
+                "anyhow",
+                "mpi",
+                "serde_json"
+            ]
+            .contains(&name),
+            "the core depends on `{name}`"
+        );
+        if name == "indicatif" {
+            assert!(
+                line.contains("optional = true"),
+                "indicatif must be optional: {line}"
+            );
         }
+    }
+    let architecture = std::fs::read_to_string(root().join("ARCHITECTURE.md")).unwrap();
+    for line in deps
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with('#'))
+    {
+        let name = line.split(['=', ' ']).next().unwrap();
+        assert!(
+            architecture.contains(&format!("`{name}`")),
+            "ARCHITECTURE.md does not name the core's dependency `{name}`"
+        );
     }
 }
 
@@ -277,14 +455,27 @@ fn the_import_scan_sees_known_imports() {
             "{from} → {to}"
         );
     }
+    let own = ["solver".to_string(), "driver".to_string()];
     assert_eq!(
-        paths_after("use crate::{io::Table, kernel};", "crate::")
-            .into_iter()
-            .map(|(_, m)| m)
-            .collect::<Vec<_>>(),
-        ["io", "kernel"]
+        named_paths("use crate::{io::Table, kernel};", &own),
+        [vec!["io", "Table"], vec!["kernel"]]
     );
-    assert!(paths_after("$crate::x", "crate::").is_empty());
+    assert_eq!(
+        named_paths(
+            "use super::{checkpoint, Solver}; super::super::io::x()",
+            &own
+        ),
+        [
+            vec!["solver", "checkpoint"],
+            vec!["solver", "Solver"],
+            vec!["io", "x"]
+        ]
+    );
+    assert!(named_paths("$crate::x", &own).is_empty());
+    let solver = parents_with_children()[&vec!["solver".to_string()]].clone();
+    assert!(solver.contains("driver") && solver.contains("momentum"));
+    let edges = imports_under(&["solver".to_string()], &solver);
+    assert!(edges.contains_key(&("driver".to_string(), "checkpoint".to_string())));
     let layer = layers(&modules);
     assert!(layer["kernel"] < layer["neighbors"] && layer["moments"] < layer["criterion"]);
     assert!(layer["criterion"] < layer["solver"] && layer["solver"] < layer["cli"]);

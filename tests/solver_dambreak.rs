@@ -3,7 +3,7 @@
 //! time within 5 %, mean of the quasi-hydrostatic plateau (3.2 ≤ T ≤ 5.3) within 15 %.
 
 use sphmoments::case::Case;
-use sphmoments::solver::figures::{self, BUCHNER, IMPACT_THRESHOLD, KOSHIZUKA_OKA, PLATEAU};
+use sphmoments::solver::validation::{self, BUCHNER, IMPACT_THRESHOLD, KOSHIZUKA_OKA, PLATEAU};
 use sphmoments::solver::{Solver, probes, setup};
 use std::path::Path;
 
@@ -48,10 +48,10 @@ fn koshizuka_oka_front_within_ten_percent() {
     advance(&mut s, 3.15 / t_scale, 0.001, |s| {
         front.push((s.time * t_scale, probes::front(&s.particles, dx) / l))
     });
-    let exp = figures::parse_data(KOSHIZUKA_OKA);
+    let exp = validation::parse_data(KOSHIZUKA_OKA);
     let mut checked = 0;
     for &(t, z) in exp.iter().filter(|p| p.0 >= 1.0) {
-        let sim = figures::interpolate(&front, t).unwrap();
+        let sim = validation::interpolate(&front, t).unwrap();
         let err = (sim - z).abs() / z;
         assert!(
             err < 0.10,
@@ -77,16 +77,16 @@ fn buchner_p1_impact_time_and_plateau() {
             probes::pressure_at(&s.particles, s.kernel(), x) / (rho0 * g * hh),
         ))
     });
-    let mut exp = figures::parse_data(BUCHNER);
+    let mut exp = validation::parse_data(BUCHNER);
     exp.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let t_sim = figures::first_above(&p1, IMPACT_THRESHOLD).unwrap();
-    let t_exp = figures::first_above(&exp, IMPACT_THRESHOLD).unwrap();
+    let t_sim = validation::first_above(&p1, IMPACT_THRESHOLD).unwrap();
+    let t_exp = validation::first_above(&exp, IMPACT_THRESHOLD).unwrap();
     assert!(
         (t_sim - t_exp).abs() / t_exp < 0.05,
         "impact at T = {t_sim}, experiment {t_exp}"
     );
-    let m_sim = figures::mean_over(&p1, PLATEAU).unwrap();
-    let m_exp = figures::mean_over(&exp, PLATEAU).unwrap();
+    let m_sim = validation::mean_over(&p1, PLATEAU).unwrap();
+    let m_exp = validation::mean_over(&exp, PLATEAU).unwrap();
     assert!(
         (m_sim - m_exp).abs() / m_exp < 0.15,
         "plateau mean {m_sim}, experiment {m_exp}"

@@ -192,9 +192,12 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
         }
         run.totals.particle_steps += n_all;
         run.totals.fluid_particle_steps += fluid_now;
-        if let Some(message) =
-            super::lost::exclude_and_record(case, &mut solver, &mut run.totals, &mut fluid_now)?
-        {
+        if let Some(message) = super::exclusion::exclude_and_record(
+            case,
+            &mut solver,
+            &mut run.totals,
+            &mut fluid_now,
+        )? {
             failure = Some((message, solver.time));
             status = "failed";
             break;
@@ -224,7 +227,7 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
     let validation = if options.figures && status == "completed" {
         super::figures::write_all::<D>(case, &run.probe_rows, &run.snapshots, out, solver.kernel())?
     } else {
-        super::figures::Validation::default()
+        super::validation::Validation::default()
     };
     let p = &solver.particles;
     let n_fluid = p.n_fluid();

@@ -85,7 +85,7 @@ pub struct RunSummary {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub failure: Option<String>,
     /// Comparison with experiments, when the case has reference data.
-    pub validation: super::figures::Validation,
+    pub validation: super::validation::Validation,
 }
 
 /// Fluid particle counts of a run.

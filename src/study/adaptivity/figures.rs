@@ -2,21 +2,13 @@
 //! series of every run over each other, and snapshots of the adaptive run and the controls
 //! coloured by refinement level (where did the criterion put resolution?).
 
-use super::measures::series;
+use super::measures::{series, snapshot_near, snapshot_times};
 use super::table::{label, mean_error};
 use super::{Flow, Role, Study};
 use crate::error::Error;
 use crate::plot::{Chart, LegendPosition, Series, Style, save_grid};
-use crate::solver::figures::{BUCHNER, KOSHIZUKA_OKA, parse_data};
+use crate::solver::validation::{BUCHNER, KOSHIZUKA_OKA, parse_data};
 use std::path::{Path, PathBuf};
-
-/// Snapshot times (case T scaling) of the level figures.
-pub fn snapshot_times(flow: Flow) -> [f64; 2] {
-    match flow {
-        Flow::Colagrossi => [2.0, 6.0],
-        Flow::Koshizuka => [1.5, 3.0],
-    }
-}
 
 /// Write every figure into `out`; returns (PNG path, caption) pairs.
 pub fn write_all(study: &Study, out: &Path) -> Result<Vec<(PathBuf, String)>, Error> {
@@ -137,43 +129,6 @@ pub fn write_all(study: &Study, out: &Path) -> Result<Vec<(PathBuf, String)>, Er
         ));
     }
     Ok(figs)
-}
-
-/// The snapshot of `dir` nearest to T = `t`: (its T, its path); None without snapshots.
-pub fn snapshot_near(dir: &Path, t: f64) -> Result<Option<(f64, PathBuf)>, Error> {
-    let pvd = dir.join("snapshots.pvd");
-    let Ok(text) = std::fs::read_to_string(&pvd) else {
-        return Ok(None);
-    };
-    let entries: Vec<(f64, String)> = text
-        .lines()
-        .filter_map(|l| {
-            let attr = |name: &str| {
-                let start = l.find(&format!("{name}=\""))? + name.len() + 2;
-                let end = start + l[start..].find('"')?;
-                Some(l[start..end].to_string())
-            };
-            Some((attr("timestep")?.parse().ok()?, attr("file")?))
-        })
-        .collect();
-    // T of the case: the probes give T against t
-    let tt = series(dir, "t")?;
-    let Some(&(t_last_scaled, t_last)) = tt.last() else {
-        return Ok(None);
-    };
-    let factor = if t_last > 0.0 {
-        t_last_scaled / t_last
-    } else {
-        1.0
-    };
-    Ok(entries
-        .iter()
-        .min_by(|a, b| {
-            (a.0 * factor - t)
-                .abs()
-                .total_cmp(&(b.0 * factor - t).abs())
-        })
-        .map(|(time, file)| (time * factor, dir.join(file))))
 }
 
 /// The snapshot of `dir` nearest to T = `t` as a scatter chart by level; None without one.

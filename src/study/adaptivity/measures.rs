@@ -3,13 +3,14 @@
 //! wall pressure P1, the mechanical energy, and the cost. Read from a run directory's
 //! `probes.csv`, `summary.json` and snapshots.
 
+use super::Flow;
 use crate::error::Error;
-use crate::solver::figures::{
+use crate::solver::validation::{
     BUCHNER, IMPACT_THRESHOLD, KOSHIZUKA_OKA, PLATEAU, first_above, interpolate, mean_over,
     parse_data,
 };
 use serde::Serialize;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Times (in the case's T scaling) of the gated front measures: the front reaches the right
 /// wall of the Colagrossi tank at T ≈ 2.5, so later fronts say nothing.
@@ -217,4 +218,49 @@ pub fn placement(snapshot: &Path, reach: f64) -> Result<Option<([f64; 3], usize)
     }
     let n = refined.len() as f64;
     Ok(Some((counts.map(|c| c / n), refined.len())))
+}
+
+/// Snapshot times (case T scaling) of the level figures.
+pub fn snapshot_times(flow: Flow) -> [f64; 2] {
+    match flow {
+        Flow::Colagrossi => [2.0, 6.0],
+        Flow::Koshizuka => [1.5, 3.0],
+    }
+}
+
+/// The snapshot of `dir` nearest to T = `t`: (its T, its path); None without snapshots.
+pub fn snapshot_near(dir: &Path, t: f64) -> Result<Option<(f64, PathBuf)>, Error> {
+    let pvd = dir.join("snapshots.pvd");
+    let Ok(text) = std::fs::read_to_string(&pvd) else {
+        return Ok(None);
+    };
+    let entries: Vec<(f64, String)> = text
+        .lines()
+        .filter_map(|l| {
+            let attr = |name: &str| {
+                let start = l.find(&format!("{name}=\""))? + name.len() + 2;
+                let end = start + l[start..].find('"')?;
+                Some(l[start..end].to_string())
+            };
+            Some((attr("timestep")?.parse().ok()?, attr("file")?))
+        })
+        .collect();
+    // T of the case: the probes give T against t
+    let tt = series(dir, "t")?;
+    let Some(&(t_last_scaled, t_last)) = tt.last() else {
+        return Ok(None);
+    };
+    let factor = if t_last > 0.0 {
+        t_last_scaled / t_last
+    } else {
+        1.0
+    };
+    Ok(entries
+        .iter()
+        .min_by(|a, b| {
+            (a.0 * factor - t)
+                .abs()
+                .total_cmp(&(b.0 * factor - t).abs())
+        })
+        .map(|(time, file)| (time * factor, dir.join(file))))
 }

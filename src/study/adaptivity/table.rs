@@ -176,8 +176,8 @@ fn placements(study: &Study) -> String {
         if matches!(run.role, Role::Uniform(_) | Role::EqualCost(_)) {
             continue;
         }
-        for t in super::figures::snapshot_times(study.flow) {
-            let Ok(Some((time, path))) = super::figures::snapshot_near(&run.dir, t) else {
+        for t in super::measures::snapshot_times(study.flow) {
+            let Ok(Some((time, path))) = super::measures::snapshot_near(&run.dir, t) else {
                 continue;
             };
             let Ok(Some((f, n))) = super::measures::placement(&path, reach) else {

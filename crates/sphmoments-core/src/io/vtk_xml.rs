@@ -94,7 +94,7 @@ struct RawFile {
     start: u64,
     /// File length.
     len: u64,
-    bar: indicatif::ProgressBar,
+    bar: super::progress::Bar,
 }
 
 impl RawFile {

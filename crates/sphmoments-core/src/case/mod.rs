@@ -60,9 +60,9 @@ pub enum WallCondition {
 }
 
 /// The Colagrossi & Landrini (2003) case, compiled in (`bench`, `reproduce`).
-pub const COLAGROSSI: &str = include_str!("../../cases/dambreak_colagrossi_2d.toml");
+pub const COLAGROSSI: &str = include_str!("../../../../cases/dambreak_colagrossi_2d.toml");
 /// The Koshizuka & Oka (1996) case file, compiled in for `reproduce`.
-pub const KOSHIZUKA: &str = include_str!("../../cases/dambreak_koshizuka_2d.toml");
+pub const KOSHIZUKA: &str = include_str!("../../../../cases/dambreak_koshizuka_2d.toml");
 
 /// The case-file format version this build reads.
 pub const VERSION: u32 = 1;

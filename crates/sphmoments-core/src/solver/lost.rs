@@ -4,8 +4,6 @@
 //! violent flow").
 
 use super::Solver;
-use super::checkpoint::{Excluded, Totals};
-use crate::case::Case;
 use crate::error::Error;
 
 /// A fluid particle excluded from the run ([`Solver::exclude_lost`]).
@@ -21,18 +19,6 @@ pub struct LostParticle<const D: usize> {
     pub velocity: [f64; D],
     /// Mass (kg per m^{3−D}).
     pub mass: f64,
-}
-
-impl<const D: usize> From<&LostParticle<D>> for Excluded {
-    fn from(l: &LostParticle<D>) -> Self {
-        Self {
-            id: l.id,
-            time: l.time,
-            position: l.position.to_vec(),
-            velocity: l.velocity.to_vec(),
-            mass: l.mass,
-        }
-    }
 }
 
 impl<const D: usize> Solver<D> {
@@ -69,42 +55,4 @@ impl<const D: usize> Solver<D> {
         self.refresh()?;
         Ok(out)
     }
-}
-
-/// The run's exclusion step (after every step of [`super::driver`]): exclude the fluid particles
-/// that left the tank or ended inside a wall
-/// ([`Solver::exclude_lost`]): each is named on stderr and recorded in `totals`, and
-/// `fluid_now` is the new fluid count. The message when the excluded mass exceeds the case's
-/// `max_excluded_fraction` of the fluid mass at t = 0 (the run then stops as failed).
-pub(super) fn exclude_and_record<const D: usize>(
-    case: &Case,
-    solver: &mut Solver<D>,
-    totals: &mut Totals,
-    fluid_now: &mut u64,
-) -> Result<Option<String>, Error> {
-    let lost = solver.exclude_lost()?;
-    if lost.is_empty() {
-        return Ok(None);
-    }
-    *fluid_now = solver.particles.n_fluid() as u64;
-    for l in &lost {
-        eprintln!(
-            "excluded particle {} at t = {:.6} s: position {:?} m, velocity {:?} m/s (left the tank or inside a wall)",
-            l.id, l.time, l.position, l.velocity
-        );
-        totals.excluded.push(l.into());
-    }
-    let limit = case.file.numerics.max_excluded_fraction;
-    let fraction = totals.excluded_mass() / totals.mass_start;
-    if fraction > limit {
-        return Ok(Some(format!(
-            "step {}, t = {:.6e} s: {} fluid particles excluded so far, {:.4} % of the fluid mass, above `numerics.max_excluded_fraction` = {} %",
-            solver.steps,
-            solver.time,
-            totals.excluded.len(),
-            100.0 * fraction,
-            100.0 * limit
-        )));
-    }
-    Ok(None)
 }

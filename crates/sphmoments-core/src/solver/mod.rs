@@ -1,0 +1,567 @@
+//! Weakly compressible SPH (WCSPH) solver with Adami et al. (2012) walls.
+//!
+//! Equations (support radius h, smoothing length h_s = h/2 of the cited papers):
+//! * equation of state: Tait, γ = 7 ([`eos`]);
+//! * continuity with δ-SPH density diffusion and the renormalised density gradient
+//!   ([`continuity`], Antuono et al. 2010, Marrone et al. 2011, δ = 0.1);
+//! * momentum: symmetric pressure gradient, Monaghan artificial viscosity, gravity ([`momentum`]);
+//! * walls: dummy particles with extrapolated pressure and inverse-EOS density, free-slip or
+//!   no-slip ([`adami2012`]);
+//! * kick–drift–kick integration ([`integrator`]) with an adaptive time step ([`time_step`]).
+//!
+//! Neighbours: a [`verlet::VerletList`] holds the candidates within h + skin; it is rebuilt
+//! from the core [`CellList`] (and the particle arrays are reordered by cell, so every loop
+//! walks memory nearly in order) only when some particle has moved more than skin/2, after the
+//! set changed, and after every output. Each force evaluation computes the wall states from the
+//! candidates, then one loop over the fluid particles forms their compact pairs
+//! ([`pair_loop::StepPairs`]) and uses them at once for momentum and the density gradient;
+//! the next step's continuity reads the same pairs (the positions have not changed). Per-particle
+//! sums run in the list's fixed neighbour order, so results are bitwise independent of the
+//! thread count.
+
+// Index loops over the dimension (`for d in 0..D`) mirror the formulas; keep them.
+#![allow(clippy::needless_range_loop)]
+
+pub mod adami2012;
+pub mod adaptivity;
+pub mod continuity;
+pub mod eos;
+pub mod integrator;
+pub mod lost;
+pub mod momentum;
+pub mod output;
+pub mod pair_loop;
+pub mod particles;
+pub mod setup;
+pub mod tank;
+pub mod time_step;
+pub mod verlet;
+
+#[cfg(test)]
+mod physics_tests;
+#[cfg(test)]
+mod tests;
+
+pub use lost::LostParticle;
+pub use particles::Particles;
+
+use crate::error::Error;
+use crate::kernel::{Kernel, KernelKind};
+use crate::neighbors::CellList;
+use adami2012::{WallCondition, WallStage, WallState};
+use continuity::{DensityGradient, DensityRate};
+use eos::Tait;
+use momentum::Acceleration;
+use pair_loop::{PairList, StepPairs};
+use std::time::Instant;
+use verlet::VerletList;
+
+/// Skin of the Verlet list as a fraction of the smallest support radius (dimensionless).
+pub const SKIN: f64 = 0.15;
+
+/// Physical and numerical parameters of a run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params<const D: usize> {
+    /// Equation of state (rest density kg/m^D, speed of sound m/s).
+    pub eos: Tait,
+    /// Gravity (m/s²).
+    pub gravity: [f64; D],
+    /// Kernel.
+    pub kernel: KernelKind,
+    /// Particle spacing dx (m).
+    pub spacing: f64,
+    /// Kernel support radius h (m); the default is 3 dx (h_s = 1.5 dx).
+    pub support_radius: f64,
+    /// δ-SPH coefficient δ (dimensionless, 0.1).
+    pub delta: f64,
+    /// Artificial-viscosity coefficient α (dimensionless, 0.1 for the dam break).
+    pub alpha: f64,
+    /// Wall velocity condition.
+    pub wall: WallCondition,
+    /// Factor on the time-step limits (1 = published values).
+    pub cfl: f64,
+    /// A run stops when some |ρ/ρ₀ − 1| exceeds this (dimensionless).
+    pub max_density_deviation: f64,
+    /// The tank's walls: the face normals for the wall's acoustic dissipation
+    /// ([`momentum::wall_dissipation`]) and the exclusion of fluid particles that leave the tank
+    /// or end inside a wall ([`Solver::exclude_lost`]); `None`: neither.
+    pub tank: Option<tank::TankWalls<D>>,
+}
+
+impl<const D: usize> Params<D> {
+    /// Smoothing length h_s = h/2 (m) of the cited papers.
+    pub fn smoothing_length(&self) -> f64 {
+        0.5 * self.support_radius
+    }
+
+    /// Time-step limits for the smallest support radius `h_min` (m) of the set.
+    fn limits(&self, h_min: f64) -> time_step::Limits {
+        time_step::Limits {
+            smoothing_length: 0.5 * h_min,
+            speed_of_sound: self.eos.speed_of_sound,
+            alpha: self.alpha,
+            dim: D,
+            cfl: self.cfl,
+        }
+    }
+}
+
+/// Run `f` on a worker of the rayon thread pool (directly when already on one), with the
+/// pool's other workers kept busy-waiting for its parallel loops until `f` returns.
+///
+/// A step runs about half a dozen parallel loops, some of them only a few microseconds long.
+/// Started from outside the pool, each loop would hand its work over and put the calling
+/// thread to sleep until it is done (two thread switches per loop); and a rayon worker that
+/// finds no work for a few microseconds goes to sleep, so that every loop after a serial
+/// moment (or after a loop that ended unevenly) first has to wake it. Both cost as much as the
+/// loop itself for a small set. Runs and benchmarks therefore drive their whole stepping loop
+/// through this: the other workers poll for the pool's jobs ([`rayon::yield_now`]) instead of
+/// sleeping, and give their core to the operating system ([`std::thread::yield_now`]) when
+/// there is none, so a run holds its threads' cores while it lasts, as an OpenMP code with an
+/// active wait policy does. Only one call at a time keeps workers busy: a call made while
+/// another is active (a nested one, or one from another thread) runs its loops as plain rayon
+/// loops, so that two sets of waiting workers can never wait on each other. Results do not
+/// depend on which thread runs what. On a shared machine, the environment variable
+/// `SPHMOMENTS_BUSY_WAIT=0` turns the waiting off (see [`busy_wait_enabled`]).
+pub fn in_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    /// Calls of `in_pool` under way.
+    static ACTIVE: AtomicUsize = AtomicUsize::new(0);
+    /// Decrements [`ACTIVE`] however the call ends (a panic included).
+    struct Leave;
+    impl Drop for Leave {
+        fn drop(&mut self) {
+            ACTIVE.fetch_sub(1, Ordering::AcqRel);
+        }
+    }
+    let first = ACTIVE.fetch_add(1, Ordering::AcqRel) == 0 && busy_wait_enabled();
+    let _leave = Leave;
+    let done = AtomicBool::new(false);
+    let done = &done;
+    rayon::scope(|s| {
+        let me = rayon::current_thread_index();
+        if first && rayon::current_num_threads() > 1 {
+            s.spawn_broadcast(move |_, ctx| {
+                if Some(ctx.index()) == me {
+                    return;
+                }
+                let mut idle = 0u32;
+                while !done.load(Ordering::Acquire) {
+                    if rayon::yield_now() == Some(rayon::Yield::Executed) {
+                        idle = 0;
+                    } else if idle < 64 {
+                        idle += 1;
+                        std::hint::spin_loop();
+                    } else {
+                        std::thread::yield_now();
+                    }
+                }
+            });
+        }
+        let result = f();
+        done.store(true, Ordering::Release);
+        result
+    })
+}
+
+/// Whether [`in_pool`] keeps the pool's other workers busy-waiting: true unless the
+/// environment variable `SPHMOMENTS_BUSY_WAIT` is `0`, `false`, `no` or `off` (read once per
+/// process). Without it a run gives idle cores back at once (for a machine shared with other
+/// work), at the cost of waking the workers for every parallel loop; results are the same bit
+/// for bit.
+pub fn busy_wait_enabled() -> bool {
+    static ENABLED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *ENABLED.get_or_init(|| {
+        std::env::var("SPHMOMENTS_BUSY_WAIT").map_or(true, |v| {
+            !matches!(
+                v.trim().to_ascii_lowercase().as_str(),
+                "0" | "false" | "no" | "off"
+            )
+        })
+    })
+}
+
+/// Wall-clock time spent per phase (s).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Timings {
+    /// Verlet list rebuilds (cell list, reordering).
+    pub neighbors: f64,
+    /// Continuity (with the half kick before it), walls, momentum with the density gradient
+    /// and the step pairs' kernel values.
+    pub forces: f64,
+    /// Drift (with the equation of state and the Verlet list's reach check), the closing kick
+    /// with the time-step maxima and the health check.
+    pub integration: f64,
+}
+
+/// The solver state: particles, time, the neighbour pairs and the rates of the last evaluation.
+pub struct Solver<const D: usize> {
+    /// Parameters.
+    pub params: Params<D>,
+    /// Particles (cell-sorted).
+    pub particles: Particles<D>,
+    /// Simulated time (s).
+    pub time: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Time per phase.
+    pub timings: Timings,
+    kernel: Kernel<D>,
+    verlet: VerletList<D>,
+    /// Verlet list rebuilds so far.
+    pub rebuilds: u64,
+    /// The pairs with r_ab, W and ∇W of the current positions, for adaptivity (filled by
+    /// [`Solver::fill_full_pairs`]; empty in runs without adaptivity).
+    pairs: PairList<D>,
+    /// The compact pairs of the step's loops.
+    step_pairs: StepPairs<D>,
+    scratch: Particles<D>,
+    acceleration: Vec<[f64; D]>,
+    density_rate: Vec<f64>,
+    gradient: Vec<[f64; D]>,
+    /// True when `gradient` belongs to the current pairs and densities.
+    gradient_valid: bool,
+    momentum_neighbors: Vec<momentum::Neighbor<D>>,
+    rate_neighbors: Vec<continuity::RateNeighbor<D>>,
+    walls: Vec<WallState<D>>,
+    /// Largest fluid |v| and |a| as the last step left them (m/s, m/s²), for
+    /// [`Solver::stable_dt`]; `None` after the particles were edited.
+    maxima: Option<(f64, f64)>,
+    /// Smallest and largest support radius of the particles (m).
+    h_range: (f64, f64),
+}
+
+impl<const D: usize> Solver<D> {
+    /// A solver at t = 0: sorts the particles and evaluates the initial forces.
+    pub fn new(params: Params<D>, particles: Particles<D>) -> Result<Self, Error> {
+        let mut s = Self::from_state(params, particles, Vec::new(), 0.0, 0)?;
+        s.forces_from_positions()?;
+        Ok(s)
+    }
+
+    /// A solver continuing from a saved state (the application's checkpoints): `acceleration` as evaluated
+    /// at the end of the last step, so the continuation is bitwise that of the uninterrupted run.
+    pub fn from_state(
+        params: Params<D>,
+        particles: Particles<D>,
+        acceleration: Vec<[f64; D]>,
+        time: f64,
+        steps: u64,
+    ) -> Result<Self, Error> {
+        let kernel = Kernel::new(params.kernel, params.support_radius)?;
+        let mut s = Self {
+            params,
+            particles,
+            time,
+            steps,
+            timings: Timings::default(),
+            kernel,
+            verlet: VerletList::default(),
+            rebuilds: 0,
+            pairs: PairList::default(),
+            step_pairs: StepPairs::default(),
+            scratch: Particles::default(),
+            acceleration,
+            density_rate: Vec::new(),
+            gradient: Vec::new(),
+            gradient_valid: false,
+            momentum_neighbors: Vec::new(),
+            rate_neighbors: Vec::new(),
+            walls: Vec::new(),
+            maxima: None,
+            h_range: (0.0, 0.0),
+        };
+        s.refresh()?;
+        Ok(s)
+    }
+
+    /// After particles were added, removed or moved outside [`Solver::step`] (adaptivity):
+    /// the resolution range, the cell order (the accelerations travel with their particles)
+    /// and the pair list.
+    pub fn refresh(&mut self) -> Result<(), Error> {
+        let n = self.particles.len();
+        if self.acceleration.len() != n && !self.acceleration.is_empty() {
+            return Err(Error::Simulation(format!(
+                "{} accelerations for {n} particles",
+                self.acceleration.len()
+            )));
+        }
+        self.maxima = None;
+        self.h_range = self.particles.support_range();
+        if n == 0 || !(self.h_range.0 > 0.0 && self.h_range.1.is_finite()) {
+            self.h_range = (self.params.support_radius, self.params.support_radius);
+        }
+        self.rebuild_neighbors(true)?;
+        self.fill_pairs();
+        self.gradient_valid = false;
+        Ok(())
+    }
+
+    /// True when some particle's support radius differs from the base h.
+    pub fn is_mixed(&self) -> bool {
+        let h0 = self.params.support_radius;
+        self.h_range.0 != h0 || self.h_range.1 != h0
+    }
+
+    /// Remove the particles whose `keep` flag is false, with their accelerations (call
+    /// [`Solver::refresh`] afterwards).
+    pub fn retain(&mut self, keep: &[bool]) {
+        self.maxima = None;
+        self.particles.retain(keep);
+        crate::io::retain_rows(&mut self.acceleration, keep);
+    }
+
+    /// Particles and the accelerations of the last evaluation, for adaptivity to edit
+    /// together; call [`Solver::refresh`] afterwards.
+    pub fn state_mut(&mut self) -> (&mut Particles<D>, &mut Vec<[f64; D]>) {
+        self.maxima = None;
+        (&mut self.particles, &mut self.acceleration)
+    }
+
+    /// Skin of the Verlet list (m): [`SKIN`] times the smallest support radius.
+    fn skin(&self) -> f64 {
+        SKIN * self.h_range.0
+    }
+
+    /// Reorder the particles by cell and rebuild the Verlet list.
+    fn rebuild_neighbors(&mut self, carry_acceleration: bool) -> Result<(), Error> {
+        let skin = self.skin();
+        let cells = self.sort_by_cell(skin, carry_acceleration)?;
+        let support = self
+            .is_mixed()
+            .then_some(self.particles.support_radius.as_slice());
+        self.verlet
+            .rebuild(&cells, &self.particles.is_wall, support, skin);
+        self.rebuilds += 1;
+        Ok(())
+    }
+
+    fn fill_pairs(&mut self) {
+        let support = self
+            .is_mixed()
+            .then_some(self.particles.support_radius.as_slice());
+        self.step_pairs.fill(
+            &self.verlet,
+            &self.particles.position,
+            &self.kernel,
+            &self.particles.is_wall,
+            support,
+        );
+    }
+
+    /// Fill the full pair list (r_ab, W_ab, s_ab per pair) at the current positions, for the
+    /// adaptivity's planning (the step's own loops use the compact pairs).
+    pub fn fill_full_pairs(&mut self) {
+        let support = self
+            .is_mixed()
+            .then_some(self.particles.support_radius.as_slice());
+        self.pairs.fill(
+            &self.verlet,
+            &self.particles.position,
+            &self.kernel,
+            support,
+        );
+    }
+
+    /// The kernel (support radius h).
+    pub fn kernel(&self) -> &Kernel<D> {
+        &self.kernel
+    }
+
+    /// dv/dt (m/s²) of the last evaluation, per particle.
+    pub fn acceleration(&self) -> &[[f64; D]] {
+        &self.acceleration
+    }
+
+    /// The stable time step (s) for the current state ([`time_step`]); the maxima of |v| and
+    /// |a| come from the last step's closing kick (recomputed after the particles were edited
+    /// through [`Solver::state_mut`] or [`Solver::refresh`]).
+    pub fn stable_dt(&self) -> f64 {
+        let (v_max, a_max) = self.maxima.unwrap_or_else(|| {
+            let p = &self.particles;
+            time_step::maxima(&p.velocity, &self.acceleration, &p.is_wall)
+        });
+        self.params.limits(self.h_range.0).dt(v_max, a_max)
+    }
+
+    /// One kick–drift–kick step of length `dt` (s), see [`integrator`]: five passes over the
+    /// particles (half kick with the continuity records, continuity, drift with the EOS,
+    /// walls with the momentum records, momentum with the density gradient) and the closing
+    /// half kick with the checks.
+    pub fn step(&mut self, dt: f64) -> Result<(), Error> {
+        if !self.verlet.is_current_for(self.particles.len()) {
+            self.refresh()?;
+        }
+        self.maxima = None;
+        let t0 = Instant::now();
+        self.density_rate(0.5 * dt);
+        let t1 = Instant::now();
+        let moved = integrator::drift(
+            &mut self.particles,
+            &self.density_rate,
+            dt,
+            &self.params.eos,
+            self.verlet.displacement(),
+        );
+        let t2 = Instant::now();
+        self.forces(moved)?;
+        let t3 = Instant::now();
+        let rho0 = self.params.eos.rest_density;
+        let limit = self.params.max_density_deviation;
+        let healthy = |x: &[f64; D], v: &[f64; D], rho: f64| {
+            rho.is_finite()
+                && (rho / rho0 - 1.0).abs() <= limit
+                && x.iter().all(|x| x.is_finite())
+                && v.iter().all(|v| v.is_finite())
+        };
+        let report =
+            integrator::kick_and_report(&mut self.particles, &self.acceleration, 0.5 * dt, healthy);
+        self.maxima = Some((report.v_max, report.a_max));
+        self.time += dt;
+        self.steps += 1;
+        self.timings.forces += (t1 - t0).as_secs_f64();
+        self.timings.integration += (t2 - t1).as_secs_f64() + t3.elapsed().as_secs_f64();
+        match report.first_unhealthy {
+            None => Ok(()),
+            Some(a) => Err(self.unhealthy(a)),
+        }
+    }
+
+    /// Continuity at the current positions (pairs of the last force evaluation), after the
+    /// half kick of `tau` (s): dρ/dt with the half-step velocity, with the density gradient of
+    /// the momentum loop (or its own loop when the particle set changed since).
+    fn density_rate(&mut self, tau: f64) {
+        if !self.gradient_valid {
+            let stage = DensityGradient {
+                particles: &self.particles,
+            };
+            pair_loop::run(&stage, &self.step_pairs, &mut self.gradient);
+            self.gradient_valid = true;
+        }
+        continuity::kick_and_pack(
+            &mut self.particles,
+            &self.acceleration,
+            tau,
+            &self.gradient,
+            &mut self.rate_neighbors,
+        );
+        let (prm, p, pairs) = (&self.params, &self.particles, &self.step_pairs);
+        let diffusion = prm.delta * prm.smoothing_length() * prm.eos.speed_of_sound;
+        let rate = DensityRate {
+            particles: p,
+            neighbors: &self.rate_neighbors,
+            diffusion,
+            base_support: prm.support_radius,
+            mixed: self.is_mixed(),
+        };
+        pair_loop::run(&rate, pairs, &mut self.density_rate);
+    }
+
+    /// An evaluation without a drift before it (the first one, or after positions were
+    /// edited): the pressures from the densities and the Verlet list's reach check, then
+    /// [`Solver::forces`].
+    fn forces_from_positions(&mut self) -> Result<(), Error> {
+        let t0 = Instant::now();
+        let moved = self.verlet.needs_rebuild(&self.particles.position);
+        let p = &mut self.particles;
+        eos::pressure(&self.params.eos, &p.density, &mut p.pressure);
+        self.timings.integration += t0.elapsed().as_secs_f64();
+        self.forces(moved)
+    }
+
+    /// Forces at the new positions, whose pressures the drift has set: the neighbours anew when
+    /// `moved` (some particle left the Verlet list's reach), then wall states → momentum and
+    /// density gradient (which also forms the step's compact pairs).
+    fn forces(&mut self, moved: bool) -> Result<(), Error> {
+        let t0 = Instant::now();
+        if moved {
+            self.rebuild_neighbors(false)?;
+        }
+        let t1 = Instant::now();
+        let prm = self.params;
+        let mixed = self.is_mixed();
+        let p = &self.particles;
+        let walls = WallStage {
+            particles: p,
+            gravity: prm.gravity,
+            eos: prm.eos,
+        };
+        let support = mixed.then_some(p.support_radius.as_slice());
+        momentum::pack_with_walls(
+            &walls,
+            &self.verlet,
+            &self.kernel,
+            support,
+            prm.wall,
+            &mut self.walls,
+            &mut self.momentum_neighbors,
+        );
+        adami2012::apply(&self.walls, &mut self.particles);
+        let p = &self.particles;
+        let acc = Acceleration {
+            particles: p,
+            neighbors: &self.momentum_neighbors,
+            gravity: prm.gravity,
+            viscosity: prm.alpha * prm.eos.speed_of_sound * prm.smoothing_length(),
+            smoothing_length: prm.smoothing_length(),
+            base_support: prm.support_radius,
+            mixed,
+            wall: prm.wall,
+            tank: prm.tank,
+            sound_speed: prm.eos.speed_of_sound,
+        };
+        acc.run(
+            &self.verlet,
+            &self.kernel,
+            &mut self.step_pairs,
+            &mut self.acceleration,
+            &mut self.gradient,
+        );
+        self.gradient_valid = true;
+        self.timings.neighbors += (t1 - t0).as_secs_f64();
+        self.timings.forces += t1.elapsed().as_secs_f64();
+        Ok(())
+    }
+
+    /// Build the cell list (cell size from the largest support radius) and reorder the
+    /// particles by cell (stable: ties keep their order), so that the cell list's sorted
+    /// indices are the particle indices. With `carry_acceleration` the accelerations of the last
+    /// evaluation move with their particles (otherwise they are about to be recomputed).
+    fn sort_by_cell(&mut self, skin: f64, carry_acceleration: bool) -> Result<CellList<D>, Error> {
+        let cells = CellList::new(&self.particles.position, self.h_range.1 + skin)?;
+        if cells
+            .order()
+            .iter()
+            .enumerate()
+            .any(|(s, &i)| s != i as usize)
+        {
+            // After this, array index s is the cell list's sorted index s.
+            self.particles.permute(cells.order(), &mut self.scratch);
+            if carry_acceleration && self.acceleration.len() == cells.len() {
+                let acc: Vec<[f64; D]> = cells
+                    .order()
+                    .iter()
+                    .map(|&i| self.acceleration[i as usize])
+                    .collect();
+                self.acceleration = acc;
+            }
+        }
+        Ok(cells)
+    }
+
+    /// The error that stops the run at fluid particle `a`, which has a NaN or a density
+    /// deviation beyond the limit (step, time, particle).
+    fn unhealthy(&self, a: usize) -> Error {
+        let p = &self.particles;
+        Error::Simulation(format!(
+            "step {}, t = {:.6e} s: particle {} has density {} kg/m^{D} (rest {}, limit ±{:.0} %), position {:?}",
+            self.steps,
+            self.time,
+            p.id[a],
+            p.density[a],
+            self.params.eos.rest_density,
+            100.0 * self.params.max_density_deviation,
+            p.position[a]
+        ))
+    }
+}

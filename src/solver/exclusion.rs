@@ -1,0 +1,59 @@
+//! The run's record of lost particles: after every step the driver excludes the fluid particles
+//! that left the tank or ended inside a wall (`sphmoments_core::solver::lost`), names each on
+//! stderr, keeps it in the run's totals (summary and checkpoint) and stops the run when the
+//! excluded mass passes the case's limit.
+
+use super::checkpoint::{Excluded, Totals};
+use super::{LostParticle, Solver};
+use crate::case::Case;
+use crate::error::Error;
+
+impl<const D: usize> From<&LostParticle<D>> for Excluded {
+    fn from(l: &LostParticle<D>) -> Self {
+        Self {
+            id: l.id,
+            time: l.time,
+            position: l.position.to_vec(),
+            velocity: l.velocity.to_vec(),
+            mass: l.mass,
+        }
+    }
+}
+
+/// The run's exclusion step (after every step of [`super::driver`]): exclude the fluid particles
+/// that left the tank or ended inside a wall
+/// ([`Solver::exclude_lost`]): each is named on stderr and recorded in `totals`, and
+/// `fluid_now` is the new fluid count. The message when the excluded mass exceeds the case's
+/// `max_excluded_fraction` of the fluid mass at t = 0 (the run then stops as failed).
+pub(super) fn exclude_and_record<const D: usize>(
+    case: &Case,
+    solver: &mut Solver<D>,
+    totals: &mut Totals,
+    fluid_now: &mut u64,
+) -> Result<Option<String>, Error> {
+    let lost = solver.exclude_lost()?;
+    if lost.is_empty() {
+        return Ok(None);
+    }
+    *fluid_now = solver.particles.n_fluid() as u64;
+    for l in &lost {
+        eprintln!(
+            "excluded particle {} at t = {:.6} s: position {:?} m, velocity {:?} m/s (left the tank or inside a wall)",
+            l.id, l.time, l.position, l.velocity
+        );
+        totals.excluded.push(l.into());
+    }
+    let limit = case.file.numerics.max_excluded_fraction;
+    let fraction = totals.excluded_mass() / totals.mass_start;
+    if fraction > limit {
+        return Ok(Some(format!(
+            "step {}, t = {:.6e} s: {} fluid particles excluded so far, {:.4} % of the fluid mass, above `numerics.max_excluded_fraction` = {} %",
+            solver.steps,
+            solver.time,
+            totals.excluded.len(),
+            100.0 * fraction,
+            100.0 * limit
+        )));
+    }
+    Ok(None)
+}
