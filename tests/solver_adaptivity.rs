@@ -314,7 +314,7 @@ fn dam_break_with_a_refinement_region_keeps_p1_within_the_validation_bounds() {
     };
     let s = sphmoments::solver::run_case(&c, &options).unwrap();
     let _ = std::fs::remove_dir_all(&out);
-    assert_eq!(s.status, "completed");
+    assert_eq!(s.status, sphmoments::solver::RunStatus::Completed);
     assert!(
         s.splits > 100 && s.merges > 10,
         "{} splits, {} merges",

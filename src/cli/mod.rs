@@ -131,3 +131,45 @@ pub(crate) fn parse_dim(s: &str) -> Result<usize, String> {
         _ => Err(format!("dimension must be 2 or 3, got `{s}`")),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::exit_code;
+    use crate::Error;
+    use anyhow::Context;
+    use std::io::ErrorKind;
+
+    fn io(kind: ErrorKind) -> anyhow::Error {
+        Err::<(), _>(Error::io(
+            "out/run/summary.json",
+            std::io::Error::from(kind),
+        ))
+        .context("writing the summary")
+        .unwrap_err()
+    }
+
+    #[test]
+    fn a_missing_input_file_exits_2() {
+        assert_eq!(exit_code(&io(ErrorKind::NotFound)), 2);
+        assert_eq!(exit_code(&io(ErrorKind::PermissionDenied)), 2);
+    }
+
+    #[test]
+    fn a_full_disk_exits_1() {
+        assert_eq!(exit_code(&io(ErrorKind::StorageFull)), 1);
+        assert_eq!(exit_code(&io(ErrorKind::QuotaExceeded)), 1);
+    }
+
+    #[test]
+    fn encoding_and_mpi_failures_exit_1() {
+        let encode = Error::Encode {
+            what: "summary.json".into(),
+            message: "a map key is not a string".into(),
+        };
+        assert_eq!(exit_code(&encode.into()), 1);
+        assert_eq!(exit_code(&Error::Distributed("truncated".into()).into()), 1);
+        assert_eq!(exit_code(&Error::Simulation("NaN".into()).into()), 1);
+        assert_eq!(exit_code(&Error::InvalidInput("h <= 0".into()).into()), 2);
+        assert_eq!(exit_code(&super::usage("--resume and a case")), 2);
+    }
+}

@@ -90,7 +90,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         summary.particle_steps_per_second,
         options.out.display()
     );
-    if summary.status == "interrupted" {
+    if summary.status == solver::summary::RunStatus::Interrupted {
         println!(
             "checkpoint written; continue with: sphmoments run --resume {}",
             options.out.display()

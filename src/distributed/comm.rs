@@ -21,7 +21,7 @@ impl Session {
     /// Initialise MPI (once per process; a process started without `mpirun` is one rank).
     pub fn start() -> Result<Self, Error> {
         let (universe, _) = mpi::initialize_with_threading(mpi::Threading::Funneled)
-            .ok_or_else(|| Error::Simulation("MPI is already initialised".into()))?;
+            .ok_or_else(|| Error::Distributed("MPI is already initialised".into()))?;
         let world = universe.world();
         let comm = Comm {
             rank: world.rank() as usize,
@@ -54,7 +54,7 @@ pub struct Comm {
 
 fn count(n: usize) -> Result<i32, Error> {
     i32::try_from(n).map_err(|_| {
-        Error::Simulation(format!("a message of {n} words is beyond MPI's int counts"))
+        Error::Distributed(format!("a message of {n} words is beyond MPI's int counts"))
     })
 }
 
@@ -239,7 +239,7 @@ impl Comm {
         Err(if bytes.first() == Some(&1) {
             Error::InvalidInput(message)
         } else {
-            Error::Simulation(message)
+            Error::Distributed(message)
         })
     }
 }

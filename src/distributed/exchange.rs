@@ -160,7 +160,7 @@ impl Route {
                     place.push(a as u32);
                 }
                 _ => {
-                    return Err(Error::Simulation(format!(
+                    return Err(Error::Distributed(format!(
                         "rank {me} received the result row {id} twice or out of its range"
                     )));
                 }
@@ -228,7 +228,7 @@ pub fn pack_table(t: &TableView) -> Vec<u64> {
 
 /// The table of [`pack_table`]'s words.
 pub fn unpack_table(words: &[u64]) -> Result<Table, Error> {
-    let bad = || Error::Simulation("a received table is truncated".into());
+    let bad = || Error::Distributed("a received table is truncated".into());
     let (&len, rest) = words.split_first().ok_or_else(bad)?;
     let bytes: Vec<u8> = rest.iter().flat_map(|w| w.to_le_bytes()).collect();
     let bytes = bytes.get(..len as usize).ok_or_else(bad)?;
@@ -236,7 +236,7 @@ pub fn unpack_table(words: &[u64]) -> Result<Table, Error> {
 }
 
 fn unpack_columns(bytes: &[u8]) -> Result<Table, Error> {
-    let bad = || Error::Simulation("a received table is truncated".into());
+    let bad = || Error::Distributed("a received table is truncated".into());
     let mut at = 0usize;
     let word = |at: &mut usize| -> Result<u64, Error> {
         let b = bytes.get(*at..*at + 8).ok_or_else(bad)?;

@@ -28,45 +28,14 @@ impl<const D: usize> Part<'_, D> {
         self.local = Particles::default();
         let matrix_names = diag.matrix_column_names();
         let nn = matrix_names.len();
-        // the columns in the serial order, the matrix (interleaved) after lambda_min
-        let mut names: Vec<String> = ["x", "y", "z"][..D].iter().map(|s| s.to_string()).collect();
-        let mut sources: Vec<Source> = (0..D)
-            .map(|k| Source::F(positions.iter().map(|p| p[k]).collect()))
-            .collect();
-        drop(positions);
-        let Diagnostics {
-            m,
-            det_err,
-            sum_r,
-            n_h,
-            lambda_min,
-            det_err_con,
-            ..
-        } = diag;
-        names.push("n_h".into());
-        sources.push(Source::U(n_h));
-        for (name, v) in [
-            ("sum_r", sum_r),
-            ("det_err", det_err),
-            ("lambda_min", lambda_min),
-        ] {
-            names.push(name.into());
-            sources.push(Source::F(v));
-        }
-        let matrix_at = 1 + names.len();
-        let mut matrix_source = m;
-        if let Some(v) = det_err_con {
-            names.push("det_err_con".into());
-            sources.push(Source::F(v));
-        }
         let class_columns = class.map(|c| c.columns()).unwrap_or_default();
-        for (name, values) in &class_columns {
-            names.push(name.to_string());
-            sources.push(match values {
-                ColumnValues::Flag(v) => Source::Flag(v),
-                ColumnValues::Score(v) => Source::Score(v),
-            });
-        }
+        let Columns {
+            names,
+            mut sources,
+            mut matrix_source,
+            matrix_at,
+        } = columns(&positions, diag, &class_columns);
+        drop(positions);
         // zeroed buffers: their pages are only touched as the rows arrive
         let mut sinks: Vec<Column> = sources
             .iter()
@@ -95,36 +64,12 @@ impl<const D: usize> Part<'_, D> {
             }
             shrink(&mut matrix_source, lo * nn);
             for (source, sink) in sources.iter_mut().zip(&mut sinks) {
-                match (source, sink) {
-                    (Source::F(v), Column::F64(out)) => {
-                        route.send(
-                            comm,
-                            |i| v[lo + i].to_bits(),
-                            |a, w| out[a] = f64::from_bits(w),
-                        )?;
-                        shrink(v, lo);
-                    }
-                    (Source::U(v), Column::U32(out)) => {
-                        route.send(comm, |i| u64::from(v[lo + i]), |a, w| out[a] = w as u32)?;
-                        shrink(v, lo);
-                    }
-                    (Source::Flag(v), Column::U32(out)) => {
-                        route.send(comm, |i| u64::from(v[lo + i]), |a, w| out[a] = w as u32)?;
-                    }
-                    (Source::Score(v), Column::F64(out)) => {
-                        route.send(
-                            comm,
-                            |i| v[lo + i].to_bits(),
-                            |a, w| out[a] = f64::from_bits(w),
-                        )?;
-                    }
-                    _ => unreachable!("each sink has its source's type"),
-                }
+                send_column(comm, &route, source, sink, lo)?;
             }
         }
         let missing = seen.iter().filter(|&&s| !s).count();
         comm.agree(if missing > 0 {
-            Err(Error::Simulation(format!(
+            Err(Error::Distributed(format!(
                 "rank {me} is missing {missing} of its {home} result rows"
             )))
         } else {
@@ -152,6 +97,101 @@ impl<const D: usize> Part<'_, D> {
             matrix_at,
         })
     }
+}
+
+/// The result columns in the serial order (positions, n_h, sum_r, det_err, lambda_min, the
+/// cheap matrix's det_err_con, the criterion's columns), with the matrix apart: it goes in
+/// after lambda_min (`matrix_at`), interleaved.
+struct Columns<'a> {
+    names: Vec<String>,
+    sources: Vec<Source<'a>>,
+    matrix_source: Vec<f64>,
+    matrix_at: usize,
+}
+
+fn columns<'a, const D: usize>(
+    positions: &[[f64; D]],
+    diag: Diagnostics,
+    class_columns: &'a [(&'static str, ColumnValues<'a>)],
+) -> Columns<'a> {
+    let mut names: Vec<String> = ["x", "y", "z"][..D].iter().map(|s| s.to_string()).collect();
+    let mut sources: Vec<Source> = (0..D)
+        .map(|k| Source::F(positions.iter().map(|p| p[k]).collect()))
+        .collect();
+    let Diagnostics {
+        m,
+        det_err,
+        sum_r,
+        n_h,
+        lambda_min,
+        det_err_con,
+        ..
+    } = diag;
+    names.push("n_h".into());
+    sources.push(Source::U(n_h));
+    for (name, v) in [
+        ("sum_r", sum_r),
+        ("det_err", det_err),
+        ("lambda_min", lambda_min),
+    ] {
+        names.push(name.into());
+        sources.push(Source::F(v));
+    }
+    let matrix_at = 1 + names.len();
+    if let Some(v) = det_err_con {
+        names.push("det_err_con".into());
+        sources.push(Source::F(v));
+    }
+    for (name, values) in class_columns {
+        names.push(name.to_string());
+        sources.push(match values {
+            ColumnValues::Flag(v) => Source::Flag(v),
+            ColumnValues::Score(v) => Source::Score(v),
+        });
+    }
+    Columns {
+        names,
+        sources,
+        matrix_source: m,
+        matrix_at,
+    }
+}
+
+/// Send the rows `lo..` of one column home along `route` into `sink` (its values on the owner
+/// freed once sent).
+fn send_column(
+    comm: &super::comm::Comm,
+    route: &exchange::Route,
+    source: &mut Source,
+    sink: &mut Column,
+    lo: usize,
+) -> Result<(), Error> {
+    match (source, sink) {
+        (Source::F(v), Column::F64(out)) => {
+            route.send(
+                comm,
+                |i| v[lo + i].to_bits(),
+                |a, w| out[a] = f64::from_bits(w),
+            )?;
+            shrink(v, lo);
+        }
+        (Source::U(v), Column::U32(out)) => {
+            route.send(comm, |i| u64::from(v[lo + i]), |a, w| out[a] = w as u32)?;
+            shrink(v, lo);
+        }
+        (Source::Flag(v), Column::U32(out)) => {
+            route.send(comm, |i| u64::from(v[lo + i]), |a, w| out[a] = w as u32)?;
+        }
+        (Source::Score(v), Column::F64(out)) => {
+            route.send(
+                comm,
+                |i| v[lo + i].to_bits(),
+                |a, w| out[a] = f64::from_bits(w),
+            )?;
+        }
+        _ => unreachable!("each sink has its source's type"),
+    }
+    Ok(())
 }
 
 /// Result rows go home in this many chunks of rows (each freed on the owner once sent).

@@ -5,8 +5,12 @@
 //! its current (cell-sorted) order (with h_a and the refinement bookkeeping), the accelerations of
 //! the last evaluation, the probe history, the snapshot list, the adaptivity state (counters,
 //! next id, lineage) and the run totals (particle-steps, fluid counts, start mass and momentum).
-//! Version 2 (`SPHMCKP2`); older checkpoints are refused with a message. Restoring all of it makes a resumed run bitwise identical to an uninterrupted
-//! one.
+//! Version 2 (`SPHMCKP2`); older checkpoints are refused with a message. Restoring all of it
+//! makes a resumed run bitwise identical to an uninterrupted one.
+//!
+//! The layout is described once, by `walk` over the fields, with the primitive records of a
+//! `Codec` (u64, a counted list of f64 or bytes, raw bytes); saving walks it with a writer and
+//! loading with a reader, so the two directions cannot drift apart.
 
 use super::particles::{Particles, Refinement};
 use crate::error::Error;
@@ -83,98 +87,16 @@ impl Totals {
     }
 }
 
-fn put_f64s(w: &mut impl Write, v: impl Iterator<Item = f64> + Clone) -> std::io::Result<()> {
-    w.write_all(&(v.clone().count() as u64).to_le_bytes())?;
-    for x in v {
-        w.write_all(&x.to_le_bytes())?;
-    }
-    Ok(())
-}
-
-fn put_bytes(w: &mut impl Write, b: &[u8]) -> std::io::Result<()> {
-    w.write_all(&(b.len() as u64).to_le_bytes())?;
-    w.write_all(b)
-}
-
 impl<const D: usize> Checkpoint<D> {
     /// Write atomically to `path`.
     pub fn save(&self, path: &Path) -> Result<(), Error> {
+        let mut fields = self.clone();
         crate::io::atomic_write(path, |w| {
             w.write_all(MAGIC)?;
-            put_bytes(w, self.case_toml.as_bytes())?;
-            put_f64s(w, [self.time].into_iter())?;
-            for x in [D as u64, self.steps, self.next_output, self.next_probe] {
-                w.write_all(&x.to_le_bytes())?;
-            }
-            let p = &self.particles;
-            put_f64s(w, p.position.iter().flatten().copied())?;
-            put_f64s(w, p.velocity.iter().flatten().copied())?;
-            put_f64s(w, p.density.iter().copied())?;
-            put_f64s(w, p.pressure.iter().copied())?;
-            put_f64s(w, p.mass.iter().copied())?;
-            put_bytes(
-                w,
-                &p.is_wall.iter().map(|&b| u8::from(b)).collect::<Vec<_>>(),
-            )?;
-            put_bytes(
-                w,
-                &p.id
-                    .iter()
-                    .flat_map(|i| i.to_le_bytes())
-                    .collect::<Vec<_>>(),
-            )?;
-            put_f64s(w, self.acceleration.iter().flatten().copied())?;
-            w.write_all(&(self.probe_rows.len() as u64).to_le_bytes())?;
-            for row in &self.probe_rows {
-                put_f64s(w, row.iter().copied())?;
-            }
-            w.write_all(&(self.snapshots.len() as u64).to_le_bytes())?;
-            for (t, name) in &self.snapshots {
-                put_f64s(w, [*t].into_iter())?;
-                put_bytes(w, name.as_bytes())?;
-            }
-            put_f64s(w, p.support_radius.iter().copied())?;
-            let mut tags = Vec::with_capacity(p.len() * 17);
-            for r in &p.refinement {
-                tags.push(r.level);
-                tags.extend(r.family.to_le_bytes());
-                tags.extend(r.born.to_le_bytes());
-                tags.extend(r.calm.to_le_bytes());
-            }
-            put_bytes(w, &tags)?;
-            let a = &self.adaptivity;
-            for x in [
-                a.splits,
-                a.merges,
-                u64::from(a.next_id),
-                a.lineage.len() as u64,
-            ] {
-                w.write_all(&x.to_le_bytes())?;
-            }
-            for (k, v) in &a.lineage {
-                w.write_all(&k.to_le_bytes())?;
-                w.write_all(&v.to_le_bytes())?;
-            }
-            let t = &self.totals;
-            for x in [
-                t.particle_steps,
-                t.fluid_particle_steps,
-                t.fluid_start,
-                t.fluid_max,
-            ] {
-                w.write_all(&x.to_le_bytes())?;
-            }
-            put_f64s(w, [t.mass_start].into_iter())?;
-            put_f64s(w, t.momentum_start.iter().copied())?;
-            // trailer (absent in files of earlier versions: nothing excluded)
-            w.write_all(&(t.excluded.len() as u64).to_le_bytes())?;
-            for e in &t.excluded {
-                w.write_all(&u64::from(e.id).to_le_bytes())?;
-                put_f64s(w, [e.time, e.mass].into_iter())?;
-                put_f64s(w, e.position.iter().copied())?;
-                put_f64s(w, e.velocity.iter().copied())?;
-            }
-            Ok(())
+            walk(&mut Writer { w }, &mut fields).map_err(|fault| match fault {
+                Fault::Io(e) => e,
+                Fault::Bad(what) => std::io::Error::other(format!("checkpoint {what}")),
+            })
         })
     }
 
@@ -197,155 +119,311 @@ impl<const D: usize> Checkpoint<D> {
         if magic != MAGIC {
             return Err(bad("magic"));
         }
-        let case_toml = String::from_utf8(r.bytes().ok_or_else(|| bad("case"))?.to_vec())
-            .map_err(|_| bad("case"))?;
-        let time = r
-            .f64s()
-            .and_then(|v| v.first().copied())
-            .ok_or_else(|| bad("time"))?;
-        let dim = r.u64().ok_or_else(|| bad("dimension"))?;
-        if dim != D as u64 {
-            return Err(bad("dimension"));
-        }
-        let (steps, next_output, next_probe) = (
-            r.u64().ok_or_else(|| bad("steps"))?,
-            r.u64().ok_or_else(|| bad("outputs"))?,
-            r.u64().ok_or_else(|| bad("probes"))?,
-        );
-        let vecs = |v: Vec<f64>| -> Vec<[f64; D]> {
-            v.chunks_exact(D)
-                .map(|c| std::array::from_fn(|k| c[k]))
-                .collect()
+        let mut ck = Self {
+            case_toml: String::new(),
+            time: 0.0,
+            steps: 0,
+            next_output: 0,
+            next_probe: 0,
+            particles: Particles::default(),
+            acceleration: Vec::new(),
+            probe_rows: Vec::new(),
+            snapshots: Vec::new(),
+            adaptivity: Default::default(),
+            totals: Totals::default(),
         };
-        let mut p = Particles::<D> {
-            position: vecs(r.f64s().ok_or_else(|| bad("positions"))?),
-            velocity: vecs(r.f64s().ok_or_else(|| bad("velocities"))?),
-            density: r.f64s().ok_or_else(|| bad("density"))?,
-            pressure: r.f64s().ok_or_else(|| bad("pressure"))?,
-            mass: r.f64s().ok_or_else(|| bad("mass"))?,
-            ..Default::default()
-        };
-        p.is_wall = r
-            .bytes()
-            .ok_or_else(|| bad("walls"))?
-            .iter()
-            .map(|&b| b != 0)
-            .collect();
-        p.id = r
-            .bytes()
-            .ok_or_else(|| bad("ids"))?
-            .chunks_exact(4)
-            .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]))
-            .collect();
-        let acceleration = vecs(r.f64s().ok_or_else(|| bad("acceleration"))?);
-        let n = p.position.len();
-        let lens = [
-            p.velocity.len(),
-            p.density.len(),
-            p.pressure.len(),
-            p.mass.len(),
-            p.is_wall.len(),
-            p.id.len(),
-            acceleration.len(),
-        ];
-        if lens.iter().any(|&l| l != n) {
-            return Err(bad("array lengths"));
-        }
-        let rows = r.u64().ok_or_else(|| bad("probe rows"))?;
-        let mut probe_rows = Vec::new();
-        for _ in 0..rows {
-            probe_rows.push(r.f64s().ok_or_else(|| bad("probe rows"))?);
-        }
-        let k = r.u64().ok_or_else(|| bad("snapshots"))?;
-        let mut snapshots = Vec::new();
-        for _ in 0..k {
-            let t = r
-                .f64s()
-                .and_then(|v| v.first().copied())
-                .ok_or_else(|| bad("snapshots"))?;
-            let name = String::from_utf8(r.bytes().ok_or_else(|| bad("snapshots"))?.to_vec())
-                .map_err(|_| bad("snapshots"))?;
-            snapshots.push((t, name));
-        }
-        p.support_radius = r.f64s().ok_or_else(|| bad("support radii"))?;
-        let tags = r.bytes().ok_or_else(|| bad("refinement"))?;
-        if p.support_radius.len() != n || tags.len() != 17 * n {
-            return Err(bad("array lengths"));
-        }
-        p.refinement = tags
-            .chunks_exact(17)
-            .map(|c| Refinement {
-                level: c[0],
-                family: u32::from_le_bytes([c[1], c[2], c[3], c[4]]),
-                born: u64::from_le_bytes(c[5..13].try_into().unwrap_or([0; 8])),
-                calm: u32::from_le_bytes([c[13], c[14], c[15], c[16]]),
-            })
-            .collect();
-        let mut adaptivity = super::adaptivity::State {
-            splits: r.u64().ok_or_else(|| bad("adaptivity"))?,
-            merges: r.u64().ok_or_else(|| bad("adaptivity"))?,
-            next_id: u32::try_from(r.u64().ok_or_else(|| bad("adaptivity"))?)
-                .map_err(|_| bad("adaptivity"))?,
-            ..Default::default()
-        };
-        let n_lineage = r.u64().ok_or_else(|| bad("lineage"))?;
-        for _ in 0..n_lineage {
-            let kv = r.take(8).ok_or_else(|| bad("lineage"))?;
-            adaptivity.lineage.insert(
-                u32::from_le_bytes([kv[0], kv[1], kv[2], kv[3]]),
-                u32::from_le_bytes([kv[4], kv[5], kv[6], kv[7]]),
-            );
-        }
-        let mut totals = Totals {
-            particle_steps: r.u64().ok_or_else(|| bad("totals"))?,
-            fluid_particle_steps: r.u64().ok_or_else(|| bad("totals"))?,
-            fluid_start: r.u64().ok_or_else(|| bad("totals"))?,
-            fluid_max: r.u64().ok_or_else(|| bad("totals"))?,
-            ..Default::default()
-        };
-        totals.mass_start = r
-            .f64s()
-            .and_then(|v| v.first().copied())
-            .ok_or_else(|| bad("totals"))?;
-        totals.momentum_start = r.f64s().ok_or_else(|| bad("totals"))?;
-        if r.at < r.b.len() {
-            let n = r.u64().ok_or_else(|| bad("excluded"))?;
-            for _ in 0..n {
-                let id = r.u64().and_then(|i| u32::try_from(i).ok());
-                let tm = r.f64s().filter(|v| v.len() == 2);
-                let (Some(id), Some(tm)) = (id, tm) else {
-                    return Err(bad("excluded"));
-                };
-                let position = r.f64s().filter(|v| v.len() == D);
-                let velocity = r.f64s().filter(|v| v.len() == D);
-                let (Some(position), Some(velocity)) = (position, velocity) else {
-                    return Err(bad("excluded"));
-                };
-                totals.excluded.push(Excluded {
-                    id,
-                    time: tm[0],
-                    position,
-                    velocity,
-                    mass: tm[1],
-                });
-            }
-        }
+        walk(&mut r, &mut ck).map_err(|fault| match fault {
+            Fault::Io(e) => Error::io(path, e),
+            Fault::Bad(what) => bad(what),
+        })?;
         if r.at != r.b.len() {
             return Err(bad("trailing bytes"));
         }
-        Ok(Self {
-            case_toml,
-            time,
-            steps,
-            next_output,
-            next_probe,
-            particles: p,
-            acceleration,
-            probe_rows,
-            snapshots,
-            adaptivity,
-            totals,
+        Ok(ck)
+    }
+}
+
+/// The layout of a checkpoint after its magic, once for both directions: [`Checkpoint::save`]
+/// walks it with a [`Writer`], [`Checkpoint::load`] with a [`Reader`] (which fills the fields
+/// in and checks them). The names are the parts a message names when a file is malformed.
+fn walk<C: Codec, const D: usize>(c: &mut C, ck: &mut Checkpoint<D>) -> Result<(), Fault> {
+    text(c, &mut ck.case_toml, "case")?;
+    scalar(c, &mut ck.time, "time")?;
+    let mut dim = D as u64;
+    c.u64(&mut dim, "dimension")?;
+    c.check(dim == D as u64, "dimension")?;
+    c.u64(&mut ck.steps, "steps")?;
+    c.u64(&mut ck.next_output, "outputs")?;
+    c.u64(&mut ck.next_probe, "probes")?;
+    particles(c, &mut ck.particles, &mut ck.acceleration)?;
+    seq(c, &mut ck.probe_rows, "probe rows", |c, row| {
+        c.f64s(row, "probe rows")
+    })?;
+    seq(c, &mut ck.snapshots, "snapshots", |c, (t, name)| {
+        scalar(c, t, "snapshots")?;
+        text(c, name, "snapshots")
+    })?;
+    let p = &mut ck.particles;
+    c.f64s(&mut p.support_radius, "support radii")?;
+    refinements(c, &mut p.refinement)?;
+    let n = p.position.len();
+    c.check(
+        p.support_radius.len() == n && p.refinement.len() == n,
+        "array lengths",
+    )?;
+    adaptivity(c, &mut ck.adaptivity)?;
+    totals::<C, D>(c, &mut ck.totals)
+}
+
+/// The particle arrays in their stored order (the refinement columns come later, after the
+/// snapshot list, where version 2 added them) and the accelerations.
+fn particles<C: Codec, const D: usize>(
+    c: &mut C,
+    p: &mut Particles<D>,
+    acceleration: &mut Vec<[f64; D]>,
+) -> Result<(), Fault> {
+    points(c, &mut p.position, "positions")?;
+    points(c, &mut p.velocity, "velocities")?;
+    c.f64s(&mut p.density, "density")?;
+    c.f64s(&mut p.pressure, "pressure")?;
+    c.f64s(&mut p.mass, "mass")?;
+    let mut walls: Vec<u8> = p.is_wall.iter().map(|&b| u8::from(b)).collect();
+    c.bytes(&mut walls, "walls")?;
+    p.is_wall = walls.iter().map(|&b| b != 0).collect();
+    let mut ids: Vec<u8> = p.id.iter().flat_map(|i| i.to_le_bytes()).collect();
+    c.bytes(&mut ids, "ids")?;
+    p.id = ids
+        .chunks_exact(4)
+        .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        .collect();
+    points(c, acceleration, "acceleration")?;
+    let n = p.position.len();
+    let lens = [
+        p.velocity.len(),
+        p.density.len(),
+        p.pressure.len(),
+        p.mass.len(),
+        p.is_wall.len(),
+        p.id.len(),
+        acceleration.len(),
+    ];
+    c.check(lens.iter().all(|&l| l == n), "array lengths")
+}
+
+/// The refinement bookkeeping: 17 bytes a particle (level, family, born, calm).
+fn refinements<C: Codec>(c: &mut C, r: &mut Vec<Refinement>) -> Result<(), Fault> {
+    let mut tags = Vec::with_capacity(r.len() * 17);
+    for x in r.iter() {
+        tags.push(x.level);
+        tags.extend(x.family.to_le_bytes());
+        tags.extend(x.born.to_le_bytes());
+        tags.extend(x.calm.to_le_bytes());
+    }
+    c.bytes(&mut tags, "refinement")?;
+    c.check(tags.len() % 17 == 0, "array lengths")?;
+    *r = tags
+        .chunks_exact(17)
+        .map(|b| Refinement {
+            level: b[0],
+            family: u32::from_le_bytes([b[1], b[2], b[3], b[4]]),
+            born: u64::from_le_bytes(b[5..13].try_into().unwrap_or([0; 8])),
+            calm: u32::from_le_bytes([b[13], b[14], b[15], b[16]]),
         })
+        .collect();
+    Ok(())
+}
+
+/// Split and merge counters, the next id (stored as u64) and the lineage (child → parent).
+fn adaptivity<C: Codec>(c: &mut C, a: &mut super::adaptivity::State) -> Result<(), Fault> {
+    c.u64(&mut a.splits, "adaptivity")?;
+    c.u64(&mut a.merges, "adaptivity")?;
+    let mut next_id = u64::from(a.next_id);
+    c.u64(&mut next_id, "adaptivity")?;
+    a.next_id = u32::try_from(next_id).map_err(|_| Fault::Bad("adaptivity"))?;
+    let mut lineage: Vec<([u8; 4], [u8; 4])> = a
+        .lineage
+        .iter()
+        .map(|(k, v)| (k.to_le_bytes(), v.to_le_bytes()))
+        .collect();
+    seq(c, &mut lineage, "lineage", |c, (k, v)| {
+        c.raw(k, "lineage")?;
+        c.raw(v, "lineage")
+    })?;
+    a.lineage = lineage
+        .into_iter()
+        .map(|(k, v)| (u32::from_le_bytes(k), u32::from_le_bytes(v)))
+        .collect();
+    Ok(())
+}
+
+/// The run totals, then the excluded particles (a trailer: absent in files of earlier
+/// versions, which excluded nothing).
+fn totals<C: Codec, const D: usize>(c: &mut C, t: &mut Totals) -> Result<(), Fault> {
+    c.u64(&mut t.particle_steps, "totals")?;
+    c.u64(&mut t.fluid_particle_steps, "totals")?;
+    c.u64(&mut t.fluid_start, "totals")?;
+    c.u64(&mut t.fluid_max, "totals")?;
+    scalar(c, &mut t.mass_start, "totals")?;
+    c.f64s(&mut t.momentum_start, "totals")?;
+    if c.at_end() {
+        return Ok(());
+    }
+    seq(c, &mut t.excluded, "excluded", |c, e| {
+        let mut id = u64::from(e.id);
+        c.u64(&mut id, "excluded")?;
+        e.id = u32::try_from(id).map_err(|_| Fault::Bad("excluded"))?;
+        let mut time_mass = vec![e.time, e.mass];
+        c.f64s(&mut time_mass, "excluded")?;
+        c.check(time_mass.len() == 2, "excluded")?;
+        (e.time, e.mass) = (time_mass[0], time_mass[1]);
+        c.f64s(&mut e.position, "excluded")?;
+        c.f64s(&mut e.velocity, "excluded")?;
+        c.check(e.position.len() == D && e.velocity.len() == D, "excluded")
+    })
+}
+
+/// Why a walk over a checkpoint stopped: a failed write, or the named part of a file is
+/// missing or malformed.
+enum Fault {
+    Io(std::io::Error),
+    Bad(&'static str),
+}
+
+/// One direction of the checkpoint format: the primitive records. Each takes the value in
+/// memory; a writer stores it, a reader replaces it with the stored one.
+trait Codec {
+    /// True when reading.
+    fn reading(&self) -> bool;
+    /// A reader at the end of the file (a writer never is).
+    fn at_end(&self) -> bool;
+    /// A little-endian u64.
+    fn u64(&mut self, x: &mut u64, what: &'static str) -> Result<(), Fault>;
+    /// A u64 count, then that many little-endian f64.
+    fn f64s(&mut self, v: &mut Vec<f64>, what: &'static str) -> Result<(), Fault>;
+    /// A u64 count, then that many bytes.
+    fn bytes(&mut self, v: &mut Vec<u8>, what: &'static str) -> Result<(), Fault>;
+    /// N bytes as they are.
+    fn raw<const N: usize>(&mut self, b: &mut [u8; N], what: &'static str) -> Result<(), Fault>;
+    /// A condition on what was read (a writer does not check).
+    fn check(&self, ok: bool, what: &'static str) -> Result<(), Fault> {
+        if ok || !self.reading() {
+            Ok(())
+        } else {
+            Err(Fault::Bad(what))
+        }
+    }
+}
+
+/// One f64, stored as a list of one.
+fn scalar<C: Codec>(c: &mut C, x: &mut f64, what: &'static str) -> Result<(), Fault> {
+    let mut v = vec![*x];
+    c.f64s(&mut v, what)?;
+    *x = *v.first().ok_or(Fault::Bad(what))?;
+    Ok(())
+}
+
+/// UTF-8 text, stored as bytes.
+fn text<C: Codec>(c: &mut C, s: &mut String, what: &'static str) -> Result<(), Fault> {
+    let mut b = std::mem::take(s).into_bytes();
+    c.bytes(&mut b, what)?;
+    *s = String::from_utf8(b).map_err(|_| Fault::Bad(what))?;
+    Ok(())
+}
+
+/// D-vectors, stored as one list of f64 (a last incomplete vector is dropped).
+fn points<C: Codec, const D: usize>(
+    c: &mut C,
+    v: &mut Vec<[f64; D]>,
+    what: &'static str,
+) -> Result<(), Fault> {
+    let mut flat: Vec<f64> = v.iter().flatten().copied().collect();
+    c.f64s(&mut flat, what)?;
+    *v = flat
+        .chunks_exact(D)
+        .map(|x| std::array::from_fn(|k| x[k]))
+        .collect();
+    Ok(())
+}
+
+/// A u64 count, then each element. A reader grows the list one element at a time, so a
+/// corrupt count fails at the end of the file instead of allocating.
+fn seq<C: Codec, T: Default>(
+    c: &mut C,
+    v: &mut Vec<T>,
+    what: &'static str,
+    mut each: impl FnMut(&mut C, &mut T) -> Result<(), Fault>,
+) -> Result<(), Fault> {
+    let mut n = v.len() as u64;
+    c.u64(&mut n, what)?;
+    if c.reading() {
+        v.clear();
+        for _ in 0..n {
+            let mut x = T::default();
+            each(c, &mut x)?;
+            v.push(x);
+        }
+    } else {
+        for x in v.iter_mut() {
+            each(c, x)?;
+        }
+    }
+    Ok(())
+}
+
+/// Saving: each record in the little-endian layout.
+struct Writer<'w, W: Write> {
+    w: &'w mut W,
+}
+
+impl<W: Write> Codec for Writer<'_, W> {
+    fn reading(&self) -> bool {
+        false
+    }
+    fn at_end(&self) -> bool {
+        false
+    }
+    fn u64(&mut self, x: &mut u64, _: &'static str) -> Result<(), Fault> {
+        self.w.write_all(&x.to_le_bytes()).map_err(Fault::Io)
+    }
+    fn f64s(&mut self, v: &mut Vec<f64>, what: &'static str) -> Result<(), Fault> {
+        self.u64(&mut (v.len() as u64), what)?;
+        for x in v.iter() {
+            self.w.write_all(&x.to_le_bytes()).map_err(Fault::Io)?;
+        }
+        Ok(())
+    }
+    fn bytes(&mut self, v: &mut Vec<u8>, what: &'static str) -> Result<(), Fault> {
+        self.u64(&mut (v.len() as u64), what)?;
+        self.w.write_all(v).map_err(Fault::Io)
+    }
+    fn raw<const N: usize>(&mut self, b: &mut [u8; N], _: &'static str) -> Result<(), Fault> {
+        self.w.write_all(b).map_err(Fault::Io)
+    }
+}
+
+impl Codec for Reader<'_> {
+    fn reading(&self) -> bool {
+        true
+    }
+    fn at_end(&self) -> bool {
+        self.at >= self.b.len()
+    }
+    fn u64(&mut self, x: &mut u64, what: &'static str) -> Result<(), Fault> {
+        *x = Reader::u64(self).ok_or(Fault::Bad(what))?;
+        Ok(())
+    }
+    fn f64s(&mut self, v: &mut Vec<f64>, what: &'static str) -> Result<(), Fault> {
+        *v = Reader::f64s(self).ok_or(Fault::Bad(what))?;
+        Ok(())
+    }
+    fn bytes(&mut self, v: &mut Vec<u8>, what: &'static str) -> Result<(), Fault> {
+        *v = Reader::bytes(self).ok_or(Fault::Bad(what))?.to_vec();
+        Ok(())
+    }
+    fn raw<const N: usize>(&mut self, b: &mut [u8; N], what: &'static str) -> Result<(), Fault> {
+        let s = self.take(N).ok_or(Fault::Bad(what))?;
+        b.copy_from_slice(s);
+        Ok(())
     }
 }
 

@@ -9,7 +9,7 @@
 use super::adaptivity;
 use super::checkpoint::{self, Checkpoint, Totals};
 use super::setup;
-use super::summary::{FluidCount, PhaseTimes, RunSummary};
+use super::summary::{FluidCount, PhaseTimes, RunStatus, RunSummary};
 use super::{Solver, output, probes};
 use crate::case::Case;
 use crate::error::Error;
@@ -78,70 +78,136 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
     let start = Instant::now();
     let out = &options.out;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let prm = setup::params::<D>(case);
     let (mut solver, mut run) = if options.resume {
-        let ck = Checkpoint::<D>::load(&checkpoint::path_in(out))?;
-        let solver = Solver::from_state(prm, ck.particles, ck.acceleration, ck.time, ck.steps)?;
-        let run = Run {
-            next_output: ck.next_output,
-            next_probe: ck.next_probe,
-            probe_rows: ck.probe_rows,
-            snapshots: ck.snapshots,
-            phases: PhaseTimes::default(),
-            adaptivity: ck.adaptivity,
-            totals: ck.totals,
-        };
-        (solver, run)
+        resumed::<D>(case, out)?
     } else {
-        let solver = setup::solver::<D>(case)?;
-        let p = &solver.particles;
-        let n_fluid = p.n_fluid() as u64;
-        let totals = Totals {
-            fluid_start: n_fluid,
-            fluid_max: n_fluid,
-            mass_start: p.fluid_mass(),
-            momentum_start: p.fluid_momentum().to_vec(),
-            ..Default::default()
-        };
-        let max_id = p.id.iter().copied().max().unwrap_or(0);
-        (
-            solver,
-            Run {
-                next_output: 0,
-                next_probe: 0,
-                probe_rows: Vec::new(),
-                snapshots: Vec::new(),
-                phases: PhaseTimes::default(),
-                adaptivity: adaptivity::State::new(max_id),
-                totals,
-            },
-        )
+        fresh::<D>(case)?
     };
+    let before = Before {
+        start,
+        mass: solver.particles.fluid_mass(),
+        steps: solver.steps,
+        rebuilds: solver.rebuilds,
+        particle_steps: run.totals.particle_steps,
+        timings: solver.timings,
+    };
+    let loop_start = Instant::now();
+    let ending = time_loop(case, options, &mut solver, &mut run)?;
+    let loop_time = loop_start.elapsed().as_secs_f64();
+    probes::write(case, &run.probe_rows, out)?;
+    run.phases.neighbors = solver.timings.neighbors - before.timings.neighbors;
+    run.phases.forces = solver.timings.forces - before.timings.forces;
+    run.phases.integration = solver.timings.integration - before.timings.integration;
+    let validation = if options.figures && ending.status == RunStatus::Completed {
+        super::figures::write_all::<D>(case, &run.probe_rows, &run.snapshots, out, solver.kernel())?
+    } else {
+        super::validation::Validation::default()
+    };
+    let summary = summarize(case, &solver, &run, &before, loop_time, &ending, validation);
+    let json = serde_json::to_string_pretty(&summary).map_err(|e| Error::Encode {
+        what: "summary.json".into(),
+        message: e.to_string(),
+    })?;
+    crate::io::atomic_write(&out.join("summary.json"), |w| {
+        use std::io::Write;
+        w.write_all(json.as_bytes())
+    })?;
+    match ending.failure {
+        Some((message, _)) => Err(Error::Simulation(message)),
+        None => Ok(summary),
+    }
+}
+
+/// The state at the start of this invocation, for the summary's per-invocation figures.
+struct Before {
+    start: Instant,
+    mass: f64,
+    steps: u64,
+    rebuilds: u64,
+    particle_steps: u64,
+    timings: super::Timings,
+}
+
+/// How the time loop ended: the status and, for a failed run, the message and the time of the
+/// last good state.
+struct Ending {
+    status: RunStatus,
+    failure: Option<(String, f64)>,
+}
+
+/// The solver and the run's bookkeeping from the checkpoint in `out`.
+fn resumed<const D: usize>(case: &Case, out: &Path) -> Result<(Solver<D>, Run), Error> {
+    let prm = setup::params::<D>(case);
+    let ck = Checkpoint::<D>::load(&checkpoint::path_in(out))?;
+    let solver = Solver::from_state(prm, ck.particles, ck.acceleration, ck.time, ck.steps)?;
+    let run = Run {
+        next_output: ck.next_output,
+        next_probe: ck.next_probe,
+        probe_rows: ck.probe_rows,
+        snapshots: ck.snapshots,
+        phases: PhaseTimes::default(),
+        adaptivity: ck.adaptivity,
+        totals: ck.totals,
+    };
+    Ok((solver, run))
+}
+
+/// The solver set up from the case at t = 0, with empty bookkeeping.
+fn fresh<const D: usize>(case: &Case) -> Result<(Solver<D>, Run), Error> {
+    let solver = setup::solver::<D>(case)?;
+    let p = &solver.particles;
+    let n_fluid = p.n_fluid() as u64;
+    let totals = Totals {
+        fluid_start: n_fluid,
+        fluid_max: n_fluid,
+        mass_start: p.fluid_mass(),
+        momentum_start: p.fluid_momentum().to_vec(),
+        ..Default::default()
+    };
+    let max_id = p.id.iter().copied().max().unwrap_or(0);
+    let run = Run {
+        next_output: 0,
+        next_probe: 0,
+        probe_rows: Vec::new(),
+        snapshots: Vec::new(),
+        phases: PhaseTimes::default(),
+        adaptivity: adaptivity::State::new(max_id),
+        totals,
+    };
+    Ok((solver, run))
+}
+
+/// Step to the end time with probes and outputs when due; stops early on request (with a
+/// checkpoint) or when a step fails.
+fn time_loop<const D: usize>(
+    case: &Case,
+    options: &RunOptions,
+    solver: &mut Solver<D>,
+    run: &mut Run,
+) -> Result<Ending, Error> {
+    let out = &options.out;
     let adapt = setup::adaptivity_params::<D>(case);
-    let mass0 = solver.particles.fluid_mass();
-    let steps0 = solver.steps;
-    let rebuilds0 = solver.rebuilds;
-    let particle_steps0 = run.totals.particle_steps;
     let o = &case.file.output;
     let end = o.end_time;
     let bar = progress_bar(options.progress, end, solver.time);
     let mut last_good = solver.particles.clone();
     let loop_start = Instant::now();
+    let steps0 = solver.steps;
     // fluid particles in the next step (changes only at adaptations)
     let mut fluid_now = solver.particles.n_fluid() as u64;
-    let mut status = "completed";
-    let timings0 = solver.timings;
-    // a failed step: its message, and the time of the last good state
-    let mut failure: Option<(String, f64)> = None;
+    let mut ending = Ending {
+        status: RunStatus::Completed,
+        failure: None,
+    };
     loop {
         let t = solver.time;
         if t >= run.next_probe as f64 * o.probe_interval - 1e-9 * o.probe_interval {
-            run.probe_rows.push(probe_row(case, &solver));
+            run.probe_rows.push(probes::row(case, solver));
             run.next_probe = (t / o.probe_interval + 1e-9).floor() as u64 + 1;
         }
         let t_out = run.next_output as f64 * o.output_interval;
         if t >= t_out - 1e-9 * o.output_interval {
-            write_output(case, &solver, &mut run, out)?;
+            write_output(case, solver, run, out)?;
             // the state a resumed run starts from: cell order and neighbour lists rebuilt
             // from the checkpoint just written, so that the continuation is bitwise the same
             solver.refresh()?;
@@ -155,92 +221,107 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
             .is_some_and(|s| s.load(Ordering::SeqCst))
         {
             let t0 = Instant::now();
-            save_checkpoint(case, &solver, &run, out)?;
+            save_checkpoint(case, solver, run, out)?;
             run.phases.output += t0.elapsed().as_secs_f64();
-            status = "interrupted";
+            ending.status = RunStatus::Interrupted;
             break;
         }
-        let target = (run.next_output as f64 * o.output_interval).min(end);
-        let mut dt = solver.stable_dt();
-        let land = t + dt >= target - 1e-9 * dt;
-        if land {
-            dt = target - t;
-        }
-        last_good.clone_from(&solver.particles);
-        let n_all = solver.particles.len() as u64;
-        if let Err(e) = solver.step(dt) {
-            let stem = out.join("snapshot_last_good");
-            output::write_snapshot(
-                &stem,
-                &last_good.position,
-                &output::snapshot_table(&last_good, None),
-            )?;
-            failure = Some((
-                format!(
-                    "{e}; last good state written to {}",
-                    stem.with_extension("vtu").display()
-                ),
-                t,
-            ));
-            // the summary describes the last good state; probes up to it are kept
-            solver.particles = std::mem::take(&mut last_good);
-            status = "failed";
-            break;
-        }
-        if land {
-            solver.time = target;
-        }
-        run.totals.particle_steps += n_all;
-        run.totals.fluid_particle_steps += fluid_now;
-        if let Some(message) = super::exclusion::exclude_and_record(
-            case,
-            &mut solver,
-            &mut run.totals,
-            &mut fluid_now,
-        )? {
-            failure = Some((message, solver.time));
-            status = "failed";
+        let failure = advance(case, solver, run, &mut last_good, &mut fluid_now, out)?;
+        if failure.is_some() {
+            ending = Ending {
+                status: RunStatus::Failed,
+                failure,
+            };
             break;
         }
         if let Some(ap) = &adapt
             && solver.steps.is_multiple_of(ap.every)
         {
             let t0 = Instant::now();
-            adaptivity::adapt(&mut solver, ap, &mut run.adaptivity)?;
+            adaptivity::adapt(solver, ap, &mut run.adaptivity)?;
             run.phases.adaptivity += t0.elapsed().as_secs_f64();
             fluid_now = solver.particles.n_fluid() as u64;
             run.totals.fluid_max = run.totals.fluid_max.max(fluid_now);
         }
         let done = solver.steps - steps0;
-        if done % 50 == 0 {
+        if done.is_multiple_of(50) {
             let rate = done as f64 / loop_start.elapsed().as_secs_f64().max(1e-9);
             bar.set_position((solver.time / end * 1000.0) as u64);
             bar.set_message(format!("t = {:.4} s, {rate:.0} steps/s", solver.time));
         }
     }
     bar.finish_and_clear();
-    let loop_time = loop_start.elapsed().as_secs_f64();
-    write_probes(case, &run.probe_rows, out)?;
-    run.phases.neighbors = solver.timings.neighbors - timings0.neighbors;
-    run.phases.forces = solver.timings.forces - timings0.forces;
-    run.phases.integration = solver.timings.integration - timings0.integration;
-    let validation = if options.figures && status == "completed" {
-        super::figures::write_all::<D>(case, &run.probe_rows, &run.snapshots, out, solver.kernel())?
-    } else {
-        super::validation::Validation::default()
-    };
+    Ok(ending)
+}
+
+/// One step, landing on the next output time, then the exclusion of lost particles. A failed
+/// step writes the last good state (`last_good`, restored into the solver) as
+/// `snapshot_last_good.vtu`; returns the failure's message and the time of the last good
+/// state, or the exclusion's failure.
+fn advance<const D: usize>(
+    case: &Case,
+    solver: &mut Solver<D>,
+    run: &mut Run,
+    last_good: &mut super::Particles<D>,
+    fluid_now: &mut u64,
+    out: &Path,
+) -> Result<Option<(String, f64)>, Error> {
+    let o = &case.file.output;
+    let t = solver.time;
+    let target = (run.next_output as f64 * o.output_interval).min(o.end_time);
+    let mut dt = solver.stable_dt();
+    let land = t + dt >= target - 1e-9 * dt;
+    if land {
+        dt = target - t;
+    }
+    last_good.clone_from(&solver.particles);
+    let n_all = solver.particles.len() as u64;
+    if let Err(e) = solver.step(dt) {
+        let stem = out.join("snapshot_last_good");
+        output::write_snapshot(
+            &stem,
+            &last_good.position,
+            &output::snapshot_table(last_good, None),
+        )?;
+        // the summary describes the last good state; probes up to it are kept
+        solver.particles = std::mem::take(last_good);
+        let message = format!(
+            "{e}; last good state written to {}",
+            stem.with_extension("vtu").display()
+        );
+        return Ok(Some((message, t)));
+    }
+    if land {
+        solver.time = target;
+    }
+    run.totals.particle_steps += n_all;
+    run.totals.fluid_particle_steps += *fluid_now;
+    let excluded = super::exclusion::exclude_and_record(case, solver, &mut run.totals, fluid_now)?;
+    Ok(excluded.map(|message| (message, solver.time)))
+}
+
+/// The summary of the run as it ended.
+fn summarize<const D: usize>(
+    case: &Case,
+    solver: &Solver<D>,
+    run: &Run,
+    before: &Before,
+    loop_time: f64,
+    ending: &Ending,
+    validation: super::validation::Validation,
+) -> RunSummary {
+    let prm = setup::params::<D>(case);
     let p = &solver.particles;
     let n_fluid = p.n_fluid();
-    let steps_this_run = solver.steps - steps0;
     let tank = setup::geometry::<D>(case).tank_size();
     let outside_tank =
         |x: &[f64; D]| (0..D - 1).any(|k| x[k] < 0.0 || x[k] > tank[k]) || x[D - 1] < 0.0;
     let outside = (0..p.len())
         .filter(|&a| !p.is_wall[a] && outside_tank(&p.position[a]))
         .count();
-    let summary = RunSummary {
+    RunSummary {
         case: case.file.name.clone(),
-        status: status.into(),
+        status: ending.status,
         dimension: D,
         spacing: prm.spacing,
         support_radius: prm.support_radius,
@@ -248,14 +329,14 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
         n_fluid,
         n_wall: p.len() - n_fluid,
         steps: solver.steps,
-        steps_this_run,
-        neighbor_rebuilds: solver.rebuilds - rebuilds0,
-        time: failure.as_ref().map_or(solver.time, |f| f.1),
-        wall_time: start.elapsed().as_secs_f64(),
-        particle_steps_per_second: (run.totals.particle_steps - particle_steps0) as f64
+        steps_this_run: solver.steps - before.steps,
+        neighbor_rebuilds: solver.rebuilds - before.rebuilds,
+        time: ending.failure.as_ref().map_or(solver.time, |f| f.1),
+        wall_time: before.start.elapsed().as_secs_f64(),
+        particle_steps_per_second: (run.totals.particle_steps - before.particle_steps) as f64
             / loop_time.max(1e-12),
         phases: run.phases,
-        fluid_mass: [mass0, p.fluid_mass()],
+        fluid_mass: [before.mass, p.fluid_mass()],
         splits: run.adaptivity.splits,
         merges: run.adaptivity.merges,
         fluid_count: FluidCount {
@@ -274,18 +355,8 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
         excluded: run.totals.excluded.len(),
         excluded_mass: run.totals.excluded_mass(),
         excluded_particles: run.totals.excluded.clone(),
-        failure: failure.as_ref().map(|f| f.0.clone()),
+        failure: ending.failure.as_ref().map(|f| f.0.clone()),
         validation,
-    };
-    let json =
-        serde_json::to_string_pretty(&summary).map_err(|e| Error::Simulation(e.to_string()))?;
-    crate::io::atomic_write(&out.join("summary.json"), |w| {
-        use std::io::Write;
-        w.write_all(json.as_bytes())
-    })?;
-    match failure {
-        Some((message, _)) => Err(Error::Simulation(message)),
-        None => Ok(summary),
     }
 }
 
@@ -300,51 +371,6 @@ fn progress_bar(show: bool, end: f64, t: f64) -> indicatif::ProgressBar {
     }
     bar.set_position((t / end * 1000.0) as u64);
     bar
-}
-
-/// One probes.csv row: t, T, front, Z, height, height/L, then p and P per probe.
-fn probe_row<const D: usize>(case: &Case, solver: &Solver<D>) -> Vec<f64> {
-    let f = &case.file;
-    let (g, l, rho0) = (f.fluid.gravity, f.scaling.length, f.fluid.rest_density);
-    let dx = case.spacing();
-    let p = &solver.particles;
-    let t = solver.time;
-    let front = probes::front(p, dx);
-    let height = probes::height_at_left_wall(p, dx);
-    let mut row = vec![
-        t,
-        t * (f.scaling.time_factor * g / l).sqrt(),
-        front,
-        front / l,
-        height,
-        height / l,
-    ];
-    let tank = setup::geometry::<D>(case).tank_size();
-    for probe in &f.probe {
-        let x: [f64; D] = std::array::from_fn(|k| probe.position[k].clamp(0.0, tank[k]));
-        let pr = probes::pressure_at(p, solver.kernel(), x);
-        row.push(pr);
-        row.push(pr / (rho0 * g * l));
-    }
-    row
-}
-
-fn write_probes(case: &Case, rows: &[Vec<f64>], out: &Path) -> Result<(), Error> {
-    let header = probes::header(case);
-    crate::io::atomic_write(&out.join("probes.csv"), |w| {
-        use std::io::Write;
-        writeln!(
-            w,
-            "# {}: t in s, lengths in m, pressures in Pa; T = t*sqrt({}*g/L), scaled = /L, P = p/(rho0*g*L), L = {} m",
-            case.file.name, case.file.scaling.time_factor, case.file.scaling.length
-        )?;
-        writeln!(w, "{}", header.join(","))?;
-        for r in rows {
-            let cells: Vec<String> = r.iter().map(|x| x.to_string()).collect();
-            writeln!(w, "{}", cells.join(","))?;
-        }
-        Ok(())
-    })
 }
 
 fn write_output<const D: usize>(
@@ -374,7 +400,7 @@ fn write_output<const D: usize>(
     if let Some((diag, flags)) = &moments {
         let o = &case.file.output;
         if run.next_output == (0.25 * o.end_time / o.output_interval).round() as u64 {
-            write_figure_data(p, diag, flags, &out.join("fig_moments.csv"))?;
+            super::figures::write_moments_data(p, diag, flags, &out.join("fig_moments.csv"))?;
         }
     }
     run.next_output += 1;
@@ -384,38 +410,11 @@ fn write_output<const D: usize>(
         .map(|(t, f)| (*t, out.join(f)))
         .collect();
     crate::io::vtu::write_pvd(&out.join("snapshots.pvd"), &series)?;
-    write_probes(case, &run.probe_rows, out)?;
+    probes::write(case, &run.probe_rows, out)?;
     save_checkpoint(case, solver, run, out)?;
     run.phases.criterion += (t1 - t0).as_secs_f64();
     run.phases.output += t1.elapsed().as_secs_f64();
     Ok(())
-}
-
-/// Fluid rows x, y (first and last axis), M[1][0], M[0][1], surface, refine for Figs. 5–6.
-fn write_figure_data<const D: usize>(
-    p: &super::Particles<D>,
-    diag: &crate::moments::Diagnostics,
-    flags: &output::Flags,
-    path: &Path,
-) -> Result<(), Error> {
-    crate::io::atomic_write(path, |w| {
-        use std::io::Write;
-        writeln!(w, "x,y,m10,m01,surface,refine")?;
-        for a in (0..p.len()).filter(|&a| !p.is_wall[a]) {
-            let x = p.position[a];
-            writeln!(
-                w,
-                "{},{},{},{},{},{}",
-                x[0],
-                x[D - 1],
-                diag.m(a, 1, 0),
-                diag.m(a, 0, 1),
-                flags.surface[a],
-                flags.refine[a]
-            )?;
-        }
-        Ok(())
-    })
 }
 
 fn save_checkpoint<const D: usize>(

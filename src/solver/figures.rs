@@ -4,11 +4,8 @@
 //! they show are computed in [`super::validation`].
 
 use super::summary::RunSummary;
-use super::validation::{
-    BUCHNER, IMPACT_THRESHOLD, KOSHIZUKA_OKA, PLATEAU, Validation, column, first_above,
-    interpolate, mean_over, parse_data,
-};
-use crate::case::Case;
+use super::validation::{self, Validation};
+use crate::case::{Case, Experiment};
 use crate::error::Error;
 use crate::kernel::Kernel;
 use crate::plot::{Chart, Series, Style};
@@ -16,7 +13,8 @@ use crate::report::Section;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// Write the figures into `out` and return the validation numbers.
+/// Write the figures into `out` and return the validation numbers
+/// ([`super::validation::measure`], with the Fig. 5 slopes).
 pub fn write_all<const D: usize>(
     case: &Case,
     rows: &[Vec<f64>],
@@ -25,10 +23,7 @@ pub fn write_all<const D: usize>(
     kernel: &Kernel<D>,
 ) -> Result<Validation, Error> {
     let header = super::probes::header(case);
-    let mut v = Validation::default();
-    let t = column(&header, rows, "T").unwrap_or_default();
-    let z = column(&header, rows, "front_scaled").unwrap_or_default();
-    let front: Vec<(f64, f64)> = t.iter().copied().zip(z.iter().copied()).collect();
+    let mut v = validation::measure(case, &header, rows);
     let mut chart = Chart::new(
         format!("{}: surge front", case.file.name),
         format!("T = t·√({}g/L)", case.file.scaling.time_factor),
@@ -36,31 +31,19 @@ pub fn write_all<const D: usize>(
     );
     chart
         .series
-        .push(Series::line("SPH", front.clone()).with_color(0));
-    v.front_at_t2 = interpolate(&front, 2.0);
-    if case.file.scaling.time_factor == 2.0 {
-        let exp = parse_data(KOSHIZUKA_OKA);
-        let errs: Vec<f64> = exp
-            .iter()
-            .filter(|p| p.0 >= 1.0)
-            .filter_map(|p| interpolate(&front, p.0).map(|s| (s - p.1).abs() / p.1))
-            .collect();
-        v.front_max_relative_error = errs.iter().copied().reduce(f64::max);
+        .push(Series::line("SPH", validation::front(&header, rows)).with_color(0));
+    if let Some(e) = case.file.experiment {
+        let label = match e {
+            Experiment::KoshizukaOka1996 => "Koshizuka & Oka 1996",
+        };
         chart.series.push(
-            Series::points("Koshizuka & Oka 1996", exp)
+            Series::points(label, validation::experiment_data(e))
                 .with_color(1)
                 .with_style(Style::Points(4)),
         );
     }
     chart.save(&out.join("front"))?;
-    if let Some(p1) = column(&header, rows, "P_P1") {
-        let sim: Vec<(f64, f64)> = t.iter().copied().zip(p1).collect();
-        let mut exp = parse_data(BUCHNER);
-        exp.sort_by(|a, b| a.0.total_cmp(&b.0));
-        v.p1_impact_time = first_above(&sim, IMPACT_THRESHOLD);
-        v.p1_impact_time_experiment = first_above(&exp, IMPACT_THRESHOLD);
-        v.p1_plateau_mean = mean_over(&sim, PLATEAU);
-        v.p1_plateau_mean_experiment = mean_over(&exp, PLATEAU);
+    if let Some(sim) = validation::p1(&header, rows) {
         let mut chart = Chart::new(
             format!("{}: pressure at P1", case.file.name),
             "T = t·√(g/H)",
@@ -68,7 +51,7 @@ pub fn write_all<const D: usize>(
         );
         chart.series.push(Series::line("SPH", sim).with_color(0));
         chart.series.push(
-            Series::points("Buchner 2002", exp)
+            Series::points("Buchner 2002", validation::buchner())
                 .with_color(1)
                 .with_style(Style::Points(3)),
         );
@@ -102,10 +85,7 @@ fn moments_figures<const D: usize>(
         .filter(|r| r.len() == 6)
         .collect();
     let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r[3], r[2])).collect();
-    let (sxy, sxx) = pts
-        .iter()
-        .fold((0.0, 0.0), |(a, b), p| (a + p.0 * p.1, b + p.0 * p.0));
-    let slope = if sxx > 0.0 { sxy / sxx } else { 0.0 };
+    let slope = validation::slope_through_origin(&pts);
     let expected = kernel.consistency_factor();
     let (lo, hi) = pts
         .iter()
@@ -156,6 +136,33 @@ fn moments_figures<const D: usize>(
     chart.equal_aspect = true;
     chart.save(&out.join("fig6_refinement"))?;
     Ok((slope, expected))
+}
+
+/// Fluid rows x, y (first and last axis), M[1][0], M[0][1], surface, refine for Figs. 5–6.
+pub(crate) fn write_moments_data<const D: usize>(
+    p: &super::Particles<D>,
+    diag: &crate::moments::Diagnostics,
+    flags: &super::output::Flags,
+    path: &Path,
+) -> Result<(), Error> {
+    crate::io::atomic_write(path, |w| {
+        use std::io::Write;
+        writeln!(w, "x,y,m10,m01,surface,refine")?;
+        for a in (0..p.len()).filter(|&a| !p.is_wall[a]) {
+            let x = p.position[a];
+            writeln!(
+                w,
+                "{},{},{},{},{},{}",
+                x[0],
+                x[D - 1],
+                diag.m(a, 1, 0),
+                diag.m(a, 0, 1),
+                flags.surface[a],
+                flags.refine[a]
+            )?;
+        }
+        Ok(())
+    })
 }
 
 /// The `reproduce` report section of a finished run.

@@ -24,4 +24,4 @@ pub mod summary;
 pub mod validation;
 
 pub use driver::{RunOptions, reproduce_case_section, reproduce_section, run_case};
-pub use summary::RunSummary;
+pub use summary::{RunStatus, RunSummary};

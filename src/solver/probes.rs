@@ -11,8 +11,12 @@
 //!   p(x) = Σ_b p_b V_b W(x − x_b) / Σ_b V_b W(x − x_b) (0 when no fluid particle is within h),
 //!   as the probes of pysph's `db_2d_buchner.py` (the wall half of the support is left out).
 
+use super::Solver;
 use super::particles::Particles;
+use crate::case::Case;
+use crate::error::Error;
 use crate::kernel::Kernel;
+use std::path::Path;
 
 /// Surge-front position (m) along the first axis; `dx` (m) is the base spacing.
 pub fn front<const D: usize>(p: &Particles<D>, dx: f64) -> f64 {
@@ -93,4 +97,50 @@ pub fn header(case: &crate::case::Case) -> Vec<String> {
         h.push(format!("P_{}", p.name));
     }
     h
+}
+
+/// One probes.csv row: t, T, front, Z, height, height/L, then p and P per probe.
+pub fn row<const D: usize>(case: &Case, solver: &Solver<D>) -> Vec<f64> {
+    let f = &case.file;
+    let (g, l, rho0) = (f.fluid.gravity, f.scaling.length, f.fluid.rest_density);
+    let dx = case.spacing();
+    let p = &solver.particles;
+    let t = solver.time;
+    let front = front(p, dx);
+    let height = height_at_left_wall(p, dx);
+    let mut row = vec![
+        t,
+        t * (f.scaling.time_factor * g / l).sqrt(),
+        front,
+        front / l,
+        height,
+        height / l,
+    ];
+    let tank = super::setup::geometry::<D>(case).tank_size();
+    for probe in &f.probe {
+        let x: [f64; D] = std::array::from_fn(|k| probe.position[k].clamp(0.0, tank[k]));
+        let pr = pressure_at(p, solver.kernel(), x);
+        row.push(pr);
+        row.push(pr / (rho0 * g * l));
+    }
+    row
+}
+
+/// Write `probes.csv` (the header line with the scalings, the column names, the rows).
+pub fn write(case: &Case, rows: &[Vec<f64>], out: &Path) -> Result<(), Error> {
+    let header = header(case);
+    crate::io::atomic_write(&out.join("probes.csv"), |w| {
+        use std::io::Write;
+        writeln!(
+            w,
+            "# {}: t in s, lengths in m, pressures in Pa; T = t*sqrt({}*g/L), scaled = /L, P = p/(rho0*g*L), L = {} m",
+            case.file.name, case.file.scaling.time_factor, case.file.scaling.length
+        )?;
+        writeln!(w, "{}", header.join(","))?;
+        for r in rows {
+            let cells: Vec<String> = r.iter().map(|x| x.to_string()).collect();
+            writeln!(w, "{}", cells.join(","))?;
+        }
+        Ok(())
+    })
 }

@@ -1,6 +1,77 @@
 //! The run summary (`summary.json`) and its parts.
 
-use serde::Serialize;
+use crate::error::Error;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// How a run ended (`summary.json`'s `status`: `completed`, `interrupted` or `failed`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RunStatus {
+    /// The end time was reached.
+    Completed,
+    /// Stopped on request (Ctrl-C) with a checkpoint; `--resume` continues it.
+    Interrupted,
+    /// A step failed or too much fluid left the tank; the summary describes the last good state.
+    Failed,
+}
+
+impl RunStatus {
+    /// The name written to `summary.json`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RunStatus::Completed => "completed",
+            RunStatus::Interrupted => "interrupted",
+            RunStatus::Failed => "failed",
+        }
+    }
+
+    /// True when the run will not go on by itself: it reached its end or failed (an
+    /// interrupted run is waiting for `--resume`).
+    pub fn is_finished(self) -> bool {
+        self != RunStatus::Interrupted
+    }
+}
+
+impl std::fmt::Display for RunStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// The part of a `summary.json` that is read back (by the studies that reuse finished runs):
+/// how the run ended, when, and why it failed. Other keys are ignored.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+pub struct Outcome {
+    /// How the run ended.
+    pub status: RunStatus,
+    /// Simulated time reached (s); for a failed run, the time of the last good state.
+    pub time: f64,
+    /// Why the run failed (status `failed`).
+    #[serde(default)]
+    pub failure: Option<String>,
+}
+
+impl Outcome {
+    /// Read the outcome from `dir/summary.json`: `None` when the file is missing; an error when
+    /// it cannot be read or is not a summary.
+    pub fn read(dir: &Path) -> Result<Option<Self>, Error> {
+        let path = dir.join("summary.json");
+        let text = match std::fs::read_to_string(&path) {
+            Ok(t) => t,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+            Err(e) => return Err(Error::io(&path, e)),
+        };
+        serde_json::from_str(&text)
+            .map(Some)
+            .map_err(|e| Error::Parse {
+                path,
+                line: e.line(),
+                column: String::new(),
+                message: format!("not a run summary: {e}"),
+            })
+    }
+}
 
 /// Wall time per phase (s).
 #[derive(Clone, Copy, Debug, Default, Serialize)]
@@ -27,7 +98,7 @@ pub struct RunSummary {
     pub case: String,
     /// `completed`, `interrupted` (Ctrl-C, with a checkpoint) or `failed` (a step failed; the
     /// summary describes the last good state).
-    pub status: String,
+    pub status: RunStatus,
     /// Dimension.
     pub dimension: usize,
     /// Particle spacing dx (m).

@@ -2,6 +2,7 @@
 //! `cases/data/*.csv`, sources in their headers), and the numbers a run is compared by (surge
 //! front against Koshizuka & Oka 1996, wall pressure P1 against Buchner 2002, the Fig. 5 slope).
 
+use crate::case::{Case, Experiment};
 use serde::Serialize;
 
 /// Koshizuka & Oka (1996) surge front, T = t√(2g/L), Z = x/L.
@@ -77,4 +78,68 @@ pub fn first_above(points: &[(f64, f64)], threshold: f64) -> Option<f64> {
 pub(crate) fn column(header: &[String], rows: &[Vec<f64>], name: &str) -> Option<Vec<f64>> {
     let i = header.iter().position(|h| h == name)?;
     Some(rows.iter().map(|r| r[i]).collect())
+}
+
+/// The data of an experiment a case names, (T, value) in the case's scalings.
+pub fn experiment_data(experiment: Experiment) -> Vec<(f64, f64)> {
+    match experiment {
+        Experiment::KoshizukaOka1996 => parse_data(KOSHIZUKA_OKA),
+    }
+}
+
+/// Buchner's P1 series, sorted by T.
+pub fn buchner() -> Vec<(f64, f64)> {
+    let mut exp = parse_data(BUCHNER);
+    exp.sort_by(|a, b| a.0.total_cmp(&b.0));
+    exp
+}
+
+/// The surge front (T, Z) of the probe rows.
+pub fn front(header: &[String], rows: &[Vec<f64>]) -> Vec<(f64, f64)> {
+    let t = column(header, rows, "T").unwrap_or_default();
+    let z = column(header, rows, "front_scaled").unwrap_or_default();
+    t.into_iter().zip(z).collect()
+}
+
+/// The pressure (T, P) at the probe `P1`, when the case has one.
+pub fn p1(header: &[String], rows: &[Vec<f64>]) -> Option<Vec<(f64, f64)>> {
+    let t = column(header, rows, "T").unwrap_or_default();
+    let p1 = column(header, rows, "P_P1")?;
+    Some(t.into_iter().zip(p1).collect())
+}
+
+/// Least-squares slope through the origin of (x, y) points (0 without spread in x).
+pub fn slope_through_origin(points: &[(f64, f64)]) -> f64 {
+    let (sxy, sxx) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), p| (a + p.0 * p.1, b + p.0 * p.0));
+    if sxx > 0.0 { sxy / sxx } else { 0.0 }
+}
+
+/// The validation numbers of a run from its probe rows (`header` names their columns): the
+/// front at T = 2, the front against the case's experiment, the P1 impact and plateau against
+/// Buchner (2002). The Fig. 5 slopes are left to the caller (they need the moments snapshot).
+pub fn measure(case: &Case, header: &[String], rows: &[Vec<f64>]) -> Validation {
+    let mut v = Validation::default();
+    let front = front(header, rows);
+    v.front_at_t2 = interpolate(&front, 2.0);
+    match case.file.experiment {
+        Some(e @ Experiment::KoshizukaOka1996) => {
+            let errs: Vec<f64> = experiment_data(e)
+                .iter()
+                .filter(|p| p.0 >= 1.0)
+                .filter_map(|p| interpolate(&front, p.0).map(|s| (s - p.1).abs() / p.1))
+                .collect();
+            v.front_max_relative_error = errs.iter().copied().reduce(f64::max);
+        }
+        None => {}
+    }
+    if let Some(sim) = p1(header, rows) {
+        let exp = buchner();
+        v.p1_impact_time = first_above(&sim, IMPACT_THRESHOLD);
+        v.p1_impact_time_experiment = first_above(&exp, IMPACT_THRESHOLD);
+        v.p1_plateau_mean = mean_over(&sim, PLATEAU);
+        v.p1_plateau_mean_experiment = mean_over(&exp, PLATEAU);
+    }
+    v
 }

@@ -7,14 +7,21 @@ use super::table::{label, mean_error};
 use super::{Flow, Role, Study};
 use crate::error::Error;
 use crate::plot::{Chart, LegendPosition, Series, Style, save_grid};
-use crate::solver::validation::{BUCHNER, KOSHIZUKA_OKA, parse_data};
+use crate::solver::validation::{KOSHIZUKA_OKA, buchner, parse_data};
 use std::path::{Path, PathBuf};
 
 /// Write every figure into `out`; returns (PNG path, caption) pairs.
 pub fn write_all(study: &Study, out: &Path) -> Result<Vec<(PathBuf, String)>, Error> {
     let mut figs = Vec::new();
+    pareto(study, out, &mut figs)?;
+    overlays(study, out, &mut figs)?;
+    levels(study, out, &mut figs)?;
+    Ok(figs)
+}
+
+/// Pareto: the mean gated error against particle-steps, one marker per run.
+fn pareto(study: &Study, out: &Path, figs: &mut Vec<(PathBuf, String)>) -> Result<(), Error> {
     let reference = study.reference();
-    // Pareto: mean gated error against particle-steps
     let mut pareto = Chart::new(
         "Error against cost",
         "log₁₀ particle-steps",
@@ -41,7 +48,11 @@ pub fn write_all(study: &Study, out: &Path) -> Result<Vec<(PathBuf, String)>, Er
         path.with_extension("png"),
         "Mean error of the gated measures (fronts, P1 impact) against the reference, against the cost in particle-steps".into(),
     ));
-    // overlays
+    Ok(())
+}
+
+/// The surge front and P1 of every run over each other, with the experiments.
+fn overlays(study: &Study, out: &Path, figs: &mut Vec<(PathBuf, String)>) -> Result<(), Error> {
     let scale = match study.flow {
         Flow::Colagrossi => "T = t·√(g/H)",
         Flow::Koshizuka => "T = t·√(2g/L)",
@@ -85,10 +96,8 @@ pub fn write_all(study: &Study, out: &Path) -> Result<Vec<(PathBuf, String)>, Er
         "Surge front of every run".into(),
     ));
     if !p1.series.is_empty() {
-        let mut exp = parse_data(BUCHNER);
-        exp.sort_by(|a, b| a.0.total_cmp(&b.0));
         p1.series.push(
-            Series::points("Buchner 2002", exp)
+            Series::points("Buchner 2002", buchner())
                 .with_color(9)
                 .with_style(Style::Points(2)),
         );
@@ -99,7 +108,11 @@ pub fn write_all(study: &Study, out: &Path) -> Result<Vec<(PathBuf, String)>, Er
             "Pressure at P1 of every run".into(),
         ));
     }
-    // snapshots by level
+    Ok(())
+}
+
+/// Snapshots of the adaptive run and the controls coloured by refinement level.
+fn levels(study: &Study, out: &Path, figs: &mut Vec<(PathBuf, String)>) -> Result<(), Error> {
     let mut charts = Vec::new();
     let times = snapshot_times(study.flow);
     for run in &study.runs {
@@ -128,7 +141,7 @@ pub fn write_all(study: &Study, out: &Path) -> Result<Vec<(PathBuf, String)>, Er
             "Where the resolution went: the adaptive run at two times and the controls".into(),
         ));
     }
-    Ok(figs)
+    Ok(())
 }
 
 /// The snapshot of `dir` nearest to T = `t` as a scatter chart by level; None without one.

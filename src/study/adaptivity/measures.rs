@@ -4,12 +4,12 @@
 //! `probes.csv`, `summary.json` and snapshots.
 
 use super::Flow;
+use crate::case::Experiment;
 use crate::error::Error;
 use crate::solver::validation::{
-    BUCHNER, IMPACT_THRESHOLD, KOSHIZUKA_OKA, PLATEAU, first_above, interpolate, mean_over,
-    parse_data,
+    IMPACT_THRESHOLD, PLATEAU, buchner, experiment_data, first_above, interpolate, mean_over,
 };
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// Times (in the case's T scaling) of the gated front measures: the front reaches the right
@@ -67,21 +67,38 @@ pub fn series(dir: &Path, name: &str) -> Result<Vec<(f64, f64)>, Error> {
         .collect())
 }
 
-fn number(v: &serde_json::Value, path: &[&str]) -> f64 {
-    let mut v = v;
-    for k in path {
-        v = &v[*k];
-    }
-    v.as_f64().unwrap_or(f64::NAN)
+/// The cost figures of a run's `summary.json` (`None` where a key is missing or null).
+#[derive(Debug, Default, Deserialize)]
+#[serde(default)]
+struct Cost {
+    particle_steps: Option<f64>,
+    fluid_particle_steps: Option<f64>,
+    steps: Option<f64>,
+    fluid_count: Count,
+    wall_time: Option<f64>,
+    support_radius: Option<f64>,
 }
 
-/// Measure a completed run in `dir` (`ko`: compare the front with Koshizuka & Oka).
-pub fn measure(dir: &Path, gravity: f64, ko: bool) -> Result<Measures, Error> {
+/// `fluid_count` of a summary.
+#[derive(Debug, Default, Deserialize)]
+#[serde(default)]
+struct Count {
+    start: Option<f64>,
+    max: Option<f64>,
+}
+
+/// Measure a completed run in `dir`, the front against the case's `experiment` when it names
+/// one.
+pub fn measure(
+    dir: &Path,
+    gravity: f64,
+    experiment: Option<Experiment>,
+) -> Result<Measures, Error> {
     let front = series(dir, "front_scaled")?;
     let p1 = series(dir, "P_P1")?;
     let path = dir.join("summary.json");
     let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
-    let s: serde_json::Value = serde_json::from_str(&text).map_err(|e| Error::Parse {
+    let s: Cost = serde_json::from_str(&text).map_err(|e| Error::Parse {
         path: path.clone(),
         line: 0,
         column: String::new(),
@@ -92,18 +109,18 @@ pub fn measure(dir: &Path, gravity: f64, ko: bool) -> Result<Measures, Error> {
             .iter()
             .map(|&t| interpolate(&front, t))
             .collect(),
-        particle_steps: number(&s, &["particle_steps"]),
-        fluid_particle_steps: number(&s, &["fluid_particle_steps"]),
-        steps: number(&s, &["steps"]),
-        fluid_start: number(&s, &["fluid_count", "start"]),
-        fluid_max: number(&s, &["fluid_count", "max"]),
-        wall_time: number(&s, &["wall_time"]),
-        support_radius: number(&s, &["support_radius"]),
+        particle_steps: s.particle_steps.unwrap_or(f64::NAN),
+        fluid_particle_steps: s.fluid_particle_steps.unwrap_or(f64::NAN),
+        steps: s.steps.unwrap_or(f64::NAN),
+        fluid_start: s.fluid_count.start.unwrap_or(f64::NAN),
+        fluid_max: s.fluid_count.max.unwrap_or(f64::NAN),
+        wall_time: s.wall_time.unwrap_or(f64::NAN),
+        support_radius: s.support_radius.unwrap_or(f64::NAN),
         energy_change: energy_change(dir, gravity)?,
         ..Default::default()
     };
-    if ko {
-        m.front_ko = parse_data(KOSHIZUKA_OKA)
+    if let Some(e @ Experiment::KoshizukaOka1996) = experiment {
+        m.front_ko = experiment_data(e)
             .into_iter()
             .filter(|p| p.0 >= 1.0)
             .map(|(t, z)| (t, interpolate(&front, t), z))
@@ -119,8 +136,7 @@ pub fn measure(dir: &Path, gravity: f64, ko: bool) -> Result<Measures, Error> {
 
 /// The experiment's values of the P1 measures (Buchner 2002).
 pub fn experiment_p1() -> (Option<f64>, Option<f64>) {
-    let mut exp = parse_data(BUCHNER);
-    exp.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let exp = buchner();
     (
         first_above(&exp, IMPACT_THRESHOLD),
         mean_over(&exp, PLATEAU),

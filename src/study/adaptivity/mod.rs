@@ -17,7 +17,8 @@ mod table;
 use crate::case::{AdaptivitySpec, Case, Trigger};
 use crate::error::Error;
 use crate::report::Section;
-use crate::solver::{RunOptions, run_case};
+use crate::solver::summary::Outcome;
+use crate::solver::{RunOptions, RunStatus, run_case};
 use measures::Measures;
 use std::path::{Path, PathBuf};
 
@@ -168,10 +169,14 @@ fn run_one(
     let dir = out.join(name);
     let key = dir.join("study_case.toml");
     let text = case.to_toml();
-    let summary = || std::fs::read_to_string(dir.join("summary.json")).unwrap_or_default();
-    let finished =
-        |s: &str| s.contains("\"status\": \"completed\"") || s.contains("\"status\": \"failed\"");
-    let done = std::fs::read_to_string(&key).is_ok_and(|k| k == text) && finished(&summary());
+    // a summary that cannot be read counts as no finished run: the case runs again
+    let finished = || {
+        Outcome::read(&dir)
+            .ok()
+            .flatten()
+            .is_some_and(|o| o.status.is_finished())
+    };
+    let done = std::fs::read_to_string(&key).is_ok_and(|k| k == text) && finished();
     if done {
         eprintln!("{name}: reusing the finished run in {}", dir.display());
     } else {
@@ -188,28 +193,25 @@ fn run_one(
             },
         );
         match result {
-            Ok(s) if s.status == "completed" => {}
+            Ok(s) if s.status == RunStatus::Completed => {}
             Ok(s) => {
                 return Err(Error::Simulation(format!(
                     "{name} stopped at t = {} s ({})",
                     s.time, s.status
                 )));
             }
-            Err(Error::Simulation(m)) if finished(&summary()) => {
+            Err(Error::Simulation(m)) if finished() => {
                 eprintln!("{name}: {m}");
             }
             Err(e) => return Err(e),
         }
         crate::io::atomic_write(&key, |w| std::io::Write::write_all(w, text.as_bytes()))?;
     }
-    let ko = case.file.scaling.time_factor == 2.0;
-    let mut measures = measures::measure(&dir, case.file.fluid.gravity, ko)?;
-    let json: serde_json::Value = serde_json::from_str(&summary()).unwrap_or_default();
-    let failure = json["failure"].as_str().map(|m| {
+    let mut measures = measures::measure(&dir, case.file.fluid.gravity, case.file.experiment)?;
+    let failure = Outcome::read(&dir)?.and_then(|o| {
         let f = &case.file;
-        let t = json["time"].as_f64().unwrap_or(f64::NAN);
         let scale = (f.scaling.time_factor * f.fluid.gravity / f.scaling.length).sqrt();
-        (t * scale, m.to_string())
+        Some((o.time * scale, o.failure?))
     });
     if failure.is_some() {
         // the last snapshot is not at the end time: no energy balance

@@ -198,6 +198,22 @@ impl AdaptivitySpec {
         if self.every == 0 {
             return Err("`adaptivity.every` must be at least 1 step".into());
         }
+        self.validate_selection(d)?;
+        self.validate_masses()?;
+        match (self.stencil, d) {
+            (StencilPattern::Hexagon, 3) => {
+                return Err("`adaptivity.stencil` = \"hexagon\" is a 2D stencil (use \"icosahedron\" or \"lattice\" in 3D)".into());
+            }
+            (StencilPattern::Icosahedron, 2) => {
+                return Err("`adaptivity.stencil` = \"icosahedron\" is a 3D stencil (use \"hexagon\" or \"lattice\" in 2D)".into());
+            }
+            _ => {}
+        }
+        self.validate_support_and_shifting()
+    }
+
+    /// The region (both corners or neither, as the trigger needs) and the controls' fraction.
+    fn validate_selection(&self, d: usize) -> Result<(), String> {
         match (&self.region_min, &self.region_max) {
             (Some(lo), Some(hi)) => {
                 if lo.len() != d || hi.len() != d {
@@ -237,6 +253,11 @@ impl AdaptivitySpec {
             }
             _ => {}
         }
+        Ok(())
+    }
+
+    /// The mass range of split and merged particles and the merge margin.
+    fn validate_masses(&self) -> Result<(), String> {
         if !(self.finest_mass > 0.0 && self.finest_mass < 1.0) {
             return Err(format!(
                 "`adaptivity.finest_mass` must lie in (0, 1) (a fraction of the base mass), got {}",
@@ -255,15 +276,11 @@ impl AdaptivitySpec {
                 self.merge_margin
             ));
         }
-        match (self.stencil, d) {
-            (StencilPattern::Hexagon, 3) => {
-                return Err("`adaptivity.stencil` = \"hexagon\" is a 2D stencil (use \"icosahedron\" or \"lattice\" in 3D)".into());
-            }
-            (StencilPattern::Icosahedron, 2) => {
-                return Err("`adaptivity.stencil` = \"icosahedron\" is a 3D stencil (use \"hexagon\" or \"lattice\" in 2D)".into());
-            }
-            _ => {}
-        }
+        Ok(())
+    }
+
+    /// The optional ε and support ratio, the support's slope and rate, the shifting.
+    fn validate_support_and_shifting(&self) -> Result<(), String> {
         if let Some(e) = self.epsilon
             && !(e.is_finite() && (0.0..1.0).contains(&e))
         {

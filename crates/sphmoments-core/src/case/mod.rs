@@ -7,6 +7,7 @@
 //! version = 1
 //! name = "dambreak_colagrossi_2d"
 //! dimension = 2                         # 2 or 3; the last axis is vertical
+//! # experiment = "koshizuka-oka-1996"   # optional: the experiment the run is compared with
 //! [geometry]
 //! tank = [3.2196, 1.8]                  # inner tank size (m), open at the top
 //! column_min = [0.0, 0.0]               # fluid block corners (m)
@@ -59,6 +60,35 @@ pub enum WallCondition {
     NoSlip,
 }
 
+/// An experiment a run is compared with (the case's optional `experiment` key, kebab-case).
+///
+/// A case names its experiment: nothing is derived from the scalings. Without the key a run
+/// is compared with the experiments its probes name (the wall pressure of a probe `P1` against
+/// Buchner 2002) and nothing else.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Experiment {
+    /// Koshizuka & Oka (1996): the surge front Z = x/L against T = t√(2g/L)
+    /// (`cases/data/dambreak_front_koshizuka_oka_1996.csv`); needs `scaling.time_factor = 2`.
+    #[serde(rename = "koshizuka-oka-1996")]
+    KoshizukaOka1996,
+}
+
+impl Experiment {
+    /// The name in case files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Experiment::KoshizukaOka1996 => "koshizuka-oka-1996",
+        }
+    }
+
+    /// The `scaling.time_factor` of the experiment's data.
+    pub fn time_factor(self) -> f64 {
+        match self {
+            Experiment::KoshizukaOka1996 => 2.0,
+        }
+    }
+}
+
 /// The Colagrossi & Landrini (2003) case, compiled in (`bench`, `reproduce`).
 pub const COLAGROSSI: &str = include_str!("../../../../cases/dambreak_colagrossi_2d.toml");
 /// The Koshizuka & Oka (1996) case file, compiled in for `reproduce`.
@@ -77,6 +107,9 @@ pub struct CaseFile {
     pub name: String,
     /// Dimension, 2 or 3.
     pub dimension: usize,
+    /// The experiment the run is compared with; absent for none (see [`Experiment`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub experiment: Option<Experiment>,
     /// Tank and fluid column.
     pub geometry: GeometrySpec,
     /// Fluid properties.
@@ -297,104 +330,142 @@ impl Case {
         if f.dimension != 2 && f.dimension != 3 {
             return Err(format!("`dimension` must be 2 or 3, got {}", f.dimension));
         }
-        let d = f.dimension;
-        let g = &f.geometry;
-        for (key, v) in [
-            ("tank", &g.tank),
-            ("column_min", &g.column_min),
-            ("column_max", &g.column_max),
-        ] {
-            if v.len() != d {
-                return Err(format!(
-                    "`geometry.{key}` needs {d} values (dimension = {d}), got {}",
-                    v.len()
-                ));
-            }
-            if v.iter().any(|x| !x.is_finite()) {
-                return Err(format!("`geometry.{key}` must be finite"));
-            }
-        }
-        for k in 0..d {
-            if g.tank[k] <= 0.0 {
-                return Err(format!(
-                    "`geometry.tank` must be positive, got {:?}",
-                    g.tank
-                ));
-            }
-            if !(0.0 <= g.column_min[k]
-                && g.column_min[k] < g.column_max[k]
-                && g.column_max[k] <= g.tank[k])
-            {
-                return Err(format!(
-                    "`geometry.column_min`/`column_max` must satisfy 0 ≤ min < max ≤ tank on axis {k}"
-                ));
-            }
-        }
-        positive("fluid.rest_density", f.fluid.rest_density)?;
-        positive("fluid.gravity", f.fluid.gravity)?;
-        positive("fluid.speed_of_sound", f.fluid.speed_of_sound)?;
-        let column_height = g.column_max[d - 1] - g.column_min[d - 1];
-        let u_max = (2.0 * f.fluid.gravity * column_height).sqrt();
-        if f.fluid.speed_of_sound < 10.0 * u_max {
-            return Err(format!(
-                "`fluid.speed_of_sound` = {} m/s is below 10·√(2 g H) = {:.3} m/s (weak compressibility needs c₀ ≥ 10 U_max)",
-                f.fluid.speed_of_sound,
-                10.0 * u_max
-            ));
-        }
-        let disc = &f.discretization;
-        positive("discretization.reference_length", disc.reference_length)?;
-        positive("discretization.resolution", disc.resolution)?;
-        KernelKind::from_name(&disc.kernel).map_err(|_| {
-            format!(
-                "`discretization.kernel` = \"{}\" is not one of {}",
-                disc.kernel,
-                KernelKind::names()
-            )
-        })?;
-        if !(disc.support_over_spacing >= 1.0 && disc.support_over_spacing <= 8.0) {
-            return Err(format!(
-                "`discretization.support_over_spacing` must lie in [1, 8], got {}",
-                disc.support_over_spacing
-            ));
-        }
-        let n = &f.numerics;
-        nonneg("numerics.delta", n.delta)?;
-        nonneg("numerics.artificial_viscosity", n.artificial_viscosity)?;
-        positive("numerics.cfl", n.cfl)?;
-        positive("numerics.max_density_deviation", n.max_density_deviation)?;
-        if !(n.max_excluded_fraction >= 0.0 && n.max_excluded_fraction <= 1.0) {
-            return Err(format!(
-                "`numerics.max_excluded_fraction` must lie in [0, 1], got {}",
-                n.max_excluded_fraction
-            ));
-        }
+        validate_geometry(&f.geometry, f.dimension)?;
+        validate_fluid(f)?;
+        validate_discretization(&f.discretization)?;
+        validate_numerics(&f.numerics)?;
         positive("output.end_time", f.output.end_time)?;
         positive("output.output_interval", f.output.output_interval)?;
         positive("output.probe_interval", f.output.probe_interval)?;
         positive("scaling.length", f.scaling.length)?;
         positive("scaling.time_factor", f.scaling.time_factor)?;
         if let Some(a) = &f.adaptivity {
-            a.validate(d)?;
+            a.validate(f.dimension)?;
         }
-        for (i, p) in f.probe.iter().enumerate() {
-            if p.position.len() != d || p.position.iter().any(|x| !x.is_finite()) {
-                return Err(format!("`probe[{i}].position` needs {d} finite values"));
-            }
-            if p.name.is_empty()
-                || !p
-                    .name
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || c == '_')
-            {
-                return Err(format!(
-                    "`probe[{i}].name` must be letters, digits or _, got \"{}\"",
-                    p.name
-                ));
-            }
+        validate_probes(&f.probe, f.dimension)?;
+        if let Some(e) = f.experiment
+            && f.scaling.time_factor != e.time_factor()
+        {
+            return Err(format!(
+                "`experiment` = \"{}\" compares in its data's scaling: `scaling.time_factor` must be {}, got {}",
+                e.name(),
+                e.time_factor(),
+                f.scaling.time_factor
+            ));
         }
         Ok(())
     }
+}
+
+/// `[geometry]`: d finite values per corner, a positive tank holding the column.
+fn validate_geometry(g: &GeometrySpec, d: usize) -> Result<(), String> {
+    for (key, v) in [
+        ("tank", &g.tank),
+        ("column_min", &g.column_min),
+        ("column_max", &g.column_max),
+    ] {
+        if v.len() != d {
+            return Err(format!(
+                "`geometry.{key}` needs {d} values (dimension = {d}), got {}",
+                v.len()
+            ));
+        }
+        if v.iter().any(|x| !x.is_finite()) {
+            return Err(format!("`geometry.{key}` must be finite"));
+        }
+    }
+    for k in 0..d {
+        if g.tank[k] <= 0.0 {
+            return Err(format!(
+                "`geometry.tank` must be positive, got {:?}",
+                g.tank
+            ));
+        }
+        if !(0.0 <= g.column_min[k]
+            && g.column_min[k] < g.column_max[k]
+            && g.column_max[k] <= g.tank[k])
+        {
+            return Err(format!(
+                "`geometry.column_min`/`column_max` must satisfy 0 ≤ min < max ≤ tank on axis {k}"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `[fluid]`: positive values, a speed of sound of at least 10 U_max for the column's height.
+fn validate_fluid(f: &CaseFile) -> Result<(), String> {
+    positive("fluid.rest_density", f.fluid.rest_density)?;
+    positive("fluid.gravity", f.fluid.gravity)?;
+    positive("fluid.speed_of_sound", f.fluid.speed_of_sound)?;
+    let d = f.dimension;
+    let g = &f.geometry;
+    let column_height = g.column_max[d - 1] - g.column_min[d - 1];
+    let u_max = (2.0 * f.fluid.gravity * column_height).sqrt();
+    if f.fluid.speed_of_sound < 10.0 * u_max {
+        return Err(format!(
+            "`fluid.speed_of_sound` = {} m/s is below 10·√(2 g H) = {:.3} m/s (weak compressibility needs c₀ ≥ 10 U_max)",
+            f.fluid.speed_of_sound,
+            10.0 * u_max
+        ));
+    }
+    Ok(())
+}
+
+/// `[discretization]`: positive lengths, a known kernel, 1 ≤ h/dx ≤ 8.
+fn validate_discretization(disc: &DiscretizationSpec) -> Result<(), String> {
+    positive("discretization.reference_length", disc.reference_length)?;
+    positive("discretization.resolution", disc.resolution)?;
+    KernelKind::from_name(&disc.kernel).map_err(|_| {
+        format!(
+            "`discretization.kernel` = \"{}\" is not one of {}",
+            disc.kernel,
+            KernelKind::names()
+        )
+    })?;
+    if !(disc.support_over_spacing >= 1.0 && disc.support_over_spacing <= 8.0) {
+        return Err(format!(
+            "`discretization.support_over_spacing` must lie in [1, 8], got {}",
+            disc.support_over_spacing
+        ));
+    }
+    Ok(())
+}
+
+/// `[numerics]`.
+fn validate_numerics(n: &NumericsSpec) -> Result<(), String> {
+    nonneg("numerics.delta", n.delta)?;
+    nonneg("numerics.artificial_viscosity", n.artificial_viscosity)?;
+    positive("numerics.cfl", n.cfl)?;
+    positive("numerics.max_density_deviation", n.max_density_deviation)?;
+    if !(n.max_excluded_fraction >= 0.0 && n.max_excluded_fraction <= 1.0) {
+        return Err(format!(
+            "`numerics.max_excluded_fraction` must lie in [0, 1], got {}",
+            n.max_excluded_fraction
+        ));
+    }
+    Ok(())
+}
+
+/// `[[probe]]`: d finite coordinates, a name of letters, digits or _.
+fn validate_probes(probes: &[ProbeSpec], d: usize) -> Result<(), String> {
+    for (i, p) in probes.iter().enumerate() {
+        if p.position.len() != d || p.position.iter().any(|x| !x.is_finite()) {
+            return Err(format!("`probe[{i}].position` needs {d} finite values"));
+        }
+        if p.name.is_empty()
+            || !p
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_')
+        {
+            return Err(format!(
+                "`probe[{i}].name` must be letters, digits or _, got \"{}\"",
+                p.name
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn positive(key: &str, v: f64) -> Result<(), String> {

@@ -82,7 +82,40 @@ pub(super) fn read_rows<const D: usize>(
     skipped: usize,
     allow_empty: bool,
 ) -> Result<ParticleFile<D>, Error> {
-    use rayon::prelude::*;
+    let (header_line, names) = read_header(&mut reader, path)?;
+    let columns = Columns::<D>::find(&names, header_line, path)?;
+    let schema = Schema {
+        names: &names,
+        axis_cols: &columns.axis,
+        vol_col: columns.volume,
+        mass_col: columns.mass,
+        dens_col: columns.density,
+        extra_cols: &columns.extra,
+    };
+    let rows = read_body(reader, &schema, path, block_bytes, header_line + skipped)?;
+    if rows.positions.is_empty() && !allow_empty {
+        return Err(parse_err(
+            path,
+            header_line,
+            "",
+            "the file has a header but no particles",
+        ));
+    }
+    let mut table = Table::default();
+    for (col, &c) in rows.extra.into_iter().zip(&columns.extra) {
+        table.push(names[c].clone(), Column::Text(col));
+    }
+    let has_vol = columns.volume.is_some() || (columns.mass.is_some() && columns.density.is_some());
+    Ok(ParticleFile {
+        positions: rows.positions,
+        volumes: has_vol.then_some(rows.volumes),
+        extra: table,
+    })
+}
+
+/// The header: its 1-based line (after blank and comment lines) and the column names, none
+/// empty or repeated.
+fn read_header(reader: &mut impl BufRead, path: &Path) -> Result<(usize, Vec<String>), Error> {
     let mut n = 0;
     let mut text = String::new();
     let (header_line, header) = loop {
@@ -120,92 +153,96 @@ pub(super) fn read_rows<const D: usize>(
             return Err(parse_err(path, header_line, name, "duplicate column"));
         }
     }
-    let find = |n: &str| names.iter().position(|s| s == n);
-    let mut axis_cols = [0usize; D];
-    for k in 0..D {
-        axis_cols[k] = find(AXES[k]).ok_or_else(|| {
-            parse_err(
+    Ok((header_line, names))
+}
+
+/// The columns of a header: the axes, the volume (or mass and density) and the others,
+/// carried through as text.
+struct Columns<const D: usize> {
+    axis: [usize; D],
+    volume: Option<usize>,
+    mass: Option<usize>,
+    density: Option<usize>,
+    extra: Vec<usize>,
+}
+
+impl<const D: usize> Columns<D> {
+    /// Find the columns in `names` (the header at line `header_line`).
+    fn find(names: &[String], header_line: usize, path: &Path) -> Result<Self, Error> {
+        let find = |n: &str| names.iter().position(|s| s == n);
+        let mut axis = [0usize; D];
+        for k in 0..D {
+            axis[k] = find(AXES[k]).ok_or_else(|| {
+                parse_err(
+                    path,
+                    header_line,
+                    AXES[k],
+                    format!(
+                        "missing column (a {D}D file needs columns {})",
+                        AXES[..D].join(",")
+                    ),
+                )
+            })?;
+        }
+        if D == 2 && find("z").is_some() {
+            return Err(parse_err(
                 path,
                 header_line,
-                AXES[k],
-                format!(
-                    "missing column (a {D}D file needs columns {})",
-                    AXES[..D].join(",")
-                ),
-            )
-        })?;
+                "z",
+                "the file has a z column but the dimension is 2 (use --dim 3)",
+            ));
+        }
+        let volume = find("volume");
+        let mass = find("mass");
+        let density = find("density");
+        if volume.is_none() && (mass.is_some() != density.is_some()) {
+            let missing = if mass.is_none() { "mass" } else { "density" };
+            return Err(parse_err(
+                path,
+                header_line,
+                missing,
+                "volumes need both mass and density (or a volume column)",
+            ));
+        }
+        let mut numeric: Vec<usize> = axis.to_vec();
+        numeric.extend(volume.or(mass));
+        if volume.is_none() {
+            numeric.extend(density);
+        }
+        let extra = (0..names.len()).filter(|i| !numeric.contains(i)).collect();
+        Ok(Self {
+            axis,
+            volume,
+            mass,
+            density,
+            extra,
+        })
     }
-    if D == 2 && find("z").is_some() {
-        return Err(parse_err(
-            path,
-            header_line,
-            "z",
-            "the file has a z column but the dimension is 2 (use --dim 3)",
-        ));
-    }
-    let vol_col = find("volume");
-    let mass_col = find("mass");
-    let dens_col = find("density");
-    if vol_col.is_none() && (mass_col.is_some() != dens_col.is_some()) {
-        let missing = if mass_col.is_none() {
-            "mass"
-        } else {
-            "density"
-        };
-        return Err(parse_err(
-            path,
-            header_line,
-            missing,
-            "volumes need both mass and density (or a volume column)",
-        ));
-    }
-    let mut numeric: Vec<usize> = axis_cols.to_vec();
-    numeric.extend(vol_col.or(mass_col));
-    if vol_col.is_none() {
-        numeric.extend(dens_col);
-    }
-    let extra_cols: Vec<usize> = (0..names.len()).filter(|i| !numeric.contains(i)).collect();
+}
 
-    let schema = Schema {
-        names: &names,
-        axis_cols: &axis_cols,
-        vol_col,
-        mass_col,
-        dens_col,
-        extra_cols: &extra_cols,
+/// The rows after the header, read in batches of blocks of whole lines and parsed in parallel;
+/// `lines_before` lines of the file precede the first (for the line numbers in errors).
+fn read_body<const D: usize>(
+    mut reader: impl BufRead,
+    schema: &Schema,
+    path: &Path,
+    block_bytes: usize,
+    mut lines_before: usize,
+) -> Result<Rows<D>, Error> {
+    use rayon::prelude::*;
+    let mut all = Rows {
+        lines: 0,
+        positions: Vec::new(),
+        volumes: Vec::new(),
+        extra: vec![Vec::new(); schema.extra_cols.len()],
     };
-
-    let mut positions = Vec::new();
-    let mut volumes = Vec::new();
-    let mut extra: Vec<Vec<String>> = vec![Vec::new(); extra_cols.len()];
-    let mut lines_before = header_line + skipped;
     let batch = 2 * rayon::current_num_threads().max(1);
     let mut blocks: Vec<Vec<u8>> = Vec::new();
     loop {
-        // whole lines, up to `batch` blocks of them
-        let mut failure = None;
-        let mut used = 0;
-        while used < batch && failure.is_none() {
-            if blocks.len() == used {
-                blocks.push(Vec::with_capacity(block_bytes + 256));
-            }
-            let block = &mut blocks[used];
-            block.clear();
-            match read_block(&mut reader, block, block_bytes) {
-                Ok(()) if block.is_empty() => break,
-                Ok(()) => used += 1,
-                Err(e) => {
-                    // the lines read in full before the error are parsed first
-                    let whole = block.iter().rposition(|&c| c == b'\n').map_or(0, |i| i + 1);
-                    block.truncate(whole);
-                    used += 1;
-                    failure = Some(e);
-                }
-            }
-        }
+        let (used, failure) = fill_blocks(&mut reader, &mut blocks, batch, block_bytes);
         let parsed: Vec<Result<Rows<D>, Error>> = blocks[..used]
             .par_iter()
-            .map(|block| parse_rows(block, &schema, path))
+            .map(|block| parse_rows(block, schema, path))
             .collect();
         for rows in parsed {
             let mut rows = rows.map_err(|mut e| {
@@ -215,9 +252,9 @@ pub(super) fn read_rows<const D: usize>(
                 e
             })?;
             lines_before += rows.lines;
-            positions.extend_from_slice(&rows.positions);
-            volumes.extend_from_slice(&rows.volumes);
-            for (e, r) in extra.iter_mut().zip(&mut rows.extra) {
+            all.positions.extend_from_slice(&rows.positions);
+            all.volumes.extend_from_slice(&rows.volumes);
+            for (e, r) in all.extra.iter_mut().zip(&mut rows.extra) {
                 e.append(r);
             }
         }
@@ -225,27 +262,38 @@ pub(super) fn read_rows<const D: usize>(
             return Err(parse_err(path, lines_before + 1, "", e.to_string()));
         }
         if used < batch {
-            break;
+            return Ok(all);
         }
     }
-    if positions.is_empty() && !allow_empty {
-        return Err(parse_err(
-            path,
-            header_line,
-            "",
-            "the file has a header but no particles",
-        ));
+}
+
+/// Read up to `batch` blocks of whole lines into `blocks` (reusing their buffers): how many
+/// were filled, and the read error that stopped it (the lines read in full before it are in
+/// the last block).
+fn fill_blocks(
+    reader: &mut impl BufRead,
+    blocks: &mut Vec<Vec<u8>>,
+    batch: usize,
+    block_bytes: usize,
+) -> (usize, Option<std::io::Error>) {
+    let mut used = 0;
+    while used < batch {
+        if blocks.len() == used {
+            blocks.push(Vec::with_capacity(block_bytes + 256));
+        }
+        let block = &mut blocks[used];
+        block.clear();
+        match read_block(reader, block, block_bytes) {
+            Ok(()) if block.is_empty() => break,
+            Ok(()) => used += 1,
+            Err(e) => {
+                let whole = block.iter().rposition(|&c| c == b'\n').map_or(0, |i| i + 1);
+                block.truncate(whole);
+                return (used + 1, Some(e));
+            }
+        }
     }
-    let mut table = Table::default();
-    for (col, &c) in extra.into_iter().zip(&extra_cols) {
-        table.push(names[c].clone(), Column::Text(col));
-    }
-    let has_vol = vol_col.is_some() || (mass_col.is_some() && dens_col.is_some());
-    Ok(ParticleFile {
-        positions,
-        volumes: has_vol.then_some(volumes),
-        extra: table,
-    })
+    (used, None)
 }
 
 /// Where the columns of a particle CSV are.
@@ -353,42 +401,56 @@ fn parse_rows<const D: usize>(
             p[k] = num(schema.axis_cols[k])?;
         }
         rows.positions.push(p);
-        if let Some(c) = schema.vol_col {
-            let v = num(c)?;
-            if v <= 0.0 {
-                return Err(parse_err(
-                    path,
-                    n,
-                    "volume",
-                    format!("volume must be positive, got {v}"),
-                ));
-            }
+        if let Some(v) = volume(schema, &num, path, n)? {
             rows.volumes.push(v);
-        } else if let (Some(mc), Some(dc)) = (schema.mass_col, schema.dens_col) {
-            let (m, rho) = (num(mc)?, num(dc)?);
-            if m <= 0.0 {
-                return Err(parse_err(
-                    path,
-                    n,
-                    "mass",
-                    format!("mass must be positive, got {m}"),
-                ));
-            }
-            if rho <= 0.0 {
-                return Err(parse_err(
-                    path,
-                    n,
-                    "density",
-                    format!("density must be positive, got {rho}"),
-                ));
-            }
-            rows.volumes.push(m / rho);
         }
         for (e, &c) in rows.extra.iter_mut().zip(schema.extra_cols) {
             e.push(fields[c].to_string());
         }
     }
     Ok(rows)
+}
+
+/// The volume of a row: its `volume` column, or mass / density (`None` without either).
+fn volume(
+    schema: &Schema,
+    num: &impl Fn(usize) -> Result<f64, Error>,
+    path: &Path,
+    n: usize,
+) -> Result<Option<f64>, Error> {
+    if let Some(c) = schema.vol_col {
+        let v = num(c)?;
+        if v <= 0.0 {
+            return Err(parse_err(
+                path,
+                n,
+                "volume",
+                format!("volume must be positive, got {v}"),
+            ));
+        }
+        Ok(Some(v))
+    } else if let (Some(mc), Some(dc)) = (schema.mass_col, schema.dens_col) {
+        let (m, rho) = (num(mc)?, num(dc)?);
+        if m <= 0.0 {
+            return Err(parse_err(
+                path,
+                n,
+                "mass",
+                format!("mass must be positive, got {m}"),
+            ));
+        }
+        if rho <= 0.0 {
+            return Err(parse_err(
+                path,
+                n,
+                "density",
+                format!("density must be positive, got {rho}"),
+            ));
+        }
+        Ok(Some(m / rho))
+    } else {
+        Ok(None)
+    }
 }
 
 /// The message of `BufRead::lines` for a line that is not UTF-8.

@@ -163,9 +163,60 @@ pub fn adapt<const D: usize>(
     params: &Params<D>,
     state: &mut State,
 ) -> Result<Outcome, Error> {
-    let n = solver.particles.len();
     solver.fill_full_pairs();
     // 1. triggers
+    let triggered = triggers(solver, params, state)?;
+    let steps = solver.steps;
+    // 2. merge (decided on the current arrays and pair list), 3. split
+    let merged = merge::plan(solver, params, &triggered)?;
+    let splits = split::plan(solver, params, &triggered, &merged.removed);
+    let outcome_merges = merged.groups.len();
+    let outcome_splits = splits.len();
+    // support radii of the refined particles relax on the current pairs (merged and split
+    // particles get theirs below)
+    let gradients = split::parent_gradients(solver, &splits);
+    let relaxed = params.relaxation.rate > 0.0
+        && resolution::relax(solver, &params.relaxation, params.base_mass);
+    if outcome_merges > 0 || outcome_splits > 0 {
+        let h0 = solver.params.support_radius;
+        let (p, acc) = solver.state_mut();
+        let mut keep = vec![true; p.len()];
+        let mut added = Vec::new();
+        merge::apply(
+            p, acc, &merged, params, state, steps, h0, &mut keep, &mut added,
+        )?;
+        split::apply(
+            p, acc, &splits, &gradients, params, state, steps, &mut keep, &mut added,
+        )?;
+        solver.retain(&keep);
+        let (p, acc) = solver.state_mut();
+        for (particle, a) in added {
+            particle.push_into(p);
+            acc.push(a);
+        }
+        state.splits += outcome_splits as u64;
+        state.merges += outcome_merges as u64;
+        solver.refresh()?;
+    } else if relaxed {
+        solver.refresh()?;
+    }
+    // 4. shifting
+    let shifted = shift(solver, params)?;
+    Ok(Outcome {
+        splits: outcome_splits,
+        merges: outcome_merges,
+        shifted,
+    })
+}
+
+/// Step 1 of an adaptation: which fluid particles split now (their `calm` counts updated:
+/// restarted for a refined particle that stays fine, else counted up).
+fn triggers<const D: usize>(
+    solver: &mut Solver<D>,
+    params: &Params<D>,
+    state: &mut State,
+) -> Result<Vec<bool>, Error> {
+    let n = solver.particles.len();
     let flags = if params.trigger.uses_criterion() {
         Some(flags_of(solver)?)
     } else {
@@ -224,41 +275,12 @@ pub fn adapt<const D: usize>(
         let r = &mut p.refinement[a];
         r.calm = if keep { 0 } else { r.calm.saturating_add(1) };
     }
-    let steps = solver.steps;
-    // 2. merge (decided on the current arrays and pair list), 3. split
-    let merged = merge::plan(solver, params, &triggered)?;
-    let splits = split::plan(solver, params, &triggered, &merged.removed);
-    let outcome_merges = merged.groups.len();
-    let outcome_splits = splits.len();
-    // support radii of the refined particles relax on the current pairs (merged and split
-    // particles get theirs below)
-    let gradients = split::parent_gradients(solver, &splits);
-    let relaxed = params.relaxation.rate > 0.0
-        && resolution::relax(solver, &params.relaxation, params.base_mass);
-    if outcome_merges > 0 || outcome_splits > 0 {
-        let h0 = solver.params.support_radius;
-        let (p, acc) = solver.state_mut();
-        let mut keep = vec![true; p.len()];
-        let mut added = Vec::new();
-        merge::apply(
-            p, acc, &merged, params, state, steps, h0, &mut keep, &mut added,
-        )?;
-        split::apply(
-            p, acc, &splits, &gradients, params, state, steps, &mut keep, &mut added,
-        )?;
-        solver.retain(&keep);
-        let (p, acc) = solver.state_mut();
-        for (particle, a) in added {
-            particle.push_into(p);
-            acc.push(a);
-        }
-        state.splits += outcome_splits as u64;
-        state.merges += outcome_merges as u64;
-        solver.refresh()?;
-    } else if relaxed {
-        solver.refresh()?;
-    }
-    // 4. shifting
+    Ok(triggered)
+}
+
+/// Step 4: the shifting iterations (pairs and criterion flags renewed for each); true when a
+/// particle moved.
+fn shift<const D: usize>(solver: &mut Solver<D>, params: &Params<D>) -> Result<bool, Error> {
     let mut shifted = false;
     if let Some(sp) = &params.shifting {
         for _ in 0..sp.iterations {
@@ -268,11 +290,7 @@ pub fn adapt<const D: usize>(
             solver.refresh()?;
         }
     }
-    Ok(Outcome {
-        splits: outcome_splits,
-        merges: outcome_merges,
-        shifted,
-    })
+    Ok(shifted)
 }
 
 /// One particle's complete state, for particles created by splitting or merging.
