@@ -67,3 +67,25 @@ fn cli_rejects_a_bad_case_with_exit_code_2() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("unknown field `viscosity`"), "{stderr}");
 }
+
+#[test]
+fn a_case_names_its_experiment_and_an_absent_key_stays_absent() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases");
+    let ko = Case::load(&dir.join("dambreak_koshizuka_2d.toml")).unwrap();
+    assert_eq!(
+        ko.file.experiment,
+        Some(sphmoments::case::Experiment::KoshizukaOka1996)
+    );
+    assert!(ko.to_toml().contains("experiment = \"koshizuka-oka-1996\""));
+    let again = Case::parse(&ko.to_toml(), Path::new("stored.toml")).unwrap();
+    assert_eq!(again.file, ko.file);
+    for name in [
+        "dambreak_colagrossi_2d.toml",
+        "dambreak_colagrossi_2d_adaptive.toml",
+        "dambreak_3d.toml",
+    ] {
+        let c = Case::load(&dir.join(name)).unwrap();
+        assert_eq!(c.file.experiment, None, "{name}");
+        assert!(!c.to_toml().contains("experiment"), "{name}");
+    }
+}

@@ -169,3 +169,48 @@ pub struct FluidCount {
     /// Largest count seen.
     pub max: u64,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn statuses_keep_their_json_names() {
+        for (s, name) in [
+            (RunStatus::Completed, "completed"),
+            (RunStatus::Interrupted, "interrupted"),
+            (RunStatus::Failed, "failed"),
+        ] {
+            assert_eq!(serde_json::to_string(&s).unwrap(), format!("\"{name}\""));
+            assert_eq!(s.to_string(), name);
+            assert_eq!(
+                serde_json::from_str::<RunStatus>(&format!("\"{name}\"")).unwrap(),
+                s
+            );
+        }
+        assert!(serde_json::from_str::<RunStatus>("\"Completed\"").is_err());
+        assert!(RunStatus::Failed.is_finished() && !RunStatus::Interrupted.is_finished());
+    }
+
+    #[test]
+    fn the_outcome_is_read_back_from_a_summary() {
+        let dir = tempfile::tempdir().unwrap();
+        assert_eq!(Outcome::read(dir.path()).unwrap(), None);
+        let path = dir.path().join("summary.json");
+        std::fs::write(
+            &path,
+            r#"{"case": "c", "status": "failed", "time": 1.5, "failure": "step 3: NaN", "steps": 3}"#,
+        )
+        .unwrap();
+        let o = Outcome::read(dir.path()).unwrap().unwrap();
+        assert_eq!(o.status, RunStatus::Failed);
+        assert_eq!(o.time, 1.5);
+        assert_eq!(o.failure.as_deref(), Some("step 3: NaN"));
+        std::fs::write(&path, r#"{"status": "completed", "time": 2.0}"#).unwrap();
+        let o = Outcome::read(dir.path()).unwrap().unwrap();
+        assert_eq!((o.status, o.failure), (RunStatus::Completed, None));
+        std::fs::write(&path, r#"{"status": "done", "time": 2.0}"#).unwrap();
+        let e = Outcome::read(dir.path()).unwrap_err();
+        assert!(matches!(e, Error::Parse { .. }), "{e}");
+    }
+}
