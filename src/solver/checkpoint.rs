@@ -1,10 +1,11 @@
 //! Checkpoints: the complete solver state in a little-endian binary file, written atomically.
 //!
-//! Layout: magic `SPHMCKP1`, then length-prefixed records (u64 counts, f64/u32/u8 values): the
+//! Layout: magic `SPHMCKP2`, then length-prefixed records (u64 counts, f64/u32/u8 values): the
 //! case TOML, the scalars (time, steps, next output and probe indices), every particle array in
 //! its current (cell-sorted) order (with h_a and the refinement bookkeeping), the accelerations of
 //! the last evaluation, the probe history, the snapshot list, the adaptivity state (counters,
-//! next id, lineage) and the run totals (particle-steps, fluid counts, start mass and momentum).
+//! next id, lineage), the run totals (particle-steps, fluid counts, start mass and momentum) and
+//! the excluded particles (a trailer, absent in files written before there were exclusions).
 //! Version 2 (`SPHMCKP2`); older checkpoints are refused with a message. Restoring all of it
 //! makes a resumed run bitwise identical to an uninterrupted one.
 //!
