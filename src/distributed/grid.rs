@@ -1,76 +1,39 @@
 //! The serial run's cell grid, rebuilt on each rank over its own and its halo particles.
 //!
-//! [`GlobalGrid`] repeats [`crate::neighbors::CellList::new`]'s choice of origin (the
-//! bounding-box minimum of every particle), cell size (h·(1 + 10⁻⁶), grown by 1.25 while the
-//! grid would have more than max(4N, 64) cells) and cell coordinates, from the global bounding
-//! box and count.
+//! [`GlobalGrid`] takes the serial [`crate::neighbors::CellList`]'s grid
+//! ([`crate::neighbors::grid::GridShape`]: origin, cell size and cell coordinates) from the
+//! global bounding box and count.
 //! [`LocalGrid`] keeps a rank's particles in global-index order, counting-sorted by cell, and
 //! visits a particle's neighbours row by row of neighbouring cells, as the serial cell list does.
 //! So every neighbour sum adds the same terms in the same order as the serial run.
 
 use crate::error::Error;
 use crate::moments::NeighborSearch;
-
-/// The margin of the serial cell list (`neighbors::cell_list::CELL_MARGIN`).
-const CELL_MARGIN: f64 = 1e-6;
+use crate::neighbors::grid::GridShape;
 
 /// The serial run's grid: origin, cell size and cells per axis.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GlobalGrid<const D: usize> {
-    origin: [f64; D],
-    inv_cell: f64,
-    dims: [usize; D],
+    grid: GridShape<D>,
     h2: f64,
 }
 
 impl<const D: usize> GlobalGrid<D> {
     /// The grid of `n` particles with bounding box `lo`..`hi` (length) and search radius `h`.
     pub fn new(lo: [f64; D], hi: [f64; D], n: usize, h: f64) -> Result<Self, Error> {
-        if !(h.is_finite() && h > 0.0) {
-            return Err(Error::InvalidInput(format!(
-                "search radius h must be positive and finite, got {h}"
-            )));
-        }
-        let (lo, hi) = if n == 0 {
-            ([0.0; D], [0.0; D])
-        } else {
-            (lo, hi)
-        };
-        let max_cells = (4 * n).max(64) as f64;
-        let mut cell = h * (1.0 + CELL_MARGIN);
-        let count = |cell: f64| -> f64 {
-            (0..D)
-                .map(|k| ((hi[k] - lo[k]) / cell).floor() + 1.0)
-                .product()
-        };
-        while count(cell) > max_cells {
-            cell *= 1.25;
-        }
-        let mut dims = [1usize; D];
-        for k in 0..D {
-            dims[k] = ((hi[k] - lo[k]) / cell).floor() as usize + 1;
-        }
-        Ok(Self {
-            origin: lo,
-            inv_cell: 1.0 / cell,
-            dims,
-            h2: h * h,
-        })
+        let grid = GridShape::new(lo, hi, n, h)?;
+        Ok(Self { grid, h2: h * h })
     }
 
     /// Cell coordinates of a position (as the serial cell list computes them).
     #[inline]
     pub fn cell(&self, p: &[f64; D]) -> [usize; D] {
-        let mut c = [0usize; D];
-        for k in 0..D {
-            c[k] = (((p[k] - self.origin[k]) * self.inv_cell) as usize).min(self.dims[k] - 1);
-        }
-        c
+        self.grid.cell_of(p)
     }
 
     /// Cells per axis.
     pub fn dims(&self) -> [usize; D] {
-        self.dims
+        self.grid.dims
     }
 }
 
@@ -153,7 +116,7 @@ impl<const D: usize> LocalGrid<D> {
             .collect();
         Ok(Self {
             h2: grid.h2,
-            global: grid.dims,
+            global: grid.dims(),
             cmin,
             ldims,
             cell_start,

@@ -10,7 +10,7 @@
 //!
 //! # Example
 //! ```
-//! use sphmoments::generators::{lattice, LatticeKind, Shape};
+//! use sphmoments_core::generators::{lattice, LatticeKind, Shape};
 //! // a 1 × 1 square lattice of spacing 0.05 with a round hole of radius 0.2 in its centre
 //! let mut set = lattice::<2>(LatticeKind::Cartesian, 0.05, [0.0; 2], [1.0; 2]).unwrap();
 //! set.keep(Shape::BlockWithHole { lo: [0.0; 2], hi: [1.0; 2], centre: [0.5; 2], radius: 0.2 })

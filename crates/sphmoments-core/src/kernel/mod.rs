@@ -10,7 +10,7 @@
 //!
 //! # Example
 //! ```
-//! use sphmoments::kernel::{Kernel, KernelKind};
+//! use sphmoments_core::kernel::{Kernel, KernelKind};
 //! let k = Kernel::<2>::new(KernelKind::WendlandC2, 0.1).unwrap();
 //! // W(0) = α₂/h² = 7/(π h²)
 //! assert!((k.value(0.0) - 7.0 / (std::f64::consts::PI * 0.01)).abs() < 1e-12);
@@ -24,6 +24,56 @@ pub use shapes::{GAUSSIAN_A, Shape, StaticShape};
 
 use crate::error::Error;
 use std::f64::consts::PI;
+
+/// Evaluate `$body` with `$k` bound to the [`TypedKernel`] of `$kernel` (a [`Kernel`]): the
+/// body is compiled once per kernel shape, so a hot loop inside it has no run-time match per
+/// pair. The closure-like form of [`Kernel::dispatch`]:
+///
+/// ```
+/// use sphmoments_core::kernel::{Kernel, KernelKind};
+/// let kernel = Kernel::<2>::new(KernelKind::QuinticSpline, 0.3).unwrap();
+/// let sum: f64 = sphmoments_core::with_typed_kernel!(kernel, |k| {
+///     (1..100).map(|i| k.value_and_gradient_factor((0.003 * i as f64).powi(2)).0).sum()
+/// });
+/// let direct: f64 = (1..100).map(|i| kernel.value(0.003 * i as f64)).sum();
+/// assert!((sum - direct).abs() <= 1e-12 * direct);
+/// ```
+#[macro_export]
+macro_rules! with_typed_kernel {
+    ($kernel:expr, |$k:ident| $body:expr) => {{
+        let kernel = &$kernel;
+        match kernel.kind() {
+            $crate::kernel::KernelKind::WendlandC2 => {
+                let $k = kernel.typed::<0>();
+                $body
+            }
+            $crate::kernel::KernelKind::WendlandC4 => {
+                let $k = kernel.typed::<1>();
+                $body
+            }
+            $crate::kernel::KernelKind::WendlandC6 => {
+                let $k = kernel.typed::<2>();
+                $body
+            }
+            $crate::kernel::KernelKind::Poly6 => {
+                let $k = kernel.typed::<3>();
+                $body
+            }
+            $crate::kernel::KernelKind::CubicSpline => {
+                let $k = kernel.typed::<4>();
+                $body
+            }
+            $crate::kernel::KernelKind::QuinticSpline => {
+                let $k = kernel.typed::<5>();
+                $body
+            }
+            $crate::kernel::KernelKind::Gaussian => {
+                let $k = kernel.typed::<6>();
+                $body
+            }
+        }
+    }};
+}
 
 /// The seven kernels of docs/conventions.md § 2 (CLI names in [`KernelKind::name`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -254,25 +304,37 @@ impl<const D: usize> Kernel<D> {
     }
 
     /// The same kernel with its shape fixed at compile time, for hot loops:
-    /// `visitor.visit(TypedKernel<D, StaticShape<K>>)` is monomorphised per kernel.
+    /// `visitor.visit(TypedKernel<D, StaticShape<K>>)` is monomorphised per kernel. Code that
+    /// needs no visitor type uses [`with_typed_kernel!`](crate::with_typed_kernel).
     pub fn dispatch<V: KernelVisitor<D>>(&self, visitor: V) -> V::Output {
+        crate::with_typed_kernel!(self, |k| visitor.visit(k))
+    }
+
+    /// The typed kernel of shape index `K` (the position of [`Self::kind`] in
+    /// [`KernelKind::ALL`]); only [`with_typed_kernel!`](crate::with_typed_kernel) calls it, with
+    /// the index that matches the kind.
+    #[doc(hidden)]
+    pub fn typed<const K: usize>(&self) -> TypedKernel<D, StaticShape<K>> {
+        debug_assert_eq!(KernelKind::ALL[K], self.kind);
         let alpha = self.kind.alpha(D);
-        let t = |_: usize| (self.norm, self.norm_grad * self.inv_h, self.inv_h, alpha);
-        match self.kind {
-            KernelKind::WendlandC2 => visitor.visit(TypedKernel::new(t(0), StaticShape::<0>)),
-            KernelKind::WendlandC4 => visitor.visit(TypedKernel::new(t(1), StaticShape::<1>)),
-            KernelKind::WendlandC6 => visitor.visit(TypedKernel::new(t(2), StaticShape::<2>)),
-            KernelKind::Poly6 => visitor.visit(TypedKernel::new(t(3), StaticShape::<3>)),
-            KernelKind::CubicSpline => visitor.visit(TypedKernel::new(t(4), StaticShape::<4>)),
-            KernelKind::QuinticSpline => visitor.visit(TypedKernel::new(t(5), StaticShape::<5>)),
-            KernelKind::Gaussian => visitor.visit(TypedKernel::new(t(6), StaticShape::<6>)),
-        }
+        TypedKernel::new(
+            (self.norm, self.norm_grad * self.inv_h, self.inv_h, alpha),
+            StaticShape::<K>,
+        )
     }
 
     /// Consistency factor c = c_K / h² (1/length²) of the cheap matrix (docs/conventions.md § 3).
     pub fn consistency_factor(&self) -> f64 {
         self.kind.c_k(D) * self.inv_h * self.inv_h
     }
+}
+
+/// The symmetric support radius h_ab = (h_a + h_b)/2 (length) of a pair of particles with
+/// support radii `h_a` and `h_b`: with it, W_ab = W_ba and ∇_a W_ab = −∇_b W_ba, so pair forces
+/// stay antisymmetric and momentum is conserved with any mix of h.
+#[inline(always)]
+pub fn pair_support(h_a: f64, h_b: f64) -> f64 {
+    0.5 * (h_a + h_b)
 }
 
 /// A kernel whose shape is a compile-time type (see [`Kernel::dispatch`]).
@@ -309,6 +371,24 @@ impl<const D: usize, S: Shape> TypedKernel<D, S> {
             inv_h,
             alpha: self.alpha,
             shape: self.shape,
+        }
+    }
+
+    /// W_ab and s_ab (∇_a W_ab = s_ab r_ab) of a pair of particles with support radii `h_a`
+    /// and `h_b` (length) at squared distance `r2` (length²), with the pair support
+    /// h_ab = [`pair_support`]`(h_a, h_b)`; `None` when r² ≥ h_ab². `h0` is this kernel's own
+    /// support radius: where h_ab equals it, the values are the kernel's own bit for bit, so a
+    /// uniform set gives the same bits on the variable-resolution path. The one rule of every
+    /// mixed-resolution pair (moments, criterion scale and solver).
+    #[inline(always)]
+    pub fn pair_values(&self, h0: f64, h_a: f64, h_b: f64, r2: f64) -> Option<(f64, f64)> {
+        let h_ab = pair_support(h_a, h_b);
+        if r2 >= h_ab * h_ab {
+            None
+        } else if h_ab == h0 {
+            Some(self.value_and_gradient_factor(r2))
+        } else {
+            Some(self.with_support(h_ab).value_and_gradient_factor(r2))
         }
     }
 

@@ -93,15 +93,7 @@ impl<const D: usize, S: Shape> PairKernel for Variable<'_, D, S> {
     const WEIGHTED_OFFSET: bool = true;
     #[inline(always)]
     fn pair(&self, s: usize, t: usize, r2: f64) -> Option<(f64, f64)> {
-        let h_ab = 0.5 * (self.h[s] + self.h[t]);
-        if r2 >= h_ab * h_ab {
-            return None;
-        }
-        Some(if h_ab == self.h0 {
-            self.k.value_and_gradient_factor(r2)
-        } else {
-            self.k.with_support(h_ab).value_and_gradient_factor(r2)
-        })
+        self.k.pair_values(self.h0, self.h[s], self.h[t], r2)
     }
     fn w0(&self, s: usize) -> f64 {
         self.k

@@ -1,12 +1,9 @@
 //! Uniform cell list with cell size ≥ h, particles counting-sorted by cell.
 
 use super::NeighborList;
+use super::grid::GridShape;
 use crate::error::Error;
 use rayon::prelude::*;
-
-/// Relative margin added to the cell size so that floating-point rounding of the cell
-/// coordinates can never put two particles closer than h two cells apart.
-const CELL_MARGIN: f64 = 1e-6;
 
 /// A cell list over a fixed set of positions.
 ///
@@ -40,11 +37,7 @@ impl<const D: usize> CellList<D> {
     /// (still exact, just more candidates per cell).
     pub fn new(positions: &[[f64; D]], h: f64) -> Result<Self, Error> {
         const { assert!(D == 2 || D == 3, "particles live in 2 or 3 dimensions") };
-        if !(h.is_finite() && h > 0.0) {
-            return Err(Error::InvalidInput(format!(
-                "search radius h must be positive and finite, got {h}"
-            )));
-        }
+        super::grid::check_radius(h)?;
         let n = positions.len();
         if n >= u32::MAX as usize {
             return Err(Error::InvalidInput(format!("too many particles ({n})")));
@@ -62,34 +55,15 @@ impl<const D: usize> CellList<D> {
                 hi[k] = hi[k].max(p[k]);
             }
         }
-        if n == 0 {
-            lo = [0.0; D];
-            hi = [0.0; D];
-        }
-        let max_cells = (4 * n).max(64) as f64;
-        let mut cell = h * (1.0 + CELL_MARGIN);
-        let count = |cell: f64| -> f64 {
-            (0..D)
-                .map(|k| ((hi[k] - lo[k]) / cell).floor() + 1.0)
-                .product()
+        let grid = GridShape::new(lo, hi, n, h)?;
+        let (lo, hi) = if n == 0 {
+            ([0.0; D], [0.0; D])
+        } else {
+            (lo, hi)
         };
-        while count(cell) > max_cells {
-            cell *= 1.25;
-        }
-        let mut dims = [1usize; D];
-        for k in 0..D {
-            dims[k] = ((hi[k] - lo[k]) / cell).floor() as usize + 1;
-        }
-        let inv_cell = 1.0 / cell;
-        let n_cells: usize = dims.iter().product();
-        let cell_index = |p: &[f64; D]| -> usize {
-            let mut idx = 0;
-            for k in (0..D).rev() {
-                let c = (((p[k] - lo[k]) * inv_cell) as usize).min(dims[k] - 1);
-                idx = idx * dims[k] + c;
-            }
-            idx
-        };
+        let (cell, inv_cell, dims) = (grid.cell, grid.inv_cell, grid.dims);
+        let n_cells = grid.n_cells();
+        let cell_index = |p: &[f64; D]| grid.index_of(p);
         let cells: Vec<u32> = positions.par_iter().map(|p| cell_index(p) as u32).collect();
         let mut cell_start = vec![0u32; n_cells + 1];
         for &c in &cells {
@@ -284,7 +258,7 @@ impl<const D: usize> CellList<D> {
 /// excluded) in order, calling `visit(t, r_st, r²)`: the inner loop of every cell-list
 /// traversal (this one's and the per-rank grid's of `distributed`), so both sum alike.
 #[inline(always)]
-pub(crate) fn visit_range<const D: usize>(
+pub fn visit_range<const D: usize>(
     sorted: &[[f64; D]],
     s: usize,
     h2: f64,

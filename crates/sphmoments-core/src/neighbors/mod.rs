@@ -6,7 +6,8 @@
 //! distance h·(1 ± 1e−12).
 
 mod cell_list;
-pub(crate) use cell_list::visit_range;
+pub mod grid;
+pub use cell_list::visit_range;
 pub mod periodic;
 pub mod resolution;
 

@@ -43,7 +43,7 @@ impl<const D: usize> Default for WallState<D> {
 }
 
 /// The wall stage: computes the [`WallState`] of wall particles (run by
-/// [`super::momentum::pack_with_walls`], which packs the momentum records on the way).
+/// `super::momentum::pack_with_walls`, which packs the momentum records on the way).
 pub struct WallStage<'a, const D: usize> {
     /// Particles (cell-sorted).
     pub particles: &'a Particles<D>,

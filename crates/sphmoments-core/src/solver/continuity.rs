@@ -11,10 +11,11 @@
 //! det < 0.01), the unrenormalised gradient is used.
 //!
 //! Mixed resolution: every kernel value is W(r_ab, h_ab) with h_ab = (h_a + h_b)/2 (symmetric,
-//! see [`super::pair_loop`]), and the diffusion of a pair uses h_s,ab = h_ab/2.
+//! see `super::pair_loop`), and the diffusion of a pair uses h_s,ab = h_ab/2.
 
-use super::pair_loop::{PASS_TASK, PairLoop, StepPairs, separation, support_ratio};
+use super::pair_loop::{PairLoop, StepPairs, separation, support_ratio};
 use super::particles::Particles;
+use super::rows::PASS_TASK;
 use rayon::prelude::*;
 
 /// Below this determinant of L_a⁻¹ the density gradient is not renormalised.
@@ -23,7 +24,7 @@ const MIN_DET: f64 = 1e-2;
 /// Stage computing ⟨∇ρ⟩ᴸ_a (kg/m^{D+1}) of fluid particles (zero on walls), on its own (the
 /// solver's steps take it from the momentum loop; this serves the first step after the
 /// particle set changed, and the splitting).
-pub struct DensityGradient<'a, const D: usize> {
+pub(crate) struct DensityGradient<'a, const D: usize> {
     /// Particles (cell-sorted).
     pub particles: &'a Particles<D>,
 }
@@ -55,7 +56,7 @@ impl<const D: usize> PairLoop<D> for DensityGradient<'_, D> {
 /// The sums of ⟨∇ρ⟩ᴸ_a over the fluid neighbours: B = Σ_b r_ba ⊗ ∇_a W_ab V_b and
 /// g = Σ_b (ρ_b − ρ_a) ∇_a W_ab V_b (also accumulated by [`super::momentum::Acceleration`]).
 #[derive(Clone, Copy, Debug)]
-pub struct GradientSums<const D: usize> {
+pub(crate) struct GradientSums<const D: usize> {
     /// B (dimensionless), upper triangle (see [`Self::matrix`]).
     pub b: [[f64; D]; D],
     /// g (kg/m^{D+1}).
@@ -128,7 +129,7 @@ pub fn renormalise<const D: usize>(b: &[[f64; D]; D], g: [f64; D]) -> [f64; D] {
 /// What the continuity loop reads of a neighbour, packed per particle so that a pair loads
 /// one record instead of one entry of each of five arrays.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RateNeighbor<const D: usize> {
+pub(crate) struct RateNeighbor<const D: usize> {
     /// Position (m).
     pub x: [f64; D],
     /// Velocity (m/s); zero for walls (at rest).
@@ -146,7 +147,7 @@ pub struct RateNeighbor<const D: usize> {
 /// The half kick v += τ a of the fluid particles (τ in s, see [`super::integrator`]) and then
 /// the continuity loop's [`RateNeighbor`] records of all particles, with the kicked velocity:
 /// one pass over the particles instead of two.
-pub fn kick_and_pack<const D: usize>(
+pub(crate) fn kick_and_pack<const D: usize>(
     p: &mut Particles<D>,
     acceleration: &[[f64; D]],
     tau: f64,
@@ -184,7 +185,7 @@ pub fn kick_and_pack<const D: usize>(
 }
 
 /// Stage computing dρ_a/dt (kg/(m^D s)) of fluid particles (zero on walls).
-pub struct DensityRate<'a, const D: usize> {
+pub(crate) struct DensityRate<'a, const D: usize> {
     /// Particles (cell-sorted).
     pub particles: &'a Particles<D>,
     /// The particles' [`RateNeighbor`] records ([`kick_and_pack`], with ⟨∇ρ⟩ᴸ from

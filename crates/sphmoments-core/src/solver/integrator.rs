@@ -11,14 +11,14 @@
 //! not move.
 
 use super::eos::Tait;
-use super::pair_loop::PASS_TASK;
 use super::particles::Particles;
+use super::rows::PASS_TASK;
 use super::time_step::norm;
 use super::verlet::Displacement;
 use rayon::prelude::*;
 
 /// Kick of one fluid particle: v += τ a (τ in s). Applied by
-/// [`super::continuity::kick_and_pack`] (the first half kick) and [`kick_and_report`] (the
+/// `super::continuity::kick_and_pack` (the first half kick) and `kick_and_report` (the
 /// closing one), each in one pass with other per-particle work.
 #[inline(always)]
 pub fn kick<const D: usize>(v: &mut [f64; D], a: &[f64; D], tau: f64) {
@@ -31,7 +31,7 @@ pub fn kick<const D: usize>(v: &mut [f64; D], a: &[f64; D], tau: f64) {
 /// particle from its new density (walls are overwritten by the wall stage). Returns true when
 /// some fluid particle moved beyond the Verlet list's reach (`displacement`): the pairs must be
 /// searched anew. One pass over the particles instead of three (drift, reach check, EOS).
-pub fn drift<const D: usize>(
+pub(crate) fn drift<const D: usize>(
     particles: &mut Particles<D>,
     density_rate: &[f64],
     dt: f64,
@@ -69,7 +69,7 @@ pub fn drift<const D: usize>(
 
 /// What the closing kick of a step reports of the fluid particles.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct KickReport {
+pub(crate) struct KickReport {
     /// Largest |v| (m/s) after the kick.
     pub v_max: f64,
     /// Largest |a| (m/s²) of the accelerations used.
@@ -81,7 +81,7 @@ pub struct KickReport {
 /// The closing half kick of the fluid particles ([`kick`]), reporting on the way the maxima of
 /// the next time step (exact, independent of the thread count, as [`super::time_step::maxima`]) and the first fluid particle for which
 /// `healthy(x_a, v_a, ρ_a)` is false (the run's health check).
-pub fn kick_and_report<const D: usize>(
+pub(crate) fn kick_and_report<const D: usize>(
     particles: &mut Particles<D>,
     acceleration: &[[f64; D]],
     tau: f64,

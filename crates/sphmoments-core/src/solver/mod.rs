@@ -9,12 +9,12 @@
 //!   no-slip ([`adami2012`]);
 //! * kick–drift–kick integration ([`integrator`]) with an adaptive time step ([`time_step`]).
 //!
-//! Neighbours: a [`verlet::VerletList`] holds the candidates within h + skin; it is rebuilt
+//! Neighbours: a `verlet::VerletList` holds the candidates within h + skin; it is rebuilt
 //! from the core [`CellList`] (and the particle arrays are reordered by cell, so every loop
 //! walks memory nearly in order) only when some particle has moved more than skin/2, after the
 //! set changed, and after every output. Each force evaluation computes the wall states from the
 //! candidates, then one loop over the fluid particles forms their compact pairs
-//! ([`pair_loop::StepPairs`]) and uses them at once for momentum and the density gradient;
+//! (`pair_loop::StepPairs`) and uses them at once for momentum and the density gradient;
 //! the next step's continuity reads the same pairs (the positions have not changed). Per-particle
 //! sums run in the list's fixed neighbour order, so results are bitwise independent of the
 //! thread count.
@@ -30,12 +30,14 @@ pub mod integrator;
 pub mod lost;
 pub mod momentum;
 pub mod output;
-pub mod pair_loop;
+pub(crate) mod pair_loop;
 pub mod particles;
+pub mod pool;
+pub(crate) mod rows;
 pub mod setup;
 pub mod tank;
 pub mod time_step;
-pub mod verlet;
+pub(crate) mod verlet;
 
 #[cfg(test)]
 mod physics_tests;
@@ -44,6 +46,7 @@ mod tests;
 
 pub use lost::LostParticle;
 pub use particles::Particles;
+pub use pool::{busy_wait_enabled, in_pool};
 
 use crate::error::Error;
 use crate::kernel::{Kernel, KernelKind};
@@ -106,79 +109,12 @@ impl<const D: usize> Params<D> {
     }
 }
 
-/// Run `f` on a worker of the rayon thread pool (directly when already on one), with the
-/// pool's other workers kept busy-waiting for its parallel loops until `f` returns.
-///
-/// A step runs about half a dozen parallel loops, some of them only a few microseconds long.
-/// Started from outside the pool, each loop would hand its work over and put the calling
-/// thread to sleep until it is done (two thread switches per loop); and a rayon worker that
-/// finds no work for a few microseconds goes to sleep, so that every loop after a serial
-/// moment (or after a loop that ended unevenly) first has to wake it. Both cost as much as the
-/// loop itself for a small set. Runs and benchmarks therefore drive their whole stepping loop
-/// through this: the other workers poll for the pool's jobs ([`rayon::yield_now`]) instead of
-/// sleeping, and give their core to the operating system ([`std::thread::yield_now`]) when
-/// there is none, so a run holds its threads' cores while it lasts, as an OpenMP code with an
-/// active wait policy does. Only one call at a time keeps workers busy: a call made while
-/// another is active (a nested one, or one from another thread) runs its loops as plain rayon
-/// loops, so that two sets of waiting workers can never wait on each other. Results do not
-/// depend on which thread runs what. On a shared machine, the environment variable
-/// `SPHMOMENTS_BUSY_WAIT=0` turns the waiting off (see [`busy_wait_enabled`]).
-pub fn in_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
-    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-    /// Calls of `in_pool` under way.
-    static ACTIVE: AtomicUsize = AtomicUsize::new(0);
-    /// Decrements [`ACTIVE`] however the call ends (a panic included).
-    struct Leave;
-    impl Drop for Leave {
-        fn drop(&mut self) {
-            ACTIVE.fetch_sub(1, Ordering::AcqRel);
-        }
-    }
-    let first = ACTIVE.fetch_add(1, Ordering::AcqRel) == 0 && busy_wait_enabled();
-    let _leave = Leave;
-    let done = AtomicBool::new(false);
-    let done = &done;
-    rayon::scope(|s| {
-        let me = rayon::current_thread_index();
-        if first && rayon::current_num_threads() > 1 {
-            s.spawn_broadcast(move |_, ctx| {
-                if Some(ctx.index()) == me {
-                    return;
-                }
-                let mut idle = 0u32;
-                while !done.load(Ordering::Acquire) {
-                    if rayon::yield_now() == Some(rayon::Yield::Executed) {
-                        idle = 0;
-                    } else if idle < 64 {
-                        idle += 1;
-                        std::hint::spin_loop();
-                    } else {
-                        std::thread::yield_now();
-                    }
-                }
-            });
-        }
-        let result = f();
-        done.store(true, Ordering::Release);
-        result
-    })
-}
-
-/// Whether [`in_pool`] keeps the pool's other workers busy-waiting: true unless the
-/// environment variable `SPHMOMENTS_BUSY_WAIT` is `0`, `false`, `no` or `off` (read once per
-/// process). Without it a run gives idle cores back at once (for a machine shared with other
-/// work), at the cost of waking the workers for every parallel loop; results are the same bit
-/// for bit.
-pub fn busy_wait_enabled() -> bool {
-    static ENABLED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *ENABLED.get_or_init(|| {
-        std::env::var("SPHMOMENTS_BUSY_WAIT").map_or(true, |v| {
-            !matches!(
-                v.trim().to_ascii_lowercase().as_str(),
-                "0" | "false" | "no" | "off"
-            )
-        })
-    })
+/// The phases of [`Timings`].
+#[derive(Clone, Copy, Debug)]
+enum Phase {
+    Neighbors,
+    Forces,
+    Integration,
 }
 
 /// Wall-clock time spent per phase (s).
@@ -213,14 +149,15 @@ pub struct Solver<const D: usize> {
     /// The pairs with r_ab, W and ∇W of the current positions, for adaptivity (filled by
     /// [`Solver::fill_full_pairs`]; empty in runs without adaptivity).
     pairs: PairList<D>,
-    /// The compact pairs of the step's loops.
+    /// The compact pairs of the current positions, for the step's loops. With `gradient`, they
+    /// always belong to the current positions and densities: the last force evaluation forms
+    /// both, and [`Solver::refresh`] renews both after the particles were edited, so the next
+    /// step's continuity reads them without a flag.
     step_pairs: StepPairs<D>,
     scratch: Particles<D>,
     acceleration: Vec<[f64; D]>,
     density_rate: Vec<f64>,
     gradient: Vec<[f64; D]>,
-    /// True when `gradient` belongs to the current pairs and densities.
-    gradient_valid: bool,
     momentum_neighbors: Vec<momentum::Neighbor<D>>,
     rate_neighbors: Vec<continuity::RateNeighbor<D>>,
     walls: Vec<WallState<D>>,
@@ -264,7 +201,6 @@ impl<const D: usize> Solver<D> {
             acceleration,
             density_rate: Vec::new(),
             gradient: Vec::new(),
-            gradient_valid: false,
             momentum_neighbors: Vec::new(),
             rate_neighbors: Vec::new(),
             walls: Vec::new(),
@@ -293,7 +229,7 @@ impl<const D: usize> Solver<D> {
         }
         self.rebuild_neighbors(true)?;
         self.fill_pairs();
-        self.gradient_valid = false;
+        self.density_gradient();
         Ok(())
     }
 
@@ -384,28 +320,96 @@ impl<const D: usize> Solver<D> {
         self.params.limits(self.h_range.0).dt(v_max, a_max)
     }
 
-    /// One kick–drift–kick step of length `dt` (s), see [`integrator`]: five passes over the
-    /// particles (half kick with the continuity records, continuity, drift with the EOS,
-    /// walls with the momentum records, momentum with the density gradient) and the closing
-    /// half kick with the checks.
+    /// One kick–drift–kick step of length `dt` (s), see [`integrator`]:
+    ///
+    /// 1. half kick v += dt/2 · a (a of the last force evaluation);
+    /// 2. continuity dρ/dt at the current positions with the half-step velocities, on the pairs
+    ///    and density gradient of the last force evaluation (the positions have not changed);
+    /// 3. drift x += dt · v, ρ += dt · dρ/dt, p = EOS(ρ);
+    /// 4. forces at the new positions: wall states, then dv/dt and the density gradient
+    ///    (forming the new pairs on the way);
+    /// 5. closing half kick v += dt/2 · a, with the next time step's maxima and the health check.
+    ///
+    /// Passes are fused where they walk the same particles: the half kick packs the continuity
+    /// records, the drift applies the equation of state and the Verlet list's reach check, and
+    /// the closing kick finds the maxima.
     pub fn step(&mut self, dt: f64) -> Result<(), Error> {
         if !self.verlet.is_current_for(self.particles.len()) {
             self.refresh()?;
         }
         self.maxima = None;
-        let t0 = Instant::now();
-        self.density_rate(0.5 * dt);
-        let t1 = Instant::now();
-        let moved = integrator::drift(
+        let half = 0.5 * dt;
+        self.timed(Phase::Forces, |s| {
+            s.half_kick(half);
+            s.continuity();
+        });
+        let moved = self.timed(Phase::Integration, |s| s.drift(dt));
+        self.forces(moved)?;
+        let report = self.timed(Phase::Integration, |s| s.closing_kick(half));
+        self.maxima = Some((report.v_max, report.a_max));
+        self.time += dt;
+        self.steps += 1;
+        match report.first_unhealthy {
+            None => Ok(()),
+            Some(a) => Err(self.unhealthy(a)),
+        }
+    }
+
+    /// Run `f` and add its wall-clock time to `phase` of [`Solver::timings`].
+    fn timed<R>(&mut self, phase: Phase, f: impl FnOnce(&mut Self) -> R) -> R {
+        let start = Instant::now();
+        let result = f(self);
+        let spent = start.elapsed().as_secs_f64();
+        let t = &mut self.timings;
+        *match phase {
+            Phase::Neighbors => &mut t.neighbors,
+            Phase::Forces => &mut t.forces,
+            Phase::Integration => &mut t.integration,
+        } += spent;
+        result
+    }
+
+    /// Half kick v += τ a of the fluid particles (τ in s), packing the continuity loop's
+    /// records with the kicked velocities in the same pass.
+    fn half_kick(&mut self, tau: f64) {
+        continuity::kick_and_pack(
+            &mut self.particles,
+            &self.acceleration,
+            tau,
+            &self.gradient,
+            &mut self.rate_neighbors,
+        );
+    }
+
+    /// dρ/dt of every particle (δ-SPH continuity) on the step's pairs.
+    fn continuity(&mut self) {
+        let prm = &self.params;
+        let rate = DensityRate {
+            particles: &self.particles,
+            neighbors: &self.rate_neighbors,
+            diffusion: prm.delta * prm.smoothing_length() * prm.eos.speed_of_sound,
+            base_support: prm.support_radius,
+            mixed: self.is_mixed(),
+        };
+        pair_loop::run(&rate, &self.step_pairs, &mut self.density_rate);
+    }
+
+    /// Drift x += Δt v, ρ += Δt dρ/dt and p = EOS(ρ) ([`integrator::drift`]); true when some
+    /// particle left the Verlet list's reach.
+    fn drift(&mut self, dt: f64) -> bool {
+        integrator::drift(
             &mut self.particles,
             &self.density_rate,
             dt,
             &self.params.eos,
             self.verlet.displacement(),
-        );
-        let t2 = Instant::now();
-        self.forces(moved)?;
-        let t3 = Instant::now();
+        )
+    }
+
+    /// Closing half kick v += τ a with the next step's maxima and the health check: a fluid
+    /// particle is unhealthy with a non-finite position, velocity or density, or with
+    /// |ρ/ρ₀ − 1| beyond [`Params::max_density_deviation`].
+    fn closing_kick(&mut self, tau: f64) -> integrator::KickReport {
         let rho0 = self.params.eos.rest_density;
         let limit = self.params.max_density_deviation;
         let healthy = |x: &[f64; D], v: &[f64; D], rho: f64| {
@@ -414,58 +418,27 @@ impl<const D: usize> Solver<D> {
                 && x.iter().all(|x| x.is_finite())
                 && v.iter().all(|v| v.is_finite())
         };
-        let report =
-            integrator::kick_and_report(&mut self.particles, &self.acceleration, 0.5 * dt, healthy);
-        self.maxima = Some((report.v_max, report.a_max));
-        self.time += dt;
-        self.steps += 1;
-        self.timings.forces += (t1 - t0).as_secs_f64();
-        self.timings.integration += (t2 - t1).as_secs_f64() + t3.elapsed().as_secs_f64();
-        match report.first_unhealthy {
-            None => Ok(()),
-            Some(a) => Err(self.unhealthy(a)),
-        }
+        integrator::kick_and_report(&mut self.particles, &self.acceleration, tau, healthy)
     }
 
-    /// Continuity at the current positions (pairs of the last force evaluation), after the
-    /// half kick of `tau` (s): dρ/dt with the half-step velocity, with the density gradient of
-    /// the momentum loop (or its own loop when the particle set changed since).
-    fn density_rate(&mut self, tau: f64) {
-        if !self.gradient_valid {
-            let stage = DensityGradient {
-                particles: &self.particles,
-            };
-            pair_loop::run(&stage, &self.step_pairs, &mut self.gradient);
-            self.gradient_valid = true;
-        }
-        continuity::kick_and_pack(
-            &mut self.particles,
-            &self.acceleration,
-            tau,
-            &self.gradient,
-            &mut self.rate_neighbors,
-        );
-        let (prm, p, pairs) = (&self.params, &self.particles, &self.step_pairs);
-        let diffusion = prm.delta * prm.smoothing_length() * prm.eos.speed_of_sound;
-        let rate = DensityRate {
-            particles: p,
-            neighbors: &self.rate_neighbors,
-            diffusion,
-            base_support: prm.support_radius,
-            mixed: self.is_mixed(),
+    /// The renormalised density gradient ⟨∇ρ⟩ᴸ of the current pairs and densities, in its own
+    /// loop (a force evaluation computes it together with the momentum).
+    fn density_gradient(&mut self) {
+        let stage = DensityGradient {
+            particles: &self.particles,
         };
-        pair_loop::run(&rate, pairs, &mut self.density_rate);
+        pair_loop::run(&stage, &self.step_pairs, &mut self.gradient);
     }
 
     /// An evaluation without a drift before it (the first one, or after positions were
     /// edited): the pressures from the densities and the Verlet list's reach check, then
     /// [`Solver::forces`].
     fn forces_from_positions(&mut self) -> Result<(), Error> {
-        let t0 = Instant::now();
-        let moved = self.verlet.needs_rebuild(&self.particles.position);
-        let p = &mut self.particles;
-        eos::pressure(&self.params.eos, &p.density, &mut p.pressure);
-        self.timings.integration += t0.elapsed().as_secs_f64();
+        let moved = self.timed(Phase::Integration, |s| {
+            let p = &mut s.particles;
+            eos::pressure(&s.params.eos, &p.density, &mut p.pressure);
+            s.verlet.needs_rebuild(&p.position)
+        });
         self.forces(moved)
     }
 
@@ -473,20 +446,28 @@ impl<const D: usize> Solver<D> {
     /// `moved` (some particle left the Verlet list's reach), then wall states → momentum and
     /// density gradient (which also forms the step's compact pairs).
     fn forces(&mut self, moved: bool) -> Result<(), Error> {
-        let t0 = Instant::now();
         if moved {
-            self.rebuild_neighbors(false)?;
+            self.timed(Phase::Neighbors, |s| s.rebuild_neighbors(false))?;
         }
-        let t1 = Instant::now();
+        self.timed(Phase::Forces, |s| {
+            s.wall_states();
+            s.momentum();
+        });
+        Ok(())
+    }
+
+    /// The wall particles' states (Adami et al. 2012) from the fluid among their candidates,
+    /// packing the momentum loop's records of all particles in the same pass; then the walls'
+    /// p_w and ρ_w into the particle arrays.
+    fn wall_states(&mut self) {
         let prm = self.params;
-        let mixed = self.is_mixed();
         let p = &self.particles;
         let walls = WallStage {
             particles: p,
             gravity: prm.gravity,
             eos: prm.eos,
         };
-        let support = mixed.then_some(p.support_radius.as_slice());
+        let support = self.is_mixed().then_some(p.support_radius.as_slice());
         momentum::pack_with_walls(
             &walls,
             &self.verlet,
@@ -497,15 +478,20 @@ impl<const D: usize> Solver<D> {
             &mut self.momentum_neighbors,
         );
         adami2012::apply(&self.walls, &mut self.particles);
-        let p = &self.particles;
+    }
+
+    /// dv/dt and the density gradient of every fluid particle, forming the step's compact pairs
+    /// from the Verlet candidates in the same loop.
+    fn momentum(&mut self) {
+        let prm = self.params;
         let acc = Acceleration {
-            particles: p,
+            particles: &self.particles,
             neighbors: &self.momentum_neighbors,
             gravity: prm.gravity,
             viscosity: prm.alpha * prm.eos.speed_of_sound * prm.smoothing_length(),
             smoothing_length: prm.smoothing_length(),
             base_support: prm.support_radius,
-            mixed,
+            mixed: self.is_mixed(),
             wall: prm.wall,
             tank: prm.tank,
             sound_speed: prm.eos.speed_of_sound,
@@ -517,10 +503,6 @@ impl<const D: usize> Solver<D> {
             &mut self.acceleration,
             &mut self.gradient,
         );
-        self.gradient_valid = true;
-        self.timings.neighbors += (t1 - t0).as_secs_f64();
-        self.timings.forces += t1.elapsed().as_secs_f64();
-        Ok(())
     }
 
     /// Build the cell list (cell size from the largest support radius) and reorder the

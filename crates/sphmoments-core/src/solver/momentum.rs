@@ -18,16 +18,17 @@
 
 use super::adami2012::{WallCondition, WallStage, WallState};
 use super::continuity::{GradientSums, renormalise};
-use super::pair_loop::{CHUNK, PairLoop, StepPairs, fluid_row, support_ratio};
+use super::pair_loop::{StepPairs, fluid_row, support_ratio};
 use super::particles::Particles;
+use super::rows::CHUNK;
 use super::verlet::VerletList;
-use crate::kernel::{Kernel, KernelVisitor, Shape, TypedKernel};
+use crate::kernel::Kernel;
 use rayon::prelude::*;
 
 /// What the momentum loop reads of a neighbour, packed per particle so that a pair loads one
 /// record instead of one entry of each of six arrays.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Neighbor<const D: usize> {
+pub(crate) struct Neighbor<const D: usize> {
     /// Position (m).
     pub x: [f64; D],
     /// Velocity (m/s) in the viscous term: the particle's own for fluid, the dummy velocity
@@ -49,7 +50,7 @@ pub struct Neighbor<const D: usize> {
 /// and the momentum loop's [`Neighbor`] records of all particles into `out`, walls with their
 /// new p_w and ρ_w: one pass over the particles instead of two. The particle arrays still hold
 /// the walls' previous p and ρ; [`super::adami2012::apply`] copies the new ones in.
-pub fn pack_with_walls<const D: usize>(
+pub(crate) fn pack_with_walls<const D: usize>(
     stage: &WallStage<'_, D>,
     list: &VerletList<D>,
     kernel: &Kernel<D>,
@@ -58,48 +59,24 @@ pub fn pack_with_walls<const D: usize>(
     walls: &mut Vec<WallState<D>>,
     out: &mut Vec<Neighbor<D>>,
 ) {
-    kernel.dispatch(Pack {
-        stage,
-        list,
-        support,
-        h0: kernel.support_radius(),
-        wall,
-        walls,
-        out,
-    });
-}
-
-struct Pack<'s, 'a, const D: usize> {
-    stage: &'s WallStage<'a, D>,
-    list: &'s VerletList<D>,
-    support: Option<&'s [f64]>,
-    h0: f64,
-    wall: WallCondition,
-    walls: &'s mut Vec<WallState<D>>,
-    out: &'s mut Vec<Neighbor<D>>,
-}
-
-impl<const D: usize> KernelVisitor<D> for Pack<'_, '_, D> {
-    type Output = ();
-    fn visit<S: Shape>(self, k: TypedKernel<D, S>) {
-        let (stage, list, support, h0, wall) =
-            (self.stage, self.list, self.support, self.h0, self.wall);
-        let p = stage.particles;
-        let n = p.len();
-        let zero = Neighbor {
-            x: [0.0; D],
-            v: [0.0; D],
-            rho: 0.0,
-            pressure_term: 0.0,
-            mass: 0.0,
-            volume: 0.0,
-            wall: false,
-        };
-        self.walls.resize(n, WallState::default());
-        self.out.resize(n, zero);
-        self.walls
+    let h0 = kernel.support_radius();
+    let p = stage.particles;
+    let n = p.len();
+    let zero = Neighbor {
+        x: [0.0; D],
+        v: [0.0; D],
+        rho: 0.0,
+        pressure_term: 0.0,
+        mass: 0.0,
+        volume: 0.0,
+        wall: false,
+    };
+    walls.resize(n, WallState::default());
+    out.resize(n, zero);
+    crate::with_typed_kernel!(kernel, |k| {
+        walls
             .par_iter_mut()
-            .zip(self.out.par_iter_mut())
+            .zip(out.par_iter_mut())
             .enumerate()
             .with_min_len(CHUNK)
             .with_max_len(CHUNK)
@@ -125,13 +102,13 @@ impl<const D: usize> KernelVisitor<D> for Pack<'_, '_, D> {
                     volume: p.mass[a] / rho,
                     wall: is_wall,
                 };
-            });
-    }
+            })
+    })
 }
 
 /// Stage computing dv_a/dt (m/s²) and ⟨∇ρ⟩ᴸ_a (kg/m^{D+1}) of fluid particles (zero on
 /// walls).
-pub struct Acceleration<'a, const D: usize> {
+pub(crate) struct Acceleration<'a, const D: usize> {
     /// Particles (cell-sorted); wall rows carry p_w and ρ_w.
     pub particles: &'a Particles<D>,
     /// The particles' [`Neighbor`] records ([`pack_with_walls`]).
@@ -172,15 +149,6 @@ pub fn wall_dissipation(rho_a: f64, sound_speed: f64, u_n: f64) -> f64 {
     }
 }
 
-impl<const D: usize> PairLoop<D> for Acceleration<'_, D> {
-    type Out = ([f64; D], [f64; D]);
-
-    fn particle(&self, pairs: &StepPairs<D>, a: usize) -> ([f64; D], [f64; D]) {
-        let (nb, s) = pairs.row(a);
-        self.particle_row(a, nb, s)
-    }
-}
-
 impl<const D: usize> Acceleration<'_, D> {
     /// dv/dt and ⟨∇ρ⟩ᴸ of every particle (zero on walls) into `acceleration` and `gradient`,
     /// filling `pairs` with the fluid rows' (b, s_ab) from the candidates of `list` on the way
@@ -194,14 +162,19 @@ impl<const D: usize> Acceleration<'_, D> {
         acceleration: &mut Vec<[f64; D]>,
         gradient: &mut Vec<[f64; D]>,
     ) {
-        kernel.dispatch(Fused {
-            stage: self,
-            list,
-            h0: kernel.support_radius(),
-            pairs,
-            acceleration,
-            gradient,
-        });
+        let h0 = kernel.support_radius();
+        let p = self.particles;
+        let support = self.mixed.then_some(p.support_radius.as_slice());
+        crate::with_typed_kernel!(kernel, |k| {
+            pairs.fill_with(p.len(), acceleration, gradient, |a, b_out, s_out| {
+                if p.is_wall[a] {
+                    return ([0.0; D], [0.0; D]);
+                }
+                let start = b_out.len();
+                fluid_row(&k, list.row(a), &p.position, support, h0, a, b_out, s_out);
+                self.particle_row(a, &b_out[start..], &s_out[start..])
+            })
+        })
     }
 
     /// dv/dt and ⟨∇ρ⟩ᴸ of particle `a` from its neighbours `nb` with their s_ab.
@@ -270,37 +243,6 @@ impl<const D: usize> Acceleration<'_, D> {
             acc[d] += self.gravity[d];
         }
         (acc, renormalise(&gradient.matrix(), gradient.g))
-    }
-}
-
-struct Fused<'s, 'a, const D: usize> {
-    stage: &'s Acceleration<'a, D>,
-    list: &'s VerletList<D>,
-    h0: f64,
-    pairs: &'s mut StepPairs<D>,
-    acceleration: &'s mut Vec<[f64; D]>,
-    gradient: &'s mut Vec<[f64; D]>,
-}
-
-impl<const D: usize> KernelVisitor<D> for Fused<'_, '_, D> {
-    type Output = ();
-    fn visit<S: Shape>(self, k: TypedKernel<D, S>) {
-        let (stage, list, h0) = (self.stage, self.list, self.h0);
-        let p = stage.particles;
-        let support = stage.mixed.then_some(p.support_radius.as_slice());
-        self.pairs.fill_with(
-            p.len(),
-            self.acceleration,
-            self.gradient,
-            |a, b_out, s_out| {
-                if p.is_wall[a] {
-                    return ([0.0; D], [0.0; D]);
-                }
-                let start = b_out.len();
-                fluid_row(&k, list.row(a), &p.position, support, h0, a, b_out, s_out);
-                stage.particle_row(a, &b_out[start..], &s_out[start..])
-            },
-        );
     }
 }
 

@@ -7,27 +7,14 @@
 //! * [`PairList`], the full records (r_ab, W_ab, s_ab) that the adaptivity's planning reads,
 //!   filled only at adaptations.
 //!
-//! Each stage implements [`PairLoop`]: `particle(pairs, a)` computes the whole result of
-//! particle `a` from its pairs in the list's fixed order, so every result is bitwise
-//! independent of the thread count.
+//! Both are [`Rows`] (per-chunk compressed rows). Each stage implements [`PairLoop`]:
+//! `particle(pairs, a)` computes the whole result of particle `a` from its pairs in the list's
+//! fixed order, so every result is bitwise independent of the thread count.
 
+use super::rows::{CHUNK, Rows};
 use super::verlet::VerletList;
-use crate::kernel::{Kernel, KernelVisitor, Shape, TypedKernel};
+use crate::kernel::{Kernel, Shape, TypedKernel, pair_support};
 use rayon::prelude::*;
-
-/// Particles per rayon task and per pair-list chunk.
-///
-/// Every per-particle loop of a step gives each task at most one chunk (`with_max_len`), the
-/// kicks and the drift at most [`PASS_TASK`]. Left to itself, rayon splits a loop into only a
-/// few pieces per thread and lets a thread steal only pieces that have not started; since a
-/// wall row costs next to nothing and a fluid row costs its pairs, one thread could be left with
-/// most of the fluid (3D dam break: about a fifth of both threads' time idle; 4 % with one
-/// chunk per task).
-pub(crate) const CHUNK: usize = 256;
-
-/// Particles per rayon task of the passes whose fluid particles all cost alike (the kicks and
-/// the drift): the least and the most, so that stealing still balances them.
-pub(crate) const PASS_TASK: usize = 4 * CHUNK;
 
 /// One directed pair (a, b): the neighbour index and the kernel values.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -42,53 +29,24 @@ pub struct Pair<const D: usize> {
     pub b: u32,
 }
 
-/// The pairs of CHUNK consecutive particles in compressed-row form.
-#[derive(Clone, Debug, Default)]
-pub struct Chunk<const D: usize> {
-    /// Row offsets into `pairs`, one more than the chunk's particles.
-    pub offsets: Vec<usize>,
-    /// The pairs, row after row.
-    pub pairs: Vec<Pair<D>>,
-}
-
-impl<const D: usize> Chunk<D> {
-    fn clear(&mut self) {
-        self.offsets.clear();
-        self.offsets.push(0);
-        self.pairs.clear();
-    }
-}
-
-/// Directed neighbour pairs (b ≠ a, |r_ab| < h), stored per chunk of particles so that every
-/// rebuild reuses the previous allocation and needs no concatenation.
+/// Directed neighbour pairs (b ≠ a, |r_ab| < h) with their kernel values, per particle.
 #[derive(Clone, Debug, Default)]
 pub struct PairList<const D: usize> {
-    chunks: Vec<Chunk<D>>,
-    n: usize,
+    rows: Rows<Vec<Pair<D>>>,
 }
 
 impl<const D: usize> PairList<D> {
-    /// Number of particles.
-    pub fn len(&self) -> usize {
-        self.n
-    }
-
-    /// True when empty.
-    pub fn is_empty(&self) -> bool {
-        self.n == 0
-    }
-
-    /// Particle a's chunk and the index range of its pairs in it.
+    /// Particle a's pairs.
     #[inline]
-    pub fn row(&self, a: usize) -> (&Chunk<D>, std::ops::Range<usize>) {
-        let c = &self.chunks[a / CHUNK];
-        let i = a % CHUNK;
-        (c, c.offsets[i]..c.offsets[i + 1])
+    pub fn row(&self, a: usize) -> &[Pair<D>] {
+        let (pairs, range) = self.rows.row(a);
+        &pairs[range]
     }
 
     /// Total number of stored pairs.
+    #[cfg(test)]
     pub fn n_pairs(&self) -> usize {
-        self.chunks.iter().map(|c| c.pairs.len()).sum()
+        self.rows.n_records()
     }
 
     /// Fill from the candidates of `list` at the current (cell-sorted) `positions` (m): every
@@ -99,55 +57,23 @@ impl<const D: usize> PairList<D> {
     pub fn fill(
         &mut self,
         list: &VerletList<D>,
-        positions: &[[f64; D]],
+        x: &[[f64; D]],
         kernel: &Kernel<D>,
         support: Option<&[f64]>,
     ) {
-        self.n = list.len();
-        self.chunks
-            .resize_with(self.n.div_ceil(CHUNK), Chunk::default);
-        self.chunks.truncate(self.n.div_ceil(CHUNK));
-        kernel.dispatch(Builder {
-            list,
-            positions,
-            support,
-            h0: kernel.support_radius(),
-            chunks: &mut self.chunks,
-        });
-    }
-}
-
-struct Builder<'a, const D: usize> {
-    list: &'a VerletList<D>,
-    positions: &'a [[f64; D]],
-    support: Option<&'a [f64]>,
-    h0: f64,
-    chunks: &'a mut Vec<Chunk<D>>,
-}
-
-impl<const D: usize> KernelVisitor<D> for Builder<'_, D> {
-    type Output = ();
-    fn visit<S: Shape>(self, k: TypedKernel<D, S>) {
-        let (list, x, support, h0) = (self.list, self.positions, self.support, self.h0);
-        let n = list.len();
-        self.chunks
-            .par_iter_mut()
-            .enumerate()
-            .with_max_len(1)
-            .for_each(|(c, part)| {
-                part.clear();
-                for a in c * CHUNK..((c + 1) * CHUNK).min(n) {
-                    for &b in list.row(a) {
-                        let r = separation(x, a, b as usize);
-                        let r2 = distance2(x[a], x[b as usize]);
-                        let Some((w, s)) = pair_kernel(&k, support, h0, a, b as usize, r2) else {
-                            continue;
-                        };
-                        part.pairs.push(Pair { r, w, s, b });
-                    }
-                    part.offsets.push(part.pairs.len());
+        let h0 = kernel.support_radius();
+        crate::with_typed_kernel!(kernel, |k| {
+            self.rows.fill(list.len(), |a, pairs| {
+                for &b in list.row(a) {
+                    let r = separation(x, a, b as usize);
+                    let r2 = distance2(x[a], x[b as usize]);
+                    let Some((w, s)) = pair_kernel(&k, support, h0, a, b as usize, r2) else {
+                        continue;
+                    };
+                    pairs.push(Pair { r, w, s, b });
                 }
-            });
+            })
+        })
     }
 }
 
@@ -166,16 +92,7 @@ pub fn pair_kernel<const D: usize, S: Shape>(
 ) -> Option<(f64, f64)> {
     match support {
         None => (r2 < h0 * h0).then(|| k.value_and_gradient_factor(r2)),
-        Some(h) => {
-            let h_ab = 0.5 * (h[a] + h[b]);
-            if r2 >= h_ab * h_ab {
-                None
-            } else if h_ab == h0 {
-                Some(k.value_and_gradient_factor(r2))
-            } else {
-                Some(k.with_support(h_ab).value_and_gradient_factor(r2))
-            }
-        }
+        Some(h) => k.pair_values(h0, h[a], h[b], r2),
     }
 }
 
@@ -198,41 +115,20 @@ pub fn distance2<const D: usize>(xa: [f64; D], xb: [f64; D]) -> f64 {
 /// ([`super::momentum::Acceleration::run`]) or, after the set changed, by [`StepPairs::fill`].
 #[derive(Clone, Debug, Default)]
 pub struct StepPairs<const D: usize> {
-    chunks: Vec<StepChunk>,
-    n: usize,
-}
-
-/// The compact pairs of CHUNK consecutive particles in compressed-row form.
-#[derive(Clone, Debug, Default)]
-struct StepChunk {
-    offsets: Vec<u32>,
-    b: Vec<u32>,
-    value: Vec<f64>,
+    rows: Rows<(Vec<u32>, Vec<f64>)>,
 }
 
 impl<const D: usize> StepPairs<D> {
     /// Number of particles.
     pub fn len(&self) -> usize {
-        self.n
-    }
-
-    /// True when empty.
-    pub fn is_empty(&self) -> bool {
-        self.n == 0
+        self.rows.len()
     }
 
     /// Particle a's neighbours and their s_ab (empty for walls).
     #[inline]
     pub fn row(&self, a: usize) -> (&[u32], &[f64]) {
-        let c = &self.chunks[a / CHUNK];
-        let i = a % CHUNK;
-        let range = c.offsets[i] as usize..c.offsets[i + 1] as usize;
-        (&c.b[range.clone()], &c.value[range])
-    }
-
-    /// Total number of stored pairs.
-    pub fn n_pairs(&self) -> usize {
-        self.chunks.iter().map(|c| c.b.len()).sum()
+        let ((b, s), range) = self.rows.row(a);
+        (&b[range.clone()], &s[range])
     }
 
     /// Fill the rows of `n` particles with `row(a, b, s)`, which appends particle a's pairs
@@ -247,27 +143,9 @@ impl<const D: usize> StepPairs<D> {
     ) where
         F: Fn(usize, &mut Vec<u32>, &mut Vec<f64>) -> ([f64; D], [f64; D]) + Sync,
     {
-        self.n = n;
-        self.chunks
-            .resize_with(n.div_ceil(CHUNK), StepChunk::default);
-        self.chunks.truncate(n.div_ceil(CHUNK));
-        first.resize(n, [0.0; D]);
-        second.resize(n, [0.0; D]);
-        self.chunks
-            .par_iter_mut()
-            .zip(first.par_chunks_mut(CHUNK))
-            .zip(second.par_chunks_mut(CHUNK))
-            .enumerate()
-            .with_max_len(1)
-            .for_each(|(c, ((part, x), y))| {
-                part.offsets.clear();
-                part.offsets.push(0);
-                part.b.clear();
-                part.value.clear();
-                for (i, (x, y)) in x.iter_mut().zip(y.iter_mut()).enumerate() {
-                    (*x, *y) = row(c * CHUNK + i, &mut part.b, &mut part.value);
-                    part.offsets.push(part.b.len() as u32);
-                }
+        self.rows
+            .fill_with(n, (first, second), ([0.0; D], [0.0; D]), |a, (b, s)| {
+                row(a, b, s)
             });
     }
 
@@ -275,66 +153,19 @@ impl<const D: usize> StepPairs<D> {
     pub fn fill(
         &mut self,
         list: &VerletList<D>,
-        positions: &[[f64; D]],
+        x: &[[f64; D]],
         kernel: &Kernel<D>,
         is_wall: &[bool],
         support: Option<&[f64]>,
     ) {
-        self.n = list.len();
-        self.chunks
-            .resize_with(self.n.div_ceil(CHUNK), StepChunk::default);
-        self.chunks.truncate(self.n.div_ceil(CHUNK));
-        kernel.dispatch(StepBuilder {
-            list,
-            positions,
-            is_wall,
-            support,
-            h0: kernel.support_radius(),
-            chunks: &mut self.chunks,
-        });
-    }
-}
-
-struct StepBuilder<'a, const D: usize> {
-    list: &'a VerletList<D>,
-    positions: &'a [[f64; D]],
-    is_wall: &'a [bool],
-    support: Option<&'a [f64]>,
-    h0: f64,
-    chunks: &'a mut Vec<StepChunk>,
-}
-
-impl<const D: usize> KernelVisitor<D> for StepBuilder<'_, D> {
-    type Output = ();
-    fn visit<S: Shape>(self, k: TypedKernel<D, S>) {
-        let (list, x, support, h0) = (self.list, self.positions, self.support, self.h0);
-        let is_wall = self.is_wall;
-        let n = list.len();
-        self.chunks
-            .par_iter_mut()
-            .enumerate()
-            .with_max_len(1)
-            .for_each(|(c, part)| {
-                part.offsets.clear();
-                part.offsets.push(0);
-                part.b.clear();
-                part.value.clear();
-                for a in c * CHUNK..((c + 1) * CHUNK).min(n) {
-                    if !is_wall[a] {
-                        fluid_row(
-                            &k,
-                            list.row(a),
-                            x,
-                            support,
-                            h0,
-                            a,
-                            &mut part.b,
-                            &mut part.value,
-                        );
-                    }
-                    part.offsets.push(part.b.len() as u32);
+        let h0 = kernel.support_radius();
+        crate::with_typed_kernel!(kernel, |k| {
+            self.rows.fill(list.len(), |a, (b, s)| {
+                if !is_wall[a] {
+                    fluid_row(&k, list.row(a), x, support, h0, a, b, s);
                 }
-            });
+            })
+        })
     }
 }
 
@@ -404,7 +235,7 @@ pub fn support_ratio(support: &[f64], a: usize, b: usize, h0: f64) -> f64 {
     if ha == h0 && hb == h0 {
         1.0
     } else {
-        0.5 * (ha + hb) / h0
+        pair_support(ha, hb) / h0
     }
 }
 
@@ -463,8 +294,7 @@ mod tests {
             mixed.fill(&list, x, &kernel, Some(&same));
             // against brute force: every pair within h except wall–wall, with its kernel values
             for a in 0..400 {
-                let (c, range) = uniform.row(a);
-                let found: Vec<u32> = c.pairs[range.clone()].iter().map(|p| p.b).collect();
+                let found: Vec<u32> = uniform.row(a).iter().map(|p| p.b).collect();
                 let expected: Vec<u32> = (0..400u32)
                     .filter(|&b| {
                         let r2: f64 = (0..2).map(|d| (x[a][d] - x[b as usize][d]).powi(2)).sum();
@@ -476,7 +306,7 @@ mod tests {
                 let mut sorted = found.clone();
                 sorted.sort_unstable();
                 assert_eq!(sorted, expected, "particle {a}");
-                for p in &c.pairs[range] {
+                for p in uniform.row(a) {
                     let r2: f64 = p.r.iter().map(|v| v * v).sum();
                     let r = r2.sqrt();
                     assert!((p.w - kernel.value(r)).abs() <= 1e-12 * kernel.value(0.0));
@@ -484,28 +314,17 @@ mod tests {
             }
             assert_eq!(uniform.n_pairs(), mixed.n_pairs());
             for a in 0..400 {
-                let (cu, ru) = uniform.row(a);
-                let (cm, rm) = mixed.row(a);
-                assert_eq!(cu.pairs[ru], cm.pairs[rm]);
+                assert_eq!(uniform.row(a), mixed.row(a));
             }
             // with_support(h) reproduces the kernel's own constants
-            let mut direct = None;
-            kernel.dispatch(Probe(&mut direct, h));
-            let (w1, s1, w2, s2) = direct.unwrap();
+            let (w1, s1, w2, s2) = crate::with_typed_kernel!(kernel, |k| {
+                let r2 = (0.37 * h).powi(2);
+                let (w1, s1) = k.value_and_gradient_factor(r2);
+                let (w2, s2) = k.with_support(h).value_and_gradient_factor(r2);
+                (w1, s1, w2, s2)
+            });
             assert_eq!(w1.to_bits(), w2.to_bits());
             assert_eq!(s1.to_bits(), s2.to_bits());
-        }
-    }
-
-    struct Probe<'a>(&'a mut Option<(f64, f64, f64, f64)>, f64);
-
-    impl KernelVisitor<2> for Probe<'_> {
-        type Output = ();
-        fn visit<S: Shape>(self, k: TypedKernel<2, S>) {
-            let r2 = (0.37 * self.1).powi(2);
-            let (w1, s1) = k.value_and_gradient_factor(r2);
-            let (w2, s2) = k.with_support(self.1).value_and_gradient_factor(r2);
-            *self.0 = Some((w1, s1, w2, s2));
         }
     }
 }

@@ -107,7 +107,8 @@ fn continuity_of_a_linear_velocity_field_is_the_trace_of_the_moments_block() {
             p.velocity[a] = p.position[a].map(|x| eps * x);
         }
         let mut s = Solver::new(params(dx), p).unwrap();
-        s.density_rate(0.0);
+        s.half_kick(0.0);
+        s.continuity();
         let p = &s.particles;
         let vol: Vec<f64> = (0..p.len()).map(|a| p.mass[a] / p.density[a]).collect();
         let kernel = Kernel::<2>::new(s.params.kernel, 3.0 * dx).unwrap();
@@ -138,7 +139,8 @@ fn delta_sph_vanishes_for_a_linear_density() {
     let mut rng = Pcg64::seed_from_u64(2);
     let p = block((12, 10), dx, 0.15, rho, |_| 3.0 * dx, &mut rng);
     let mut s = Solver::new(params(dx), p).unwrap();
-    s.density_rate(0.0);
+    s.half_kick(0.0);
+    s.continuity();
     let prm = s.params;
     let scale = prm.delta * prm.smoothing_length() * prm.eos.speed_of_sound;
     let p = &s.particles;
@@ -172,7 +174,8 @@ fn delta_sph_conserves_volume_weighted_density_and_smooths_a_bump() {
         p.density[a] = RHO0 * (1.0 + 0.01 * rng.random_range(-1.0..1.0));
     }
     let mut s = Solver::new(params(dx), p).unwrap();
-    s.density_rate(0.0);
+    s.half_kick(0.0);
+    s.continuity();
     let p = &s.particles;
     let terms = (0..p.len()).map(|a| p.mass[a] / p.density[a] * s.density_rate[a]);
     let (total, largest) = (terms.clone().sum::<f64>(), max_abs(terms));
@@ -186,7 +189,8 @@ fn delta_sph_conserves_volume_weighted_density_and_smooths_a_bump() {
     p.density[bump] *= 1.001;
     let id = p.id[bump];
     let mut s = Solver::new(params(dx), p).unwrap();
-    s.density_rate(0.0);
+    s.half_kick(0.0);
+    s.continuity();
     let p = &s.particles;
     let a = (0..p.len()).find(|&a| p.id[a] == id).unwrap();
     assert!(s.density_rate[a] < 0.0, "{}", s.density_rate[a]);

@@ -15,11 +15,9 @@
 //! cell list's fixed neighbour order, so every per-particle sum is independent of the thread
 //! count.
 
+use super::rows::{PASS_TASK, Rows};
 use crate::neighbors::{CellList, visit_range};
 use rayon::prelude::*;
-
-/// Particles per rayon task.
-const CHUNK: usize = 256;
 
 /// Safety factor on the skin: a rebuild is due when a displacement reaches this fraction of
 /// skin/2, which keeps the guarantee against rounding of the distances.
@@ -28,8 +26,8 @@ const SKIN_USE: f64 = 0.999;
 /// Candidate neighbours of every particle, in compressed-row form per chunk of particles.
 #[derive(Clone, Debug, Default)]
 pub struct VerletList<const D: usize> {
-    /// Per chunk: row offsets (one more than the chunk's particles) and the candidates.
-    chunks: Vec<(Vec<u32>, Vec<u32>)>,
+    /// The candidates of every particle.
+    rows: Rows<Vec<u32>>,
     /// Positions at the last rebuild (m).
     reference: Vec<[f64; D]>,
     /// Skin (m).
@@ -52,14 +50,13 @@ impl<const D: usize> VerletList<D> {
     /// The candidates of particle `a` (indices into the cell-sorted arrays).
     #[inline]
     pub fn row(&self, a: usize) -> &[u32] {
-        let (offsets, cand) = &self.chunks[a / CHUNK];
-        let i = a % CHUNK;
-        &cand[offsets[i] as usize..offsets[i + 1] as usize]
+        let (cand, range) = self.rows.row(a);
+        &cand[range]
     }
 
     /// Total number of candidate pairs (directed).
     pub fn n_candidates(&self) -> usize {
-        self.chunks.iter().map(|c| c.1.len()).sum()
+        self.rows.n_records()
     }
 
     /// Rebuild from a cell list of the current (cell-sorted) positions whose search radius is
@@ -77,8 +74,6 @@ impl<const D: usize> VerletList<D> {
         self.skin = skin;
         self.reference.clear();
         self.reference.extend_from_slice(cells.sorted_positions());
-        self.chunks.resize_with(n.div_ceil(CHUNK), Default::default);
-        self.chunks.truncate(n.div_ceil(CHUNK));
         // fluid particles among the first s sorted ones: a wall particle skips the rows of
         // cells that hold walls only (all their candidates would be wall–wall pairs), which in
         // a 3D tank is most of the walls' traversal; the candidates are the same
@@ -92,37 +87,27 @@ impl<const D: usize> VerletList<D> {
         }));
         let fluid_upto = &*fluid_upto;
         let (sorted, h2) = (cells.sorted_positions(), cells.h2());
-        self.chunks
-            .par_iter_mut()
-            .enumerate()
-            .with_max_len(1)
-            .for_each(|(c, (offsets, cand))| {
-                offsets.clear();
-                offsets.push(0);
-                cand.clear();
-                for a in c * CHUNK..((c + 1) * CHUNK).min(n) {
-                    let wall = is_wall[a];
-                    let mut visit = |b: usize, _: [f64; D], r2: f64| {
-                        if wall && is_wall[b] {
-                            return;
-                        }
-                        if let Some(h) = support {
-                            let reach = 0.5 * (h[a] + h[b]) + skin;
-                            if r2 >= reach * reach {
-                                return;
-                            }
-                        }
-                        cand.push(b as u32);
-                    };
-                    cells.for_each_candidate_range(a, |range| {
-                        if wall && fluid_upto[range.end] == fluid_upto[range.start] {
-                            return;
-                        }
-                        visit_range(sorted, a, h2, range, &mut visit);
-                    });
-                    offsets.push(cand.len() as u32);
+        self.rows.fill(n, |a, cand| {
+            let wall = is_wall[a];
+            let mut visit = |b: usize, _: [f64; D], r2: f64| {
+                if wall && is_wall[b] {
+                    return;
                 }
+                if let Some(h) = support {
+                    let reach = crate::kernel::pair_support(h[a], h[b]) + skin;
+                    if r2 >= reach * reach {
+                        return;
+                    }
+                }
+                cand.push(b as u32);
+            };
+            cells.for_each_candidate_range(a, |range| {
+                if wall && fluid_upto[range.end] == fluid_upto[range.start] {
+                    return;
+                }
+                visit_range(sorted, a, h2, range, &mut visit);
             });
+        });
     }
 
     /// True when the list no longer covers every pair within h_ab at `positions` (same
@@ -135,7 +120,7 @@ impl<const D: usize> VerletList<D> {
         let displacement = self.displacement();
         positions
             .par_iter()
-            .with_min_len(4 * CHUNK)
+            .with_min_len(PASS_TASK)
             .enumerate()
             .any(|(a, x)| displacement.too_far(a, x))
     }
@@ -143,7 +128,7 @@ impl<const D: usize> VerletList<D> {
     /// True when the list was built for `n` particles (it may still be out of reach, see
     /// [`Self::displacement`]).
     pub fn is_current_for(&self, n: usize) -> bool {
-        n == self.reference.len() && (n == 0 || !self.chunks.is_empty())
+        n == self.reference.len() && self.rows.len() == n
     }
 
     /// The displacement test of [`Self::needs_rebuild`] for one particle at a time, for a loop

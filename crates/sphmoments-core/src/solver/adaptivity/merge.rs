@@ -111,10 +111,8 @@ pub fn plan<const D: usize>(
             if !pairable[a] {
                 return None;
             }
-            let (part, range) = solver.pairs.row(a);
             let mut best: Option<(f64, usize)> = None;
-            for q in range {
-                let pair = &part.pairs[q];
+            for pair in solver.pairs.row(a) {
                 let b = pair.b as usize;
                 if !pairable[b] || p.mass[a] + p.mass[b] > limit {
                     continue;

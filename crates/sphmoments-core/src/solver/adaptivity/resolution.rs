@@ -47,9 +47,7 @@ pub fn relax<const D: usize>(solver: &mut Solver<D>, rp: &Params, base_mass: f64
             } else {
                 kappa * (p.mass[a] / rho0).powf(1.0 / D as f64)
             };
-            let (part, range) = pairs.row(a);
-            for q in range {
-                let pair = &part.pairs[q];
+            for pair in pairs.row(a) {
                 let r = pair.r.iter().map(|x| x * x).sum::<f64>().sqrt();
                 goal = goal.max(p.support_radius[pair.b as usize] - rp.slope * r);
             }

@@ -50,9 +50,7 @@ pub fn shift<const D: usize>(solver: &mut Solver<D>, sp: &Params, surface: &[u32
                 .map(|k| k.value(dx))
                 .unwrap_or(0.0);
             let (mut g, mut nrm) = ([0.0; D], [0.0; D]);
-            let (part, range) = pairs.row(a);
-            for q in range {
-                let pair = &part.pairs[q];
+            for pair in pairs.row(a) {
                 let b = pair.b as usize;
                 let v_b = p.mass[b] / p.density[b];
                 let ratio = if w_ref > 0.0 { pair.w / w_ref } else { 0.0 };

@@ -55,10 +55,8 @@ fn clear_of_walls<const D: usize>(
         p.support_radius[a],
         &rotation_for(&params.stencil, &p.velocity[a]),
     );
-    let (part, range) = solver.pairs.row(a);
     let min2 = 0.25 * dx0 * dx0;
-    range.into_iter().all(|q| {
-        let pair = &part.pairs[q];
+    solver.pairs.row(a).iter().all(|pair| {
         let b = pair.b as usize;
         !p.is_wall[b]
             || offsets.iter().all(|o| {
@@ -69,7 +67,7 @@ fn clear_of_walls<const D: usize>(
 }
 
 /// The renormalised density gradient ⟨∇ρ⟩ᴸ (kg/m^{D+1}) of each planned parent, on the
-/// current pairs ([`crate::solver::continuity::DensityGradient`]).
+/// current pairs (`crate::solver::continuity::DensityGradient`).
 pub fn parent_gradients<const D: usize>(solver: &Solver<D>, parents: &[usize]) -> Vec<[f64; D]> {
     use crate::solver::pair_loop::PairLoop;
     let stage = crate::solver::continuity::DensityGradient {
