@@ -3,7 +3,7 @@
 //! odd bytes; every reader must return `Ok` or `Err`, never panic. Inputs that once crashed a
 //! reader live in `tests/data/fuzz/` and are replayed by `regression_inputs_do_not_panic`.
 
-use sphmoments::io::{VolumeSource, csv, vtk_legacy, vtk_xml, vtu};
+use sphmoments::io::{VolumeSource, csv, vtk_legacy, vtk_xml};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::Path;
 
@@ -40,9 +40,9 @@ fn seeds() -> Vec<Vec<u8>> {
     t.push("volume", sphmoments::io::Column::F64(vec![0.01; 12]));
     t.push("n", sphmoments::io::Column::U32((0..12).collect()));
     let mut out = Vec::new();
-    for enc in [vtu::Encoding::Appended, vtu::Encoding::Base64] {
+    for enc in [vtk_xml::Encoding::Appended, vtk_xml::Encoding::Base64] {
         let mut b = Vec::new();
-        vtu::write_vtu_to(&mut b, &pos, &t.view(), enc).unwrap();
+        vtk_xml::write_vtu_to(&mut b, &pos, &t.view(), enc).unwrap();
         out.push(b);
     }
     out.push(

@@ -5,7 +5,7 @@
 mod io_util;
 
 use io_util::*;
-use sphmoments::io::{self, VolumeSource, vtu};
+use sphmoments::io::{self, VolumeSource, vtk_xml};
 use sphmoments::kernel::{Kernel, KernelKind};
 use sphmoments::moments;
 use std::path::Path;
@@ -43,9 +43,9 @@ fn vtu_pvd_npz_match_the_csv_in_vtk_pyvista_and_numpy() {
     let mut view = diag.table_view(&file.positions);
     view.extend_from(&file.extra);
     let vtu_b = d.join("m_b64.vtu");
-    vtu::write_vtu_view(&vtu_b, &file.positions, &view, vtu::Encoding::Base64).unwrap();
+    vtk_xml::write_vtu_view(&vtu_b, &file.positions, &view, vtk_xml::Encoding::Base64).unwrap();
     let pvd = d.join("series.pvd");
-    vtu::write_pvd(&pvd, &[(0.0, vtu_a.clone()), (0.5, vtu_b.clone())]).unwrap();
+    vtk_xml::write_pvd(&pvd, &[(0.0, vtu_a.clone()), (0.5, vtu_b.clone())]).unwrap();
 
     // our own readers give the positions back exactly
     for f in [&vtu_a, &vtu_b] {

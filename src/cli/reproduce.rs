@@ -7,7 +7,7 @@
 
 use super::kernels::kernel_table;
 use crate::generators::{cartesian, jitter};
-use crate::io::{self, vtu};
+use crate::io::{self, vtk_xml};
 use crate::kernel::{Kernel, KernelKind};
 use crate::moments;
 use crate::plot::{Chart, Series};
@@ -232,7 +232,12 @@ fn grid_row<const D: usize>(
     let (csv, vtu_file) = (format!("moments_{name}.csv"), format!("moments_{name}.vtu"));
     let view = d.table_view(pos);
     io::write_view(&out.join(&csv), pos, &view)?;
-    vtu::write_vtu_view(&out.join(&vtu_file), pos, &view, vtu::Encoding::Appended)?;
+    vtk_xml::write_vtu_view(
+        &out.join(&vtu_file),
+        pos,
+        &view,
+        vtk_xml::Encoding::Appended,
+    )?;
     let mut e = d.det_err.clone();
     e.sort_by(f64::total_cmp);
     let lmin = d.lambda_min.iter().copied().fold(f64::INFINITY, f64::min);

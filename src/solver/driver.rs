@@ -383,7 +383,7 @@ fn write_output<const D: usize>(
         .iter()
         .map(|(t, f)| (*t, out.join(f)))
         .collect();
-    crate::io::vtu::write_pvd(&out.join("snapshots.pvd"), &series)?;
+    crate::io::vtk_xml::write_pvd(&out.join("snapshots.pvd"), &series)?;
     write_probes(case, &run.probe_rows, out)?;
     save_checkpoint(case, solver, run, out)?;
     run.phases.criterion += (t1 - t0).as_secs_f64();

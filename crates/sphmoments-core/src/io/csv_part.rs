@@ -104,7 +104,7 @@ pub fn read_part<const D: usize>(
     let reader =
         BufReader::with_capacity(1 << 20, header.chain(rows.take(range.end - range.start)));
     let p = csv::read_rows::<D>(reader, path, csv::BLOCK_BYTES, lines_before, true)?;
-    super::csv_volumes(p, source, path)
+    super::format::csv_volumes(p, source, path)
 }
 
 fn open(path: &Path) -> Result<File, Error> {

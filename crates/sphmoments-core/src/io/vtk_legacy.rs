@@ -7,7 +7,7 @@
 //! lookup tables and metadata are skipped: every point is a particle.
 
 use super::points::{Array, PointSet};
-use super::vtk_xml::convert;
+use super::vtk_xml::decode::convert;
 use crate::error::Error;
 use std::path::Path;
 

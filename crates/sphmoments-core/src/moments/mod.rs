@@ -40,11 +40,12 @@ pub mod input;
 mod pair_kernel;
 mod search;
 mod table;
+mod variable;
 
 pub use input::MomentsInput;
-pub use pair_kernel::compute_variable;
 use pair_kernel::{PairKernel, Uniform, Variable};
 pub use search::{NeighborSearch, compute_subset};
+pub use variable::compute_variable;
 
 use crate::dim;
 use crate::error::Error;

@@ -31,12 +31,14 @@ pub mod lost;
 pub mod momentum;
 pub mod output;
 pub(crate) mod pair_loop;
+pub mod params;
 pub mod particles;
 pub mod pool;
 pub(crate) mod rows;
 pub mod setup;
 pub mod tank;
 pub mod time_step;
+pub mod timings;
 pub(crate) mod verlet;
 
 #[cfg(test)]
@@ -45,90 +47,23 @@ mod physics_tests;
 mod tests;
 
 pub use lost::LostParticle;
+pub use params::Params;
 pub use particles::Particles;
 pub use pool::{busy_wait_enabled, in_pool};
+use timings::Phase;
+pub use timings::Timings;
 
 use crate::error::Error;
-use crate::kernel::{Kernel, KernelKind};
+use crate::kernel::Kernel;
 use crate::neighbors::CellList;
-use adami2012::{WallCondition, WallStage, WallState};
+use adami2012::{WallStage, WallState};
 use continuity::{DensityGradient, DensityRate};
-use eos::Tait;
 use momentum::Acceleration;
 use pair_loop::{PairList, StepPairs};
-use std::time::Instant;
 use verlet::VerletList;
 
 /// Skin of the Verlet list as a fraction of the smallest support radius (dimensionless).
 pub const SKIN: f64 = 0.15;
-
-/// Physical and numerical parameters of a run.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Params<const D: usize> {
-    /// Equation of state (rest density kg/m^D, speed of sound m/s).
-    pub eos: Tait,
-    /// Gravity (m/s²).
-    pub gravity: [f64; D],
-    /// Kernel.
-    pub kernel: KernelKind,
-    /// Particle spacing dx (m).
-    pub spacing: f64,
-    /// Kernel support radius h (m); the default is 3 dx (h_s = 1.5 dx).
-    pub support_radius: f64,
-    /// δ-SPH coefficient δ (dimensionless, 0.1).
-    pub delta: f64,
-    /// Artificial-viscosity coefficient α (dimensionless, 0.1 for the dam break).
-    pub alpha: f64,
-    /// Wall velocity condition.
-    pub wall: WallCondition,
-    /// Factor on the time-step limits (1 = published values).
-    pub cfl: f64,
-    /// A run stops when some |ρ/ρ₀ − 1| exceeds this (dimensionless).
-    pub max_density_deviation: f64,
-    /// The tank's walls: the face normals for the wall's acoustic dissipation
-    /// ([`momentum::wall_dissipation`]) and the exclusion of fluid particles that leave the tank
-    /// or end inside a wall ([`Solver::exclude_lost`]); `None`: neither.
-    pub tank: Option<tank::TankWalls<D>>,
-}
-
-impl<const D: usize> Params<D> {
-    /// Smoothing length h_s = h/2 (m) of the cited papers.
-    pub fn smoothing_length(&self) -> f64 {
-        0.5 * self.support_radius
-    }
-
-    /// Time-step limits for the smallest support radius `h_min` (m) of the set.
-    fn limits(&self, h_min: f64) -> time_step::Limits {
-        time_step::Limits {
-            smoothing_length: 0.5 * h_min,
-            speed_of_sound: self.eos.speed_of_sound,
-            alpha: self.alpha,
-            dim: D,
-            cfl: self.cfl,
-        }
-    }
-}
-
-/// The phases of [`Timings`].
-#[derive(Clone, Copy, Debug)]
-enum Phase {
-    Neighbors,
-    Forces,
-    Integration,
-}
-
-/// Wall-clock time spent per phase (s).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Timings {
-    /// Verlet list rebuilds (cell list, reordering).
-    pub neighbors: f64,
-    /// Continuity (with the half kick before it), walls, momentum with the density gradient
-    /// and the step pairs' kernel values.
-    pub forces: f64,
-    /// Drift (with the equation of state and the Verlet list's reach check), the closing kick
-    /// with the time-step maxima and the health check.
-    pub integration: f64,
-}
 
 /// The solver state: particles, time, the neighbour pairs and the rates of the last evaluation.
 pub struct Solver<const D: usize> {
@@ -353,20 +288,6 @@ impl<const D: usize> Solver<D> {
             None => Ok(()),
             Some(a) => Err(self.unhealthy(a)),
         }
-    }
-
-    /// Run `f` and add its wall-clock time to `phase` of [`Solver::timings`].
-    fn timed<R>(&mut self, phase: Phase, f: impl FnOnce(&mut Self) -> R) -> R {
-        let start = Instant::now();
-        let result = f(self);
-        let spent = start.elapsed().as_secs_f64();
-        let t = &mut self.timings;
-        *match phase {
-            Phase::Neighbors => &mut t.neighbors,
-            Phase::Forces => &mut t.forces,
-            Phase::Integration => &mut t.integration,
-        } += spent;
-        result
     }
 
     /// Half kick v += τ a of the fluid particles (τ in s), packing the continuity loop's

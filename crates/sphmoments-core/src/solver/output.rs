@@ -166,6 +166,6 @@ pub fn write_snapshot<const D: usize>(
     table: &Table,
 ) -> Result<PathBuf, Error> {
     let path = stem.with_extension("vtu");
-    crate::io::vtu::write_vtu::<D>(&path, positions, table)?;
+    crate::io::vtk_xml::write_vtu::<D>(&path, positions, table)?;
     Ok(path)
 }

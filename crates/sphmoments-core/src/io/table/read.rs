@@ -6,8 +6,9 @@
 //!   (`name`, or `name_0, name_1, …` for several components). A file whose arrays already hold
 //!   `x` and `y` (sphmoments' own `.vtu` output) gets no point columns: its arrays are its table.
 
-use super::points::PointSet;
-use super::{Column, Format, Table, vtk_legacy, vtk_xml};
+use super::super::points::PointSet;
+use super::super::{Format, vtk_legacy, vtk_xml};
+use super::{Column, Table};
 use crate::error::Error;
 use std::io::BufRead;
 use std::path::Path;

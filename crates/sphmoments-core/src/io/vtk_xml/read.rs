@@ -5,23 +5,14 @@
 //! pieces (concatenated). Not supported (clear error): compressed files (`compressor=…`).
 //! Cells are ignored: every point is a particle. Non-numeric arrays (strings) are skipped.
 
-use super::points::{Array, PointSet};
+use super::super::points::{Array, PointSet};
+use super::decode::{element_size, values};
+use super::document::{Appended, Format, RawFile, Tag, err};
 use crate::error::Error;
-use base64::Engine;
-use std::borrow::Cow;
 use std::cell::RefCell;
 use std::fs::File;
 use std::io::{Read, Seek, SeekFrom};
 use std::path::Path;
-
-fn err(path: &Path, message: impl Into<String>) -> Error {
-    Error::Parse {
-        path: path.to_path_buf(),
-        line: 0,
-        column: String::new(),
-        message: message.into(),
-    }
-}
 
 /// Read the points and point data of a `.vtu` or `.vtp` file. Files with raw appended data
 /// are streamed: only the XML header is held, each array is read from its offset in turn.
@@ -35,7 +26,7 @@ pub fn read(path: &Path) -> Result<PointSet, Error> {
     let io_err = |e| Error::io(path, e);
     let mut file = File::open(path).map_err(io_err)?;
     let len = file.metadata().map_err(io_err)?.len();
-    let bar = super::progress::bytes(len, "reading");
+    let bar = super::super::progress::bytes(len, "reading");
     let mut head = Vec::new();
     let mut chunk = vec![0u8; 1 << 16];
     let mut appended_at = None;
@@ -85,60 +76,6 @@ pub fn read(path: &Path) -> Result<PointSet, Error> {
     let set = parse_with(&head, Some(&source), path);
     source.bar.finish_and_clear();
     set
-}
-
-/// Raw appended data read from the file on demand.
-struct RawFile {
-    file: RefCell<File>,
-    /// File offset of the first byte after `_`.
-    start: u64,
-    /// File length.
-    len: u64,
-    bar: super::progress::Bar,
-}
-
-impl RawFile {
-    /// The block at `offset`: header, then that many bytes. `None` when it runs past the end.
-    fn block(&self, offset: u64, hsize: usize, big_endian: bool) -> Option<Vec<u8>> {
-        let pos = self.start.checked_add(offset)?;
-        if pos.checked_add(hsize as u64)? > self.len {
-            return None;
-        }
-        let mut f = self.file.borrow_mut();
-        f.seek(SeekFrom::Start(pos)).ok()?;
-        let mut header = [0u8; 8];
-        f.read_exact(&mut header[..hsize]).ok()?;
-        let count = read_uint(&header[..hsize], big_endian);
-        if pos + hsize as u64 + count > self.len {
-            return None;
-        }
-        let mut data = vec![0u8; usize::try_from(count).ok()?];
-        f.read_exact(&mut data).ok()?;
-        self.bar.inc(count);
-        Some(data)
-    }
-}
-
-/// Where the appended data of a file are.
-#[derive(Clone, Copy)]
-enum Appended<'a> {
-    None,
-    Memory(&'a [u8], bool),
-    File(&'a RawFile),
-}
-
-/// A start tag with its attributes; `body` is the text up to the next tag.
-struct Tag<'a> {
-    name: &'a str,
-    attrs: Vec<(&'a str, &'a str)>,
-    closing: bool,
-    body: &'a [u8],
-}
-
-impl Tag<'_> {
-    fn attr(&self, key: &str) -> Option<&str> {
-        self.attrs.iter().find(|(k, _)| *k == key).map(|(_, v)| *v)
-    }
 }
 
 /// Split the XML part (everything before the appended data) into tags.
@@ -211,12 +148,6 @@ fn parse_tag<'a>(inner: &'a str, body: &'a [u8], path: &Path) -> Result<Tag<'a>,
         closing,
         body,
     })
-}
-
-/// File-wide settings of the `<VTKFile>` element.
-struct Format {
-    big_endian: bool,
-    header_u64: bool,
 }
 
 /// Parse a `.vtu`/`.vtp` document held in memory; `path` is only used in messages.
@@ -370,195 +301,4 @@ fn appended_data<'a>(
     let underscore =
         find(bytes, start, b"_").ok_or_else(|| err(path, "AppendedData without the `_` marker"))?;
     Ok(Some((&bytes[underscore + 1..], base64)))
-}
-
-fn element_size(ty: &str) -> Option<usize> {
-    Some(match ty {
-        "Int8" | "UInt8" => 1,
-        "Int16" | "UInt16" => 2,
-        "Int32" | "UInt32" | "Float32" => 4,
-        "Int64" | "UInt64" | "Float64" => 8,
-        _ => return None,
-    })
-}
-
-/// The values of one `<DataArray>` as f64.
-fn values(t: &Tag, format: &Format, appended: Appended, path: &Path) -> Result<Vec<f64>, Error> {
-    let name = t.attr("Name").unwrap_or("Points");
-    let ty = t.attr("type").unwrap_or("");
-    if element_size(ty).is_none() {
-        return Err(err(
-            path,
-            format!("array `{name}` has unsupported type `{ty}`"),
-        ));
-    }
-    let raw = match t.attr("format") {
-        Some("ascii") => return ascii_values(t.body, name, path),
-        Some("binary") => decode_block(t.body, true, format, name, path)?.into_owned(),
-        Some("appended") => return appended_values(t, format, appended, path),
-        other => {
-            return Err(err(
-                path,
-                format!(
-                    "array `{name}` has unknown format `{}`",
-                    other.unwrap_or("")
-                ),
-            ));
-        }
-    };
-    Ok(convert(&raw, ty, format.big_endian))
-}
-
-fn ascii_values(body: &[u8], name: &str, path: &Path) -> Result<Vec<f64>, Error> {
-    let text =
-        std::str::from_utf8(body).map_err(|_| err(path, format!("array `{name}` is not text")))?;
-    text.split_ascii_whitespace()
-        .map(|s| {
-            s.parse::<f64>()
-                .map_err(|_| err(path, format!("array `{name}`: `{s}` is not a number")))
-        })
-        .collect()
-}
-
-/// A header (byte count) followed by that many bytes, raw or base64. Base64 blocks may encode
-/// header and data as one stream (VTK's uncompressed form) or as two (header padded with `=`).
-fn decode_block<'a>(
-    data: &'a [u8],
-    base64: bool,
-    format: &Format,
-    name: &str,
-    path: &Path,
-) -> Result<Cow<'a, [u8]>, Error> {
-    let hsize = if format.header_u64 { 8 } else { 4 };
-    let bad = || {
-        err(
-            path,
-            format!("array `{name}`: truncated or corrupt binary data"),
-        )
-    };
-    if base64 {
-        return decode_base64(data, hsize, format.big_endian)
-            .ok_or_else(bad)
-            .map(Cow::Owned);
-    }
-    let raw = data;
-    if raw.len() < hsize {
-        return Err(bad());
-    }
-    let count = read_uint(&raw[..hsize], format.big_endian);
-    let count = usize::try_from(count).map_err(|_| bad())?;
-    let body = raw.get(hsize..).ok_or_else(bad)?;
-    if count > body.len() {
-        return Err(bad());
-    }
-    Ok(Cow::Borrowed(&body[..count]))
-}
-
-fn appended_values(
-    t: &Tag,
-    format: &Format,
-    appended: Appended,
-    path: &Path,
-) -> Result<Vec<f64>, Error> {
-    let name = t.attr("Name").unwrap_or("Points");
-    let ty = t.attr("type").unwrap_or("");
-    let offset: Option<usize> = t.attr("offset").and_then(|s| s.trim().parse().ok());
-    let bad_offset = || err(path, format!("array `{name}` has an invalid offset"));
-    match appended {
-        Appended::None => Err(err(
-            path,
-            format!("array `{name}` is appended but the file has no AppendedData"),
-        )),
-        Appended::Memory(data, base64) => {
-            let offset = offset.filter(|&o| o <= data.len()).ok_or_else(bad_offset)?;
-            let raw = decode_block(&data[offset..], base64, format, name, path)?;
-            Ok(convert(&raw, ty, format.big_endian))
-        }
-        Appended::File(f) => {
-            let hsize = if format.header_u64 { 8 } else { 4 };
-            let raw = f
-                .block(
-                    offset.ok_or_else(bad_offset)? as u64,
-                    hsize,
-                    format.big_endian,
-                )
-                .ok_or_else(|| {
-                    err(
-                        path,
-                        format!("array `{name}`: truncated or corrupt binary data"),
-                    )
-                })?;
-            Ok(convert(&raw, ty, format.big_endian))
-        }
-    }
-}
-
-/// Base64 block: header and data as one stream (VTK's uncompressed form), or as two streams
-/// (the header's own encoding then ends in `=`). `None` when truncated or corrupt.
-fn decode_base64(data: &[u8], hsize: usize, big_endian: bool) -> Option<Vec<u8>> {
-    let end = data.iter().position(|&c| c == b'<').unwrap_or(data.len());
-    let text: Vec<u8> = data[..end]
-        .iter()
-        .copied()
-        .filter(|c| !c.is_ascii_whitespace())
-        .collect();
-    let engine = &base64::engine::general_purpose::STANDARD;
-    let hchars = hsize.div_ceil(3) * 4;
-    let head = engine.decode(text.get(..hchars)?).ok()?;
-    let count = usize::try_from(read_uint(head.get(..hsize)?, big_endian)).ok()?;
-    let separate = text[hchars - 1] == b'=';
-    let (start, chars) = if separate {
-        (hchars, count.div_ceil(3).checked_mul(4)?)
-    } else {
-        (0, count.checked_add(hsize)?.div_ceil(3).checked_mul(4)?)
-    };
-    let mut out = engine
-        .decode(text.get(start..start.checked_add(chars)?)?)
-        .ok()?;
-    let skip = if separate { 0 } else { hsize };
-    if out.len() < skip + count {
-        return None;
-    }
-    out.truncate(skip + count);
-    out.drain(..skip);
-    Some(out)
-}
-
-fn read_uint(b: &[u8], big_endian: bool) -> u64 {
-    let mut v = 0u64;
-    for k in 0..b.len() {
-        let byte = if big_endian { b[k] } else { b[b.len() - 1 - k] };
-        v = (v << 8) | u64::from(byte);
-    }
-    v
-}
-
-/// Convert raw elements of VTK type `ty` to f64 (trailing partial elements are dropped; the
-/// caller's count check reports them).
-pub(crate) fn convert(raw: &[u8], ty: &str, big_endian: bool) -> Vec<f64> {
-    let size = element_size(ty).unwrap_or(8);
-    raw.chunks_exact(size)
-        .map(|c| {
-            let mut b = [0u8; 8];
-            if big_endian {
-                b[..size].copy_from_slice(c);
-                b[..size].reverse();
-            } else {
-                b[..size].copy_from_slice(c);
-            }
-            let u = u64::from_le_bytes(b);
-            match ty {
-                "Int8" => (u as u8 as i8) as f64,
-                "UInt8" => (u as u8) as f64,
-                "Int16" => (u as u16 as i16) as f64,
-                "UInt16" => (u as u16) as f64,
-                "Int32" => (u as u32 as i32) as f64,
-                "UInt32" => (u as u32) as f64,
-                "Int64" => (u as i64) as f64,
-                "UInt64" => u as f64,
-                "Float32" => f32::from_bits(u as u32) as f64,
-                _ => f64::from_bits(u),
-            }
-        })
-        .collect()
 }

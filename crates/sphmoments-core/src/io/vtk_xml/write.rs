@@ -8,10 +8,10 @@
 //! Binary data are uncompressed, little-endian, with `UInt64` block headers (the byte count of
 //! each array), either raw in an `<AppendedData>` block (default; smallest and fastest) or
 //! base64-encoded inside each `<DataArray>` (a file that is valid XML text throughout).
-//! Reading is in [`super::vtk_xml`].
+//! Reading is in [`mod@super::read`].
 
-use super::view::{ColumnView, TableView, component};
-use super::{Table, atomic_write, progress};
+use super::super::view::{ColumnView, TableView, component};
+use super::super::{Table, atomic_write, progress};
 use crate::error::Error;
 use base64::Engine;
 use std::io::Write;

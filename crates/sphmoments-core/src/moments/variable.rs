@@ -1,0 +1,50 @@
+//! The moments with a support radius per particle: variable resolution, or another code's
+//! per-particle smoothing lengths.
+
+use super::{Diagnostics, compute_impl};
+use crate::error::Error;
+use crate::kernel::Kernel;
+use crate::neighbors::CellList;
+
+/// Diagnostics with a support radius per particle (variable resolution, or another code's
+/// per-particle smoothing lengths): pair terms use the symmetric h_ab = (h_a + h_b)/2, so a
+/// pair counts when |r_ab| < h_ab; the self term is V_a W(0, h_a) and the cheap matrix uses
+/// c = c_K/h_a². With every h_a equal this is [`super::compute`] bit for bit.
+///
+/// `support` (length), one per particle, positive and finite.
+pub fn compute_variable<const D: usize>(
+    positions: &[[f64; D]],
+    volumes: &[f64],
+    support: &[f64],
+    kind: crate::kernel::KernelKind,
+    cheap: bool,
+) -> Result<Diagnostics, Error> {
+    if support.len() != positions.len() {
+        return Err(Error::InvalidInput(format!(
+            "{} support radii for {} particles",
+            support.len(),
+            positions.len()
+        )));
+    }
+    if let Some(a) = support.iter().position(|h| !(h.is_finite() && *h > 0.0)) {
+        return Err(Error::InvalidInput(format!(
+            "particle {a} has an invalid support radius {}",
+            support[a]
+        )));
+    }
+    let h_max = support.iter().copied().fold(0.0, f64::max);
+    let kernel = Kernel::new(kind, if support.is_empty() { 1.0 } else { h_max })?;
+    let cells = CellList::new(positions, kernel.support_radius())?;
+    let uniform = support.iter().all(|&h| h == h_max);
+    let mut out = Diagnostics::default();
+    compute_impl(
+        &cells,
+        cells.rank(),
+        volumes,
+        (!uniform).then_some(support),
+        &kernel,
+        cheap,
+        &mut out,
+    )?;
+    Ok(out)
+}

@@ -1,0 +1,54 @@
+//! The parameters of a run: equation of state, gravity, kernel and resolution, δ-SPH and
+//! viscosity coefficients, walls and the time-step factor.
+
+use super::adami2012::WallCondition;
+use super::eos::Tait;
+use super::{tank, time_step};
+use crate::kernel::KernelKind;
+
+/// Physical and numerical parameters of a run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params<const D: usize> {
+    /// Equation of state (rest density kg/m^D, speed of sound m/s).
+    pub eos: Tait,
+    /// Gravity (m/s²).
+    pub gravity: [f64; D],
+    /// Kernel.
+    pub kernel: KernelKind,
+    /// Particle spacing dx (m).
+    pub spacing: f64,
+    /// Kernel support radius h (m); the default is 3 dx (h_s = 1.5 dx).
+    pub support_radius: f64,
+    /// δ-SPH coefficient δ (dimensionless, 0.1).
+    pub delta: f64,
+    /// Artificial-viscosity coefficient α (dimensionless, 0.1 for the dam break).
+    pub alpha: f64,
+    /// Wall velocity condition.
+    pub wall: WallCondition,
+    /// Factor on the time-step limits (1 = published values).
+    pub cfl: f64,
+    /// A run stops when some |ρ/ρ₀ − 1| exceeds this (dimensionless).
+    pub max_density_deviation: f64,
+    /// The tank's walls: the face normals for the wall's acoustic dissipation
+    /// ([`super::momentum::wall_dissipation`]) and the exclusion of fluid particles that leave the tank
+    /// or end inside a wall ([`super::Solver::exclude_lost`]); `None`: neither.
+    pub tank: Option<tank::TankWalls<D>>,
+}
+
+impl<const D: usize> Params<D> {
+    /// Smoothing length h_s = h/2 (m) of the cited papers.
+    pub fn smoothing_length(&self) -> f64 {
+        0.5 * self.support_radius
+    }
+
+    /// Time-step limits for the smallest support radius `h_min` (m) of the set.
+    pub(super) fn limits(&self, h_min: f64) -> time_step::Limits {
+        time_step::Limits {
+            smoothing_length: 0.5 * h_min,
+            speed_of_sound: self.eos.speed_of_sound,
+            alpha: self.alpha,
+            dim: D,
+            cfl: self.cfl,
+        }
+    }
+}
