@@ -24,7 +24,7 @@
 //!
 //! # Example
 //! ```
-//! use sphmoments::{kernel::{Kernel, KernelKind}, moments};
+//! use sphmoments_core::{kernel::{Kernel, KernelKind}, moments};
 //! // a 21×21 square lattice, spacing 1/8, h = 3 dx: the centre particle has M ≈ I
 //! let dx = 0.125;
 //! let pos: Vec<[f64; 2]> = (0..441).map(|k| [(k % 21) as f64 * dx, (k / 21) as f64 * dx]).collect();
@@ -40,11 +40,12 @@ pub mod input;
 mod pair_kernel;
 mod search;
 mod table;
+mod variable;
 
 pub use input::MomentsInput;
-pub use pair_kernel::compute_variable;
 use pair_kernel::{PairKernel, Uniform, Variable};
 pub use search::{NeighborSearch, compute_subset};
+pub use variable::compute_variable;
 
 use crate::dim;
 use crate::error::Error;
