@@ -102,23 +102,7 @@ fn run_dim<const D: usize>(
         boundary: input.boundary.clone(),
         kind: input.kernel,
         h: input.support_radius()?,
-        boundary_where: match &input.boundary_where {
-            None => None,
-            Some(spec) => {
-                let (name, values) = spec
-                    .split_once('=')
-                    .filter(|(n, v)| !n.is_empty() && !v.is_empty())
-                    .ok_or_else(|| {
-                        usage(format!(
-                            "--boundary-where needs NAME=V[,V...], got `{spec}`"
-                        ))
-                    })?;
-                Some((
-                    name.to_string(),
-                    values.split(',').map(str::to_string).collect(),
-                ))
-            }
-        },
+        boundary_where: input.boundary_where()?.map(|b| (b.name, b.values)),
     };
     let mut part = Part::<D>::load(comm, &spec)?;
     match part.resolution() {

@@ -1,29 +1,38 @@
 //! `sphmoments generate`: a particle arrangement written as a CSV file with a `volume` column.
 
 use super::usage;
-use crate::generators::{FreeSurface, Options, ParticleSet, Spec, options};
+use crate::generators::{ArrangementName, FreeSurface, Options, ParticleSet, Spec};
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use std::path::PathBuf;
 
-/// Arrangement names on the command line.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ArrangementName {
-    /// Square (2D) / cubic (3D) lattice, particles at cell centres.
-    Cartesian,
-    /// Hexagonal lattice (2D only), nearest-neighbour distance dx.
-    Hexagonal,
-    /// Face-centred cubic lattice (3D only), nearest-neighbour distance dx.
-    Fcc,
-    /// Cartesian lattice, each coordinate displaced uniformly by up to --jitter × dx.
-    Jittered,
-    /// Random positions at least --min-dist apart (Bridson's Poisson-disk sampling).
-    Poisson,
+/// The arrangement argument: the library's names, each with its help on the command line.
+fn arrangement_parser() -> impl TypedValueParser<Value = ArrangementName> {
+    let values = ArrangementName::ALL.map(|a| PossibleValue::new(a.name()).help(help(a)));
+    PossibleValuesParser::new(values).try_map(|s| ArrangementName::from_name(&s))
+}
+
+/// The help of an arrangement in `sphmoments generate --help`.
+fn help(a: ArrangementName) -> &'static str {
+    match a {
+        ArrangementName::Cartesian => "Square (2D) / cubic (3D) lattice, particles at cell centres",
+        ArrangementName::Hexagonal => "Hexagonal lattice (2D only), nearest-neighbour distance dx",
+        ArrangementName::Fcc => {
+            "Face-centred cubic lattice (3D only), nearest-neighbour distance dx"
+        }
+        ArrangementName::Jittered => {
+            "Cartesian lattice, each coordinate displaced uniformly by up to --jitter × dx"
+        }
+        ArrangementName::Poisson => {
+            "Random positions at least --min-dist apart (Bridson's Poisson-disk sampling)"
+        }
+    }
 }
 
 /// Arguments of `sphmoments generate`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// Arrangement.
-    #[arg(value_enum)]
+    #[arg(value_parser = arrangement_parser())]
     arrangement: ArrangementName,
     /// Spatial dimension: 2 or 3.
     #[arg(long, value_parser = super::parse_dim)]
@@ -118,13 +127,6 @@ fn spec(a: &Args) -> anyhow::Result<Spec> {
             b.len()
         )));
     }
-    let arrangement = match a.arrangement {
-        ArrangementName::Cartesian => options::ArrangementName::Cartesian,
-        ArrangementName::Hexagonal => options::ArrangementName::Hexagonal,
-        ArrangementName::Fcc => options::ArrangementName::Fcc,
-        ArrangementName::Jittered => options::ArrangementName::Jittered,
-        ArrangementName::Poisson => options::ArrangementName::Poisson,
-    };
     let mut free_surface = Vec::new();
     for s in &a.free_surface {
         free_surface.push(FreeSurface::parse(s).map_err(|e| usage(format!("--free-surface {e}")))?);
@@ -139,7 +141,7 @@ fn spec(a: &Args) -> anyhow::Result<Spec> {
         remove_fraction: a.remove_fraction,
         add_fraction: a.add_fraction,
         add_min_dist: a.add_min_dist,
-        ..Options::new(arrangement, a.dim, a.dx, a.extent.clone())
+        ..Options::new(a.arrangement, a.dim, a.dx, a.extent.clone())
     };
     Ok(options.spec()?)
 }

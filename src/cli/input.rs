@@ -4,6 +4,8 @@ use super::usage;
 use crate::io::{self, Column, Table, TableView, VolumeSource};
 use crate::kernel::{Kernel, KernelKind};
 use crate::moments::MomentsInput;
+use crate::moments::boundary_where::BoundaryWhere;
+use crate::moments::support::{Length, Names, Support};
 use crate::neighbors::periodic::{self, PeriodicAxis};
 use crate::neighbors::resolution::{self, Check};
 use std::path::{Path, PathBuf};
@@ -109,36 +111,40 @@ impl<const D: usize> Loaded<D> {
 }
 
 impl InputArgs {
+    /// The support rule of --h, --smoothing-length, --smoothing-length-from and
+    /// --support-factor (the library's, with the flags' names).
+    pub fn support(&self) -> anyhow::Result<Support> {
+        let smoothing_length = match (self.smoothing_length, &self.smoothing_length_from) {
+            (Some(hs), _) => Some(Length::One(hs)),
+            (None, Some(_)) => Some(Length::PerParticle),
+            (None, None) => None,
+        };
+        Support::new(
+            self.h.map(Length::One),
+            smoothing_length,
+            self.support_factor,
+            &Names::CLI,
+        )
+        .map_err(|e| usage(e.to_string()))
+    }
+
     /// The support radius h from --h or --smoothing-length × --support-factor (with
     /// --smoothing-length-from: the support factor, to be multiplied by each particle's h_s).
     pub fn support_radius(&self) -> anyhow::Result<f64> {
-        let positive = |v: f64| v.is_finite() && v > 0.0;
-        if self.smoothing_length_from.is_some() {
-            return match self.support_factor {
-                Some(f) if positive(f) => Ok(f),
-                Some(f) => Err(usage(format!("--support-factor must be positive, got {f}"))),
-                None => Err(usage("--smoothing-length-from needs --support-factor")),
-            };
-        }
-        if self.smoothing_length.is_some() && self.support_factor.is_none() {
-            return Err(usage("--smoothing-length needs --support-factor"));
-        }
-        if self.smoothing_length.is_none() && self.support_factor.is_some() {
-            return Err(usage(
-                "--support-factor goes with --smoothing-length or --smoothing-length-from",
-            ));
-        }
-        match (self.h, self.smoothing_length, self.support_factor) {
-            (Some(h), _, _) if positive(h) => Ok(h),
-            (Some(h), _, _) => Err(usage(format!("--h must be a positive length, got {h}"))),
-            (None, Some(hs), Some(f)) if positive(hs) && positive(f) => Ok(hs * f),
-            (None, Some(hs), Some(f)) => Err(usage(format!(
-                "--smoothing-length and --support-factor must be positive, got {hs} and {f}"
-            ))),
-            _ => Err(usage(
-                "give --h, or --smoothing-length with --support-factor",
-            )),
-        }
+        Ok(match self.support()? {
+            Support::Radius(h) | Support::Factor(h) => h,
+            Support::RadiusPerParticle => unreachable!("the command line has no radius array"),
+        })
+    }
+
+    /// The parsed --boundary-where NAME=V[,V...].
+    pub fn boundary_where(&self) -> anyhow::Result<Option<BoundaryWhere>> {
+        self.boundary_where
+            .as_deref()
+            .map(|spec| {
+                BoundaryWhere::parse_for(spec, "--boundary-where").map_err(|e| usage(e.to_string()))
+            })
+            .transpose()
     }
 
     /// Read and validate the input.
@@ -155,16 +161,8 @@ impl InputArgs {
         let (mut positions, mut volumes, mut extra) = (file.positions, volumes, file.extra);
         let mut boundary = (Vec::new(), Vec::new());
         let mut boundary_support = Vec::new();
-        if let Some(spec) = &self.boundary_where {
-            let (name, values) = spec
-                .split_once('=')
-                .filter(|(n, v)| !n.is_empty() && !v.is_empty())
-                .ok_or_else(|| {
-                    usage(format!(
-                        "--boundary-where needs NAME=V[,V...], got `{spec}`"
-                    ))
-                })?;
-            let values: Vec<String> = values.split(',').map(str::to_string).collect();
+        if let Some(select) = self.boundary_where()? {
+            let name = &select.name;
             let column = extra.get(name).ok_or_else(|| {
                 usage(format!(
                     "{}: --boundary-where names the array `{name}`, which the file does not have \
@@ -177,9 +175,7 @@ impl InputArgs {
                     }
                 ))
             })?;
-            let is_boundary: Vec<bool> = (0..positions.len())
-                .map(|i| column.matches(i, &values))
-                .collect();
+            let is_boundary = select.rows(column);
             let keep: Vec<bool> = is_boundary.iter().map(|b| !b).collect();
             for (i, &b) in is_boundary.iter().enumerate() {
                 if b {
@@ -251,30 +247,24 @@ impl InputArgs {
         let Some(name) = &self.smoothing_length_from else {
             return Ok(None);
         };
-        let factor = self.support_radius()?;
+        let rule = self.support()?;
         let column = extra.get(name).ok_or_else(|| {
             usage(format!(
                 "{}: --smoothing-length-from names the array `{name}`, which the file does not have",
                 path.display()
             ))
         })?;
-        let n = column.len();
-        let mut h = Vec::with_capacity(n);
-        for i in 0..n {
-            let v = match column {
-                Column::F64(v) => v[i],
-                Column::U32(v) => f64::from(v[i]),
-                Column::Text(v) => v[i].trim().parse::<f64>().unwrap_or(f64::NAN),
-            };
-            if !(v.is_finite() && v > 0.0) {
-                return Err(usage(format!(
-                    "{}: row {} of `{name}` is not a positive smoothing length: {v}",
-                    path.display(),
-                    i + 1
-                )));
-            }
-            h.push(factor * v);
-        }
+        let values: Vec<f64> = match column {
+            Column::F64(v) => v.clone(),
+            Column::U32(v) => v.iter().map(|&v| f64::from(v)).collect(),
+            Column::Text(v) => v
+                .iter()
+                .map(|s| s.trim().parse::<f64>().unwrap_or(f64::NAN))
+                .collect(),
+        };
+        let h = rule
+            .per_particle(&values, name)
+            .map_err(|e| usage(format!("{}: {e}", path.display())))?;
         Ok(Some(h))
     }
 

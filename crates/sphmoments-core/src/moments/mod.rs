@@ -24,7 +24,7 @@
 //!
 //! # Example
 //! ```
-//! use sphmoments::{kernel::{Kernel, KernelKind}, moments};
+//! use sphmoments_core::{kernel::{Kernel, KernelKind}, moments};
 //! // a 21×21 square lattice, spacing 1/8, h = 3 dx: the centre particle has M ≈ I
 //! let dx = 0.125;
 //! let pos: Vec<[f64; 2]> = (0..441).map(|k| [(k % 21) as f64 * dx, (k / 21) as f64 * dx]).collect();
@@ -36,9 +36,11 @@
 //! assert_eq!(d.n_h[c], 24); // lattice points with i² + j² < 9
 //! ```
 
+pub mod boundary_where;
 pub mod input;
 mod pair_kernel;
 mod search;
+pub mod support;
 mod table;
 
 pub use input::MomentsInput;
