@@ -19,22 +19,64 @@ import os
 import numpy as np
 
 from . import _sphmoments
-from ._sphmoments import __version__, classify, generate, kernels, moments
+from ._sphmoments import (
+    ARRANGEMENTS,
+    CLASSIFY_DEFAULTS,
+    DENSITY_NAMES,
+    KERNELS,
+    MASS_NAMES,
+    SURFACE_METHODS,
+    VOLUME_NAMES,
+    __version__,
+    classify,
+    generate,
+    kernels,
+    moments,
+)
 
-__all__ = ["classify", "generate", "kernels", "moments", "read", "write", "__version__"]
+__all__ = [
+    "ARRANGEMENTS",
+    "CLASSIFY_DEFAULTS",
+    "DENSITY_NAMES",
+    "KERNELS",
+    "MASS_NAMES",
+    "SURFACE_METHODS",
+    "VOLUME_NAMES",
+    "__version__",
+    "classify",
+    "generate",
+    "kernels",
+    "moments",
+    "read",
+    "write",
+]
 
 
 def read(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
     """Read the columns of a particle file, chosen by extension.
 
-    ``.csv``: one array per header field (float64 when every cell is a number, else str).
-    ``.vtu``/``.vtp``/``.vtk``: the points as ``x, y, z``, then every point-data array
-    (``NAME_0, NAME_1, ...`` for several components); a file whose arrays hold ``x`` and ``y``
-    already (sphmoments' own ``.vtu`` output) gets no separate point columns.
-    ``.npz``: every array, as ``numpy.load`` gives it.
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A ``.csv``, ``.vtu``, ``.vtp``, legacy ``.vtk`` or ``.npz`` file.
 
-    Values are in the file's own units. Raises ``ValueError`` for a malformed file,
-    ``FileNotFoundError`` for a missing one.
+    Returns
+    -------
+    dict of numpy.ndarray
+        ``.csv``: one array per header field: int64 when every cell is an integer literal
+        (``12``, ``-3``), float64 when every cell is a number, else str.
+        ``.vtu``/``.vtp``/``.vtk``: the points as ``x, y, z``, then every point-data array
+        (``NAME_0, NAME_1, ...`` for several components) as float64; a file whose arrays hold
+        ``x`` and ``y`` already (sphmoments' own ``.vtu`` output) gets no separate point
+        columns. ``.npz``: every array, as ``numpy.load`` gives it. Values are in the file's
+        own units; the dict can be given to ``moments`` and ``classify`` as a table.
+
+    Raises
+    ------
+    ValueError
+        A malformed file or an unknown extension.
+    FileNotFoundError
+        A missing file.
     """
     if os.fspath(path).lower().endswith(".npz"):
         if not os.path.exists(path):
@@ -47,11 +89,25 @@ def read(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
 def write(path: str | os.PathLike[str], columns: dict[str, object]) -> list[str]:
     """Write columns to ``.csv``, ``.vtu`` (ParaView) or ``.npz`` by the extension, atomically.
 
-    ``columns`` maps names to 1-D arrays of equal length (integer and bool dtypes are written
-    as unsigned 32-bit counts, floats as float64 in shortest round-trip form, strings as text);
-    the ``matrix`` entry of a ``moments``/``classify`` result is left out (the ``m{i}{j}``
-    columns hold its entries). The points of a ``.vtu`` are the ``x, y[, z]`` columns, in the
-    length unit of the data. Returns the names of text columns left out of ``.vtu``/``.npz``
-    because they are not numbers.
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file; its extension chooses the format.
+    columns : mapping of str to array_like
+        1-D arrays of equal length: integer and bool dtypes are written as unsigned 32-bit
+        counts, floats as float64 in shortest round-trip form, strings as text. The
+        ``matrix`` entry of a ``moments``/``classify`` result is left out (the ``m{i}{j}``
+        columns hold its entries). The points of a ``.vtu`` are the ``x, y[, z]`` columns,
+        in the length unit of the data.
+
+    Returns
+    -------
+    list of str
+        The text columns left out of ``.vtu``/``.npz`` because they are not numbers.
+
+    Raises
+    ------
+    ValueError
+        Columns of different lengths, a negative integer, an unknown extension.
     """
     return _sphmoments.write(os.fspath(path), dict(columns))

@@ -8,9 +8,17 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+KERNELS: list[str]
+SURFACE_METHODS: list[str]
+ARRANGEMENTS: list[str]
+CLASSIFY_DEFAULTS: dict[str, float]
+VOLUME_NAMES: list[str]
+MASS_NAMES: list[str]
+DENSITY_NAMES: list[str]
 
 ArrayLike = npt.ArrayLike
 PathLike = Union[str, os.PathLike[str]]
+Table = Mapping[str, ArrayLike]
 Boundary = Union[
     Mapping[str, ArrayLike],
     tuple[ArrayLike, ArrayLike],
@@ -18,39 +26,49 @@ Boundary = Union[
 ]
 
 def moments(
-    positions: ArrayLike,
-    volumes: Union[float, ArrayLike],
-    h: Union[float, ArrayLike, None] = None,
+    positions: Union[ArrayLike, Table],
+    volumes: Union[float, ArrayLike, None] = None,
+    h: Union[float, ArrayLike, str, None] = None,
     *,
+    dim: int | None = None,
     kernel: str = "wendland-c2",
     cheap: bool = False,
     boundary: Boundary | None = None,
-    smoothing_length: Union[float, ArrayLike, None] = None,
+    boundary_where: str | None = None,
+    smoothing_length: Union[float, ArrayLike, str, None] = None,
     support_factor: float | None = None,
+    volume_from: str | None = None,
+    mass_from: str | None = None,
+    density_from: str | None = None,
     periodic: Union[str, Sequence[str], None] = None,
     domain: Sequence[tuple[float, float]] | None = None,
     force: bool = False,
     threads: int | None = None,
 ) -> dict[str, np.ndarray]: ...
 def classify(
-    positions: ArrayLike,
-    volumes: Union[float, ArrayLike],
-    h: Union[float, ArrayLike, None] = None,
+    positions: Union[ArrayLike, Table],
+    volumes: Union[float, ArrayLike, None] = None,
+    h: Union[float, ArrayLike, str, None] = None,
     *,
+    dim: int | None = None,
     kernel: str = "wendland-c2",
     boundary: Boundary | None = None,
-    smoothing_length: Union[float, ArrayLike, None] = None,
+    boundary_where: str | None = None,
+    smoothing_length: Union[float, ArrayLike, str, None] = None,
     support_factor: float | None = None,
+    volume_from: str | None = None,
+    mass_from: str | None = None,
+    density_from: str | None = None,
     periodic: Union[str, Sequence[str], None] = None,
     domain: Sequence[tuple[float, float]] | None = None,
     force: bool = False,
     threads: int | None = None,
     surface_method: str = "paper",
-    surface_drop: float | None = 0.2,
-    lambda_candidate: float | None = 0.8,
-    lambda_isolated: float | None = 0.2,
-    resolution_drop: float | None = 0.5,
-    coarsen_margin: float | None = 0.5,
+    surface_drop: float | None = None,
+    lambda_candidate: float | None = None,
+    lambda_isolated: float | None = None,
+    resolution_drop: float | None = None,
+    coarsen_margin: float | None = None,
 ) -> dict[str, np.ndarray]: ...
 def kernels(dim: int = 2) -> dict[str, Union[list[str], np.ndarray]]: ...
 def generate(

@@ -11,9 +11,22 @@ use sphmoments::kernel::KernelKind;
 
 /// The kernel table of `sphmoments kernels --dim dim`, at full precision.
 ///
-/// Returns a dict: `kernel` (list of names), `alpha` (normalisation α_d of
-/// W = α_d/h^d f(r/h), dimensionless), `mu2_hat` (μ̂₂ = (1/h²)∫r²W dV, dimensionless) and
-/// `c_k` (consistency constant c_K = d/μ̂₂ of the cheap matrix, dimensionless).
+/// Parameters
+/// ----------
+/// dim : {1, 2, 3}, default 2
+///     The spatial dimension of the normalisation.
+///
+/// Returns
+/// -------
+/// dict
+///     `kernel` (list of names, as `KERNELS`), `alpha` (normalisation α_d of
+///     W = α_d/h^d f(r/h), dimensionless), `mu2_hat` (μ̂₂ = (1/h²)∫r²W dV, dimensionless)
+///     and `c_k` (consistency constant c_K = d/μ̂₂ of the cheap matrix), float64 arrays.
+///
+/// Raises
+/// ------
+/// ValueError
+///     A dimension other than 1, 2 or 3.
 #[pyfunction]
 #[pyo3(signature = (dim=2))]
 pub fn kernels(py: Python<'_>, dim: usize) -> PyResult<Bound<'_, PyDict>> {
@@ -33,17 +46,46 @@ pub fn kernels(py: Python<'_>, dim: usize) -> PyResult<Bound<'_, PyDict>> {
 
 /// A seeded, deterministic particle arrangement, as `sphmoments generate` writes it.
 ///
-/// `arrangement`: cartesian, hexagonal (2D), fcc (3D), jittered, poisson. `dx` spacing and
-/// `extent` (dim values, particles fill [0, L) per axis) in length L. Returns a dict with
-/// `x, y[, z]` (L), `volume` (L^d), `spacing` (L) and `boundary_distance` (L, the signed
-/// distance to the free boundary).
+/// Parameters
+/// ----------
+/// arrangement : str
+///     cartesian, hexagonal (2D), fcc (3D), jittered, poisson (`ARRANGEMENTS`).
+/// dim : {2, 3}
+///     The spatial dimension.
+/// dx : float
+///     Spacing (length L; the lattice's nearest-neighbour distance).
+/// extent : sequence of float
+///     dim values (L): particles fill [0, L) per axis.
+/// seed : int, default 1
+///     Seed of every random step (same seed, same set).
+/// jitter : float, default 0.25
+///     Amplitude as a fraction of dx (jittered; 0 ≤ F < 1).
+/// min_dist : float, optional
+///     Minimum distance for poisson (L; default 0.8·dx).
+/// two_resolution : float, optional
+///     Spacing of the right half (L).
+/// free_surface : sequence of str, default ()
+///     Cuts as the command's strings: `plane:P:N`, `ball:C:R`, `hole:C:R`, `block:LO:HI`,
+///     `film:AXIS:LAYERS`, applied in order.
+/// perturb_region : sequence of float, optional
+///     [x0, y0[, z0], x1, y1[, z1]] (L), rearranged at random.
+/// remove_fraction : float, default 0.0
+///     Fraction deleted at random (0 ≤ F < 1).
+/// add_fraction : float, optional
+///     Fraction inserted at random (0 ≤ F < 1).
+/// add_min_dist : float, optional
+///     Minimum distance of inserted and rearranged particles (L; default 0.5·dx).
 ///
-/// Options (lengths in L): `seed` of every random step; `jitter` amplitude as a fraction of dx
-/// (jittered); `min_dist` for poisson (default 0.8·dx); `two_resolution` spacing of the right
-/// half; `free_surface` cuts as the command's strings (`plane:P:N`, `ball:C:R`, `hole:C:R`,
-/// `block:LO:HI`, `film:AXIS:LAYERS`); `perturb_region` [x0, y0[, z0], x1, y1[, z1]] rearranged
-/// at random; `remove_fraction`, `add_fraction` (0 ≤ F < 1); `add_min_dist` of inserted and
-/// rearranged particles (default 0.5·dx).
+/// Returns
+/// -------
+/// dict of numpy.ndarray
+///     `x, y[, z]` (L), `volume` (L^d), `spacing` (L) and `boundary_distance` (L, the
+///     signed distance to the free boundary).
+///
+/// Raises
+/// ------
+/// ValueError
+///     An unknown arrangement or a bad option, with the command's message.
 #[pyfunction]
 #[pyo3(signature = (arrangement, dim, dx, extent, *, seed=1, jitter=0.25, min_dist=None,
     two_resolution=None, free_surface=Vec::new(), perturb_region=None, remove_fraction=0.0,

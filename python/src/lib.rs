@@ -5,13 +5,19 @@
 //! equal the command line's bit for bit. Computations run with the GIL released, in a rayon pool
 //! of `threads` threads when given.
 
+mod assemble;
 mod convert;
 mod files;
 mod generate;
 mod moments;
+mod table;
 
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use sphmoments::criterion::SurfaceMethod;
+use sphmoments::generators::ArrangementName;
+use sphmoments::io::points;
+use sphmoments::kernel::KernelKind;
 
 /// A library error as the Python exception a user expects: `ValueError` for bad input,
 /// `FileNotFoundError`/`OSError` for files, `RuntimeError` for internal failures.
@@ -61,5 +67,21 @@ fn _sphmoments(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(files::read, m)?)?;
     m.add_function(wrap_pyfunction!(files::write, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // the library's names and defaults, for the stub's test and the ParaView plugin
+    m.add("CLASSIFY_DEFAULTS", moments::classify_defaults(m.py())?)?;
+    let methods = [
+        SurfaceMethod::Paper,
+        SurfaceMethod::Marrone,
+        SurfaceMethod::Both,
+    ];
+    m.add("SURFACE_METHODS", methods.map(SurfaceMethod::name).to_vec())?;
+    m.add("KERNELS", KernelKind::ALL.map(KernelKind::name).to_vec())?;
+    m.add(
+        "ARRANGEMENTS",
+        ArrangementName::ALL.map(ArrangementName::name).to_vec(),
+    )?;
+    m.add("VOLUME_NAMES", points::VOLUME_NAMES.to_vec())?;
+    m.add("MASS_NAMES", points::MASS_NAMES.to_vec())?;
+    m.add("DENSITY_NAMES", points::DENSITY_NAMES.to_vec())?;
     Ok(())
 }

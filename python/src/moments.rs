@@ -1,7 +1,8 @@
 //! `moments` and `classify`: the moments matrix diagnostics and the adaptivity criterion of a
 //! particle set given as arrays.
 
-use crate::convert::{self, BoundaryArg, PerParticle};
+use crate::assemble::{SetArgs, assemble};
+use crate::convert;
 use crate::{run_detached, to_py, value_error};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::PyUserWarning;
@@ -9,172 +10,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sphmoments::criterion::{ColumnValues, Params, SurfaceMethod};
 use sphmoments::io::Column;
-use sphmoments::kernel::KernelKind;
 use sphmoments::moments::{Diagnostics, MomentsInput};
-use sphmoments::neighbors::periodic::{self, PeriodicAxis};
 use sphmoments::neighbors::resolution::{self, Check};
-
-/// The arguments `moments` and `classify` share.
-struct SetArgs<'py, 'k> {
-    positions: Bound<'py, PyAny>,
-    volumes: Bound<'py, PyAny>,
-    h: Option<Bound<'py, PyAny>>,
-    kernel: &'k str,
-    boundary: Option<Bound<'py, PyAny>>,
-    smoothing_length: Option<Bound<'py, PyAny>>,
-    support_factor: Option<f64>,
-    periodic: Option<Bound<'py, PyAny>>,
-    domain: Option<Vec<(f64, f64)>>,
-}
-
-/// The support radius per particle (or one for all), from h or smoothing_length·support_factor,
-/// with the command line's rules and messages (flag names as argument names).
-fn support(
-    h: Option<&Bound<'_, PyAny>>,
-    smoothing_length: Option<&Bound<'_, PyAny>>,
-    support_factor: Option<f64>,
-    what: &str,
-) -> PyResult<PerParticle> {
-    let positive = |v: f64| v.is_finite() && v > 0.0;
-    match (h, smoothing_length, support_factor) {
-        (Some(_), Some(_), _) => Err(value_error(format!(
-            "{what}give h, or smoothing_length with support_factor, not both"
-        ))),
-        (Some(_), None, Some(_)) | (None, None, Some(_)) => Err(value_error(format!(
-            "{what}support_factor goes with smoothing_length"
-        ))),
-        (None, None, None) => Err(value_error(format!(
-            "{what}give h, or smoothing_length with support_factor"
-        ))),
-        (None, Some(_), None) => Err(value_error(format!(
-            "{what}smoothing_length needs support_factor"
-        ))),
-        (Some(h), None, None) => match PerParticle::from_py(h, "h")? {
-            PerParticle::Scalar(h) if !positive(h) => Err(value_error(format!(
-                "{what}h must be a positive length, got {h}"
-            ))),
-            p => Ok(p),
-        },
-        (None, Some(hs), Some(f)) => {
-            if !positive(f) {
-                return Err(value_error(format!(
-                    "{what}support_factor must be positive, got {f}"
-                )));
-            }
-            match PerParticle::from_py(hs, "smoothing_length")? {
-                PerParticle::Scalar(hs) if positive(hs) => Ok(PerParticle::Scalar(hs * f)),
-                PerParticle::Scalar(hs) => Err(value_error(format!(
-                    "{what}smoothing_length and support_factor must be positive, got {hs} and {f}"
-                ))),
-                PerParticle::Array(v) => {
-                    if let Some(i) = v.iter().position(|&v| !positive(v)) {
-                        return Err(value_error(format!(
-                            "{what}row {} of `smoothing_length` is not a positive smoothing \
-                             length: {}",
-                            i + 1,
-                            v[i]
-                        )));
-                    }
-                    Ok(PerParticle::Array(v.iter().map(|&v| f * v).collect()))
-                }
-            }
-        }
-    }
-}
-
-/// The periodic axes: `periodic` a string `"x,y"` or a sequence of axis names, `domain` one
-/// (min, max) pair per axis.
-fn periodic_axes<const D: usize>(
-    periodic: Option<&Bound<'_, PyAny>>,
-    domain: &[(f64, f64)],
-) -> PyResult<Vec<PeriodicAxis>> {
-    let names: Vec<String> = match periodic {
-        None => Vec::new(),
-        Some(p) => match p.extract::<String>() {
-            Ok(s) => s.split(',').map(str::to_string).collect(),
-            Err(_) => p.extract::<Vec<String>>().map_err(|_| {
-                value_error("periodic must be a string such as \"x,y\" or a list of axis names")
-            })?,
-        },
-    };
-    if names.len() != domain.len() {
-        return Err(value_error(format!(
-            "periodic names {} axes but {} domain (min, max) pairs were given (one per axis)",
-            names.len(),
-            domain.len()
-        )));
-    }
-    names
-        .iter()
-        .zip(domain)
-        .map(|(name, &(min, max))| {
-            let axis = periodic::axis_index::<D>(name)
-                .map_err(|e| value_error(format!("periodic: {e}")))?;
-            Ok(PeriodicAxis { axis, min, max })
-        })
-        .collect()
-}
-
-/// Assemble the library input: particles, boundary, periodic images.
-fn assemble<const D: usize>(
-    a: &SetArgs<'_, '_>,
-    flat: &[f64],
-    kind: KernelKind,
-) -> PyResult<MomentsInput<D>> {
-    let positions = convert::rows::<D>(flat);
-    let n = positions.len();
-    let volumes = convert::volumes(&a.volumes, n, "volumes")?;
-    let h = support(
-        a.h.as_ref(),
-        a.smoothing_length.as_ref(),
-        a.support_factor,
-        "",
-    )?;
-    let per_particle = matches!(h, PerParticle::Array(_));
-    let mut set = match h {
-        PerParticle::Scalar(h) => MomentsInput::new(positions, volumes, kind, h),
-        PerParticle::Array(h) => MomentsInput::with_support(positions, volumes, kind, h),
-    }
-    .map_err(to_py)?;
-    if let Some(b) = &a.boundary {
-        let b = BoundaryArg::from_py(b)?;
-        let (bflat, bdim) = convert::positions(&b.positions, "boundary positions")?;
-        if bdim != D {
-            return Err(value_error(format!(
-                "boundary positions are {bdim}D but the particles {D}D"
-            )));
-        }
-        let bpos = convert::rows::<D>(&bflat);
-        let m = bpos.len();
-        let bvol = convert::volumes(&b.volumes, m, "boundary volumes")?;
-        let bh = match (b.h.as_ref(), b.smoothing_length.as_ref()) {
-            (None, None) if per_particle => {
-                return Err(value_error(
-                    "the particles have a support radius each: the boundary needs \"h\" (or \
-                     \"smoothing_length\") too",
-                ));
-            }
-            (None, None) => None,
-            (h, hs) => {
-                let factor = if hs.is_some() { a.support_factor } else { None };
-                let bh = support(h, hs, factor, "boundary: ")?.expand(m, "boundary h")?;
-                if !per_particle {
-                    return Err(value_error(
-                        "the boundary has its own h but the particles one for all: give h per \
-                         particle",
-                    ));
-                }
-                Some(bh)
-            }
-        };
-        set.add_boundary(&bpos, &bvol, bh.as_deref())
-            .map_err(to_py)?;
-    }
-    let axes = periodic_axes::<D>(a.periodic.as_ref(), a.domain.as_deref().unwrap_or(&[]))?;
-    set.add_periodic_images(&axes)
-        .map_err(|e| value_error(format!("periodic: {e}")))?;
-    Ok(set)
-}
 
 /// Check the resolution and compute the diagnostics, the GIL released; the message of a check
 /// that did not stop the run comes back as a warning.
@@ -215,6 +52,7 @@ fn moments_dict<'py, const D: usize>(
     set: &MomentsInput<D>,
     diag: &Diagnostics,
     extra: Vec<(&'static str, Column)>,
+    carried: Vec<(String, Bound<'py, PyAny>)>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let mut table = diag.to_table(&set.positions);
     for (name, column) in extra {
@@ -224,13 +62,13 @@ fn moments_dict<'py, const D: usize>(
     let s = diag.side();
     let matrix = PyArray1::from_slice(py, &diag.m).reshape([diag.len(), s, s])?;
     dict.set_item("matrix", matrix)?;
+    // then the input's other columns (a computed column of the same name wins)
+    for (name, values) in carried {
+        if !dict.contains(&name)? {
+            dict.set_item(name, values)?;
+        }
+    }
     Ok(dict)
-}
-
-fn dim_of(a: &SetArgs<'_, '_>) -> PyResult<(Vec<f64>, usize, KernelKind)> {
-    let (flat, d) = convert::positions(&a.positions, "positions")?;
-    let kind = KernelKind::from_name(a.kernel).map_err(to_py)?;
-    Ok((flat, d, kind))
 }
 
 /// Per-particle moments matrix M_a and diagnostics, as `sphmoments moments`.
@@ -238,38 +76,102 @@ fn dim_of(a: &SetArgs<'_, '_>) -> PyResult<(Vec<f64>, usize, KernelKind)> {
 /// M_a = [[Σ V_b W_ab, −Σ V_b r_abᵀ W_ab], [Σ V_b ∇_a W_ab, −Σ V_b ∇_a W_ab ⊗ r_ab]] over the
 /// neighbours b with |r_ab| < h (b = a included), r_ab = r_a − r_b; ideal value: the identity.
 ///
-/// Parameters: `positions` (N, 2) or (N, 3) in a length unit L; `volumes` V = m/ρ in L^d, a
-/// scalar or (N,); `h` the kernel support radius in L (W = 0 for r ≥ h), a scalar or (N,)
-/// (pairs then use (h_a + h_b)/2), or else `smoothing_length` (L, scalar or (N,)) with
-/// `support_factor` F (dimensionless, h = F·h_s); `kernel` wendland-c2, wendland-c4,
-/// wendland-c6, poly6, cubic-spline, quintic-spline or gaussian; `cheap` also computes
-/// det_err_con of the cheap matrix (∇W ≈ −(c_K/h²) r W); `boundary` particles that complete
-/// the supports but are not output: a dict {"positions", "volumes"[, "h" or
-/// "smoothing_length"]} or a tuple (positions, volumes[, h]); `periodic` axes ("x,y" or
-/// ["x", "y"]) with `domain`, one (min, max) pair in L per axis; `force` runs even when h
-/// gives more than 10³ (2D) / 10⁴ (3D) neighbours; `threads` the size of a rayon pool for
-/// this call (None: the global pool). The GIL is released while computing.
+/// Parameters
+/// ----------
+/// positions : array_like or dict
+///     The particles: an (N, 2) or (N, 3) array of positions in a length unit L, or a table
+///     (a dict of 1-D columns, as `read` returns) whose `x, y[, z]` columns are the
+///     positions; a 2D table with a `z` column lies in the x-y plane (every z 0) or the x-z
+///     plane (every y 0), as the command line reads VTK points.
+/// volumes : float or array_like, optional
+///     V = m/ρ (L^d), one for all or (N,). Needed with an array of positions; with a table,
+///     None takes them from its columns: `volume_from`, or `mass_from` and `density_from`,
+///     or the recognised names (volume, vol, VolumetricMeasure; mass, m; density, rho, Rhop,
+///     dens; any case), as `sphmoments moments` does.
+/// h : float or array_like or str, optional
+///     Kernel support radius (L; W = 0 for r ≥ h): one for all, or (N,) (pairs then use
+///     h_ab = (h_a + h_b)/2), or with a table the name of a column. Give `h`, or
+///     `smoothing_length` with `support_factor`.
+/// dim : {2, 3}, optional
+///     Spatial dimension; None: the positions' columns (a table: 3 with a `z` column).
+/// kernel : str, default "wendland-c2"
+///     wendland-c2, wendland-c4, wendland-c6, poly6, cubic-spline, quintic-spline, gaussian
+///     (`kernels()["kernel"]`).
+/// cheap : bool, default False
+///     Also compute det_err_con of the cheap matrix (∇W ≈ −(c_K/h²) r W).
+/// boundary : dict or tuple, optional
+///     Boundary (wall) particles that complete the supports but are not output:
+///     {"positions", "volumes"[, "h" or "smoothing_length"]} or (positions, volumes[, h]).
+/// boundary_where : str, optional
+///     With a table: `NAME=V[,V...]` (e.g. "type=1" or "Type=0,1"); the rows whose column
+///     NAME holds one of the values are boundary particles (numbers compare as numbers),
+///     as `--boundary-where`. They come before `boundary`'s particles.
+/// smoothing_length : float or array_like or str, optional
+///     Smoothing length h_s (L) of a code whose support is F·h_s: one for all, (N,), or with
+///     a table a column's name (`--smoothing-length-from`); h = F·h_s.
+/// support_factor : float, optional
+///     F = support radius / smoothing length (dimensionless), with `smoothing_length`.
+/// volume_from : str, optional
+///     With a table: the column holding V (`--volume-from`).
+/// mass_from, density_from : str, optional
+///     With a table: the columns holding m and ρ, V = m/ρ (`--mass-from`, `--density-from`).
+/// periodic : str or sequence of str, optional
+///     Periodic axes, "x,y" or ["x", "y"], with `domain`.
+/// domain : sequence of (float, float), optional
+///     One (min, max) pair (L) per periodic axis; every particle must lie inside.
+/// force : bool, default False
+///     Run even when h gives more than 10³ (2D) / 10⁴ (3D) neighbours (h in the wrong unit).
+/// threads : int, optional
+///     Size of a rayon pool for this call (None: the global pool). The GIL is released
+///     while computing.
 ///
-/// Returns a dict of NumPy arrays named like the command's CSV columns: `id`, `x, y[, z]` (L),
-/// `n_h` (neighbours b ≠ a), `sum_r` (‖Σ r_ab‖, L), `det_err` (|det M − 1|), `lambda_min`
-/// (smallest eigenvalue of the lower-right d×d block), `m00 … m{d}{d}` (row-major entries of
-/// M, dimensionless), `det_err_con` with `cheap=True`, and `matrix`, the same M as an
-/// (N, d+1, d+1) array. Raises ValueError on bad input, with the command's message.
+/// Returns
+/// -------
+/// dict of numpy.ndarray
+///     Named like the command's CSV columns: `id`, `x, y[, z]` (L), `n_h` (neighbours
+///     b ≠ a), `sum_r` (‖Σ r_ab‖, L), `det_err` (|det M − 1|), `lambda_min` (smallest
+///     eigenvalue of the lower-right d×d block), `m00 … m{d}{d}` (row-major entries of M),
+///     `det_err_con` with `cheap=True`, `matrix` (the same M, (N, d+1, d+1)), then, for a
+///     table, its other columns (of the rows output) under their own names and dtypes.
+///
+/// Raises
+/// ------
+/// ValueError
+///     Bad input, with the command line's message.
+///
+/// Warns
+/// -----
+/// UserWarning
+///     When h gives fewer than 4 neighbours per particle.
+///
+/// Examples
+/// --------
+/// >>> import numpy as np, sphmoments
+/// >>> g = sphmoments.generate("cartesian", 2, 0.1, [1, 1])
+/// >>> r = sphmoments.moments(np.column_stack([g["x"], g["y"]]), g["volume"], 0.31)
+/// >>> r["matrix"].shape
+/// (100, 3, 3)
 #[pyfunction]
-#[pyo3(signature = (positions, volumes, h=None, *, kernel="wendland-c2", cheap=false,
-    boundary=None, smoothing_length=None, support_factor=None, periodic=None, domain=None,
-    force=false, threads=None))]
+#[pyo3(signature = (positions, volumes=None, h=None, *, dim=None, kernel="wendland-c2",
+    cheap=false, boundary=None, boundary_where=None, smoothing_length=None,
+    support_factor=None, volume_from=None, mass_from=None, density_from=None, periodic=None,
+    domain=None, force=false, threads=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn moments<'py>(
     py: Python<'py>,
     positions: Bound<'py, PyAny>,
-    volumes: Bound<'py, PyAny>,
+    volumes: Option<Bound<'py, PyAny>>,
     h: Option<Bound<'py, PyAny>>,
+    dim: Option<usize>,
     kernel: &str,
     cheap: bool,
     boundary: Option<Bound<'py, PyAny>>,
+    boundary_where: Option<String>,
     smoothing_length: Option<Bound<'py, PyAny>>,
     support_factor: Option<f64>,
+    volume_from: Option<String>,
+    mass_from: Option<String>,
+    density_from: Option<String>,
     periodic: Option<Bound<'py, PyAny>>,
     domain: Option<Vec<(f64, f64)>>,
     force: bool,
@@ -279,64 +181,135 @@ pub fn moments<'py>(
         positions,
         volumes,
         h,
+        dim,
         kernel,
         boundary,
+        boundary_where,
         smoothing_length,
         support_factor,
+        volume_from,
+        mass_from,
+        density_from,
         periodic,
         domain,
     };
-    let (flat, d, kind) = dim_of(&a)?;
+    let given = a.given()?;
     fn run<'py, const D: usize>(
         py: Python<'py>,
         a: &SetArgs<'py, '_>,
-        flat: &[f64],
-        kind: KernelKind,
+        given: &crate::assemble::Given<'py>,
         cheap: bool,
         force: bool,
         threads: Option<usize>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let set = assemble::<D>(a, flat, kind)?;
+        let (set, carried) = assemble::<D>(a, given)?;
         let (diag, _) = diagnostics(py, &set, cheap, force, threads)?;
-        moments_dict(py, &set, &diag, Vec::new())
+        moments_dict(py, &set, &diag, Vec::new(), carried)
     }
-    match d {
-        2 => run::<2>(py, &a, &flat, kind, cheap, force, threads),
-        _ => run::<3>(py, &a, &flat, kind, cheap, force, threads),
+    match given.dim {
+        2 => run::<2>(py, &a, &given, cheap, force, threads),
+        _ => run::<3>(py, &a, &given, cheap, force, threads),
     }
 }
 
 /// The adaptivity criterion: per-particle flags and scores, as `sphmoments classify`.
 ///
-/// Takes the parameters of `moments` (without `cheap`) and the criterion's thresholds, all
-/// dimensionless, None meaning the default: `surface_method` "paper" (first-order diagonal
-/// against its set median), "marrone" (Marrone et al. 2010, λ_min and scan region) or "both";
-/// `surface_drop` (0.2: surface when min_i M[1+i][1+i] < (1 − drop)·median);
-/// `lambda_candidate` (0.8) and `lambda_isolated` (0.2), Marrone's λ_min thresholds;
-/// `resolution_drop` (0.5: low resolution when the truncation-corrected neighbour ratio is
-/// below 1 − drop); `coarsen_margin` (0.5, in [0, 1]). With h per particle the thresholds use
-/// the median h.
+/// Parameters
+/// ----------
+/// positions : array_like or dict
+///     The particles: an (N, 2) or (N, 3) array of positions in a length unit L, or a table
+///     (a dict of 1-D columns, as `read` returns) whose `x, y[, z]` columns are the
+///     positions; a 2D table with a `z` column lies in the x-y plane (every z 0) or the x-z
+///     plane (every y 0), as the command line reads VTK points.
+/// volumes : float or array_like, optional
+///     V = m/ρ (L^d), one for all or (N,). Needed with an array of positions; with a table,
+///     None takes them from its columns: `volume_from`, or `mass_from` and `density_from`,
+///     or the recognised names (volume, vol, VolumetricMeasure; mass, m; density, rho, Rhop,
+///     dens; any case), as `sphmoments moments` does.
+/// h : float or array_like or str, optional
+///     Kernel support radius (L; W = 0 for r ≥ h): one for all, or (N,) (pairs then use
+///     h_ab = (h_a + h_b)/2), or with a table the name of a column. Give `h`, or
+///     `smoothing_length` with `support_factor`.
+/// dim : {2, 3}, optional
+///     Spatial dimension; None: the positions' columns (a table: 3 with a `z` column).
+/// kernel : str, default "wendland-c2"
+///     wendland-c2, wendland-c4, wendland-c6, poly6, cubic-spline, quintic-spline, gaussian
+///     (`kernels()["kernel"]`).
+/// boundary : dict or tuple, optional
+///     Boundary (wall) particles that complete the supports but are not output:
+///     {"positions", "volumes"[, "h" or "smoothing_length"]} or (positions, volumes[, h]).
+/// boundary_where : str, optional
+///     With a table: `NAME=V[,V...]` (e.g. "type=1" or "Type=0,1"); the rows whose column
+///     NAME holds one of the values are boundary particles (numbers compare as numbers),
+///     as `--boundary-where`. They come before `boundary`'s particles.
+/// smoothing_length : float or array_like or str, optional
+///     Smoothing length h_s (L) of a code whose support is F·h_s: one for all, (N,), or with
+///     a table a column's name (`--smoothing-length-from`); h = F·h_s.
+/// support_factor : float, optional
+///     F = support radius / smoothing length (dimensionless), with `smoothing_length`.
+/// volume_from : str, optional
+///     With a table: the column holding V (`--volume-from`).
+/// mass_from, density_from : str, optional
+///     With a table: the columns holding m and ρ, V = m/ρ (`--mass-from`, `--density-from`).
+/// periodic : str or sequence of str, optional
+///     Periodic axes, "x,y" or ["x", "y"], with `domain`.
+/// domain : sequence of (float, float), optional
+///     One (min, max) pair (L) per periodic axis; every particle must lie inside.
+/// force : bool, default False
+///     Run even when h gives more than 10³ (2D) / 10⁴ (3D) neighbours (h in the wrong unit).
+/// threads : int, optional
+///     Size of a rayon pool for this call (None: the global pool). The GIL is released
+///     while computing.
+/// surface_method : {"paper", "marrone", "both"}, default "paper"
+///     Free-surface detector: the first-order diagonal against its set median, Marrone et
+///     al. 2010 (λ_min and scan region), or both (surface where both agree).
+/// surface_drop : float, optional
+///     Surface when min_i M[1+i][1+i] < (1 − drop)·median. None: the command's default
+///     (`CLASSIFY_DEFAULTS["surface_drop"]`, as every threshold below).
+/// lambda_candidate, lambda_isolated : float, optional
+///     Marrone's λ_min thresholds (candidate; surface without the scan test).
+/// resolution_drop : float, optional
+///     Low resolution when the truncation-corrected neighbour ratio is below 1 − drop.
+/// coarsen_margin : float, optional
+///     In [0, 1]: coarsen only particles whose diagnostics stay below this fraction of the
+///     distance from the bulk median to their flag's threshold.
 ///
-/// Returns the moments columns, then the flags `free_surface, low_resolution, nonuniform,
-/// refine, coarsen` (uint32 0/1), the scores `surface_score, low_resolution_score,
-/// nonuniform_score` (dimensionless), with `surface_method="both"` also `free_surface_paper,
-/// free_surface_marrone, surface_score_paper, surface_score_marrone`, and `matrix`
-/// (N, d+1, d+1).
+/// All thresholds are dimensionless; with h per particle they use the median h.
+///
+/// Returns
+/// -------
+/// dict of numpy.ndarray
+///     The moments columns, then the flags `free_surface, low_resolution, nonuniform,
+///     refine, coarsen` (uint32 0/1), the scores `surface_score, low_resolution_score,
+///     nonuniform_score`, with `surface_method="both"` also `free_surface_paper,
+///     free_surface_marrone, surface_score_paper, surface_score_marrone`, `matrix`
+///     (N, d+1, d+1), then, for a table, its other columns.
+///
+/// Raises
+/// ------
+/// ValueError
+///     Bad input or thresholds, with the command line's message.
 #[pyfunction]
-#[pyo3(signature = (positions, volumes, h=None, *, kernel="wendland-c2",
-    boundary=None, smoothing_length=None, support_factor=None, periodic=None, domain=None,
+#[pyo3(signature = (positions, volumes=None, h=None, *, dim=None, kernel="wendland-c2",
+    boundary=None, boundary_where=None, smoothing_length=None, support_factor=None,
+    volume_from=None, mass_from=None, density_from=None, periodic=None, domain=None,
     force=false, threads=None, surface_method="paper", surface_drop=None,
     lambda_candidate=None, lambda_isolated=None, resolution_drop=None, coarsen_margin=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn classify<'py>(
     py: Python<'py>,
     positions: Bound<'py, PyAny>,
-    volumes: Bound<'py, PyAny>,
+    volumes: Option<Bound<'py, PyAny>>,
     h: Option<Bound<'py, PyAny>>,
+    dim: Option<usize>,
     kernel: &str,
     boundary: Option<Bound<'py, PyAny>>,
+    boundary_where: Option<String>,
     smoothing_length: Option<Bound<'py, PyAny>>,
     support_factor: Option<f64>,
+    volume_from: Option<String>,
+    mass_from: Option<String>,
+    density_from: Option<String>,
     periodic: Option<Bound<'py, PyAny>>,
     domain: Option<Vec<(f64, f64)>>,
     force: bool,
@@ -352,10 +325,15 @@ pub fn classify<'py>(
         positions,
         volumes,
         h,
+        dim,
         kernel,
         boundary,
+        boundary_where,
         smoothing_length,
         support_factor,
+        volume_from,
+        mass_from,
+        density_from,
         periodic,
         domain,
     };
@@ -370,17 +348,16 @@ pub fn classify<'py>(
         ..defaults
     };
     params.validate().map_err(to_py)?;
-    let (flat, d, kind) = dim_of(&a)?;
+    let given = a.given()?;
     fn run<'py, const D: usize>(
         py: Python<'py>,
         a: &SetArgs<'py, '_>,
-        flat: &[f64],
-        kind: KernelKind,
+        given: &crate::assemble::Given<'py>,
         params: &Params,
         force: bool,
         threads: Option<usize>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let set = assemble::<D>(a, flat, kind)?;
+        let (set, carried) = assemble::<D>(a, given)?;
         let (diag, _) = diagnostics(py, &set, false, force, threads)?;
         let c = run_detached(py, threads, || set.classify(&diag, params))?.map_err(to_py)?;
         let columns = c
@@ -394,10 +371,22 @@ pub fn classify<'py>(
                 (name, column)
             })
             .collect();
-        moments_dict(py, &set, &diag, columns)
+        moments_dict(py, &set, &diag, columns, carried)
     }
-    match d {
-        2 => run::<2>(py, &a, &flat, kind, &params, force, threads),
-        _ => run::<3>(py, &a, &flat, kind, &params, force, threads),
+    match given.dim {
+        2 => run::<2>(py, &a, &given, &params, force, threads),
+        _ => run::<3>(py, &a, &given, &params, force, threads),
     }
+}
+
+/// The criterion's default thresholds (`criterion::Params::default()`), by argument name.
+pub fn classify_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let d = Params::default();
+    let dict = PyDict::new(py);
+    dict.set_item("surface_drop", d.surface_drop)?;
+    dict.set_item("lambda_candidate", d.marrone_lambda_candidate)?;
+    dict.set_item("lambda_isolated", d.marrone_lambda_isolated)?;
+    dict.set_item("resolution_drop", d.resolution_drop)?;
+    dict.set_item("coarsen_margin", d.coarsen_margin)?;
+    Ok(dict)
 }
