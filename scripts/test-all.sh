@@ -17,8 +17,7 @@ need() {         # need NAME PACKAGE: record NAME as missing, provided by PACKAG
     [[ " ${apt[*]-} " == *" $2 "* ]] || apt+=("$2")
 }
 command -v pvpython > /dev/null || need pvpython paraview
-command -v pvbatch > /dev/null || need pvbatch paraview
-command -v xvfb-run > /dev/null || need xvfb-run xvfb
+command -v Xvfb > /dev/null || need Xvfb xvfb
 command -v mpirun > /dev/null || need mpirun openmpi-bin
 command -v mpicc > /dev/null || need "Open MPI headers (mpicc)" libopenmpi-dev
 has_libclang() {

@@ -10,7 +10,7 @@
 # link in the work directory), so a venv's own NumPy never shadows the one ParaView's Python
 # was built with. Default: $SPHMOMENTS_VENV, else target/python-venv (python/ci.sh's venv).
 #
-# Needs: pvpython, pvbatch (Debian: apt-get install -y paraview) and xvfb-run (xvfb); the
+# Needs: pvpython (Debian: apt-get install -y paraview) and Xvfb (xvfb); the
 # command line $SPHMOMENTS_BIN (default target/release/sphmoments, built with cargo when
 # missing). Work directory: $SPH_PARAVIEW_OUT (default target/paraview-test); the screenshots
 # are WORK/sph_classify_det_err.png and WORK/sph_classify_refine.png.
@@ -18,7 +18,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 start=$(date +%s)
 
-for tool in pvpython pvbatch xvfb-run; do
+for tool in pvpython Xvfb; do
     if ! command -v "$tool" > /dev/null; then
         echo "ci.sh: $tool not found (Debian: apt-get install -y paraview xvfb)" >&2
         exit 2
@@ -64,28 +64,43 @@ export SPHMOMENTS_BIN="$bin"
 snapshot="$work/run/snapshot_0002.vtu"
 
 QT_QPA_PLATFORM=offscreen pvpython python/tests_paraview/test_filters.py "$snapshot" "$work/cli"
-# pvbatch under Xvfb sometimes fails to open the display here ("bad X server connection",
-# also with a trivial script and a long-running Xvfb): try up to 5 times on that error only
-for attempt in 1 2 3 4 5; do
-    if xvfb-run -a -s "-screen 0 1600x1200x24" pvbatch python/tests_paraview/render.py \
-        "$snapshot" "$work/sph_classify_det_err.png" "$work/sph_classify_refine.png" \
-        > "$work/render.log" 2>&1; then
-        grep -v '^ *[0-9]* *0x' "$work/render.log" | grep -v '^$' || true
-        break
+# The screenshots: pvpython with offscreen render windows on an Xvfb server of its own, a
+# child of this script. `-noreset`: without it the server resets whenever its last client
+# disconnects, and a connection made during the reset is refused (EAGAIN or ECONNRESET); ParaView
+# opens and closes X connections while it probes OpenGL and creates views, so one of them
+# failed now and then ("bad X server connection"), the flakiness that xvfb-run (which passes no
+# -noreset) showed. Xvfb picks a free display and writes its number to the -displayfd pipe only
+# once it accepts connections, so nothing connects too early.
+xvfb_pid=""
+stop_xvfb() {
+    if [ -n "$xvfb_pid" ]; then
+        kill "$xvfb_pid" 2> /dev/null || true
+        wait "$xvfb_pid" 2> /dev/null || true
+        xvfb_pid=""
     fi
-    if ! grep -q "bad X server connection" "$work/render.log"; then
-        cat "$work/render.log" >&2
-        echo "ci.sh: rendering failed (attempt $attempt)" >&2
-        exit 1
-    fi
-    if [ "$attempt" = 5 ]; then
-        # the filters were tested above; only the display for the screenshots is missing
-        echo "ci.sh: WARNING: pvbatch could not open the Xvfb display in 5 attempts;" \
-            "no screenshots this time" >&2
-        break
-    fi
-    echo "ci.sh: pvbatch could not open the Xvfb display, retrying ($attempt)"
-done
+}
+trap stop_xvfb EXIT
+rm -f "$work/xvfb.fd"
+mkfifo "$work/xvfb.fd"
+Xvfb -displayfd 4 -noreset -nolisten tcp -screen 0 1600x1200x24 4> "$work/xvfb.fd" \
+    2> "$work/xvfb.log" &
+xvfb_pid=$!
+display=""
+read -r -t 30 display < "$work/xvfb.fd" || true
+if [ -z "$display" ]; then
+    cat "$work/xvfb.log" >&2
+    echo "ci.sh: Xvfb did not start" >&2
+    exit 1
+fi
+if ! DISPLAY=":$display" pvpython --force-offscreen-rendering python/tests_paraview/render.py \
+    "$snapshot" "$work/sph_classify_det_err.png" "$work/sph_classify_refine.png" \
+    > "$work/render.log" 2>&1; then
+    cat "$work/render.log" "$work/xvfb.log" >&2
+    echo "ci.sh: rendering failed" >&2
+    exit 1
+fi
+stop_xvfb
+grep -v '^ *[0-9]* *0x' "$work/render.log" | grep -v '^$' || true
 
 echo "python/tests_paraview/ci.sh: done in $(( $(date +%s) - start )) s;" \
     "screenshots $work/sph_classify_det_err.png, $work/sph_classify_refine.png"

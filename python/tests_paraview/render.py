@@ -1,6 +1,7 @@
-"""Screenshots of the SPH Classify filter's output (run with pvbatch under a display):
+"""Screenshots of the SPH Classify filter's output (offscreen render windows on an X display,
+e.g. the Xvfb that ci.sh starts):
 
-    xvfb-run -a pvbatch render.py SNAPSHOT.vtu DET_ERR.png REFINE.png
+    DISPLAY=:N pvpython --force-offscreen-rendering render.py SNAPSHOT.vtu DET_ERR.png REFINE.png
 
 DET_ERR.png: the particles coloured by det_err (log scale; walls, which get no diagnostics,
 in grey); REFINE.png: walls grey, fluid coloured by free_surface (0 blue, 1 orange), the

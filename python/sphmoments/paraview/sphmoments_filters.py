@@ -10,11 +10,13 @@ SPH Classify, the criterion's flags and scores of ``sphmoments classify`` (``fre
 same names as the command line's CSV columns. The computation is done by the ``sphmoments``
 Python package, which must be importable by ParaView's Python (see docs/paraview.md).
 
-The output has the input's points, cells and arrays. Rows that the Boundary Tag Array marks as
+The output has the input's points, cells and arrays (a multiblock input is first merged into one
+unstructured grid, keeping the point arrays every block has, as Merge Blocks does). Rows that the Boundary Tag Array marks as
 boundary particles complete the kernel supports of the others, like the particles of the
 Boundary input, and get NaN diagnostics and 0 flags (as the solver's snapshots do for walls).
 """
 
+import inspect
 from xml.sax.saxutils import escape, quoteattr
 
 import numpy as np
@@ -26,41 +28,45 @@ from paraview.util.vtkAlgorithm import (
     smproxy,
 )
 from vtkmodules.util import numpy_support
-from vtkmodules.vtkCommonDataModel import vtkDataObject, vtkPointSet
+from vtkmodules.vtkCommonDataModel import vtkDataObject, vtkPointSet, vtkUnstructuredGrid
+from vtkmodules.vtkFiltersCore import vtkAppendFilter
 from vtkmodules.vtkCommonExecutionModel import vtkAlgorithm
 
+
+
+def _package():
+    try:
+        import sphmoments
+    except ImportError as e:
+        raise ImportError(
+            "the SPH Moments / SPH Classify filters need the sphmoments Python package in "
+            "ParaView's Python (put its directory on PYTHONPATH; see docs/paraview.md): %s" % e
+        ) from e
+    return sphmoments
+
+
+sphmoments = _package()
+
 paraview_plugin_name = "sphmoments"
-paraview_plugin_version = "0.1"
+paraview_plugin_version = sphmoments.__version__
 
-KERNELS = (
-    "wendland-c2",
-    "wendland-c4",
-    "wendland-c6",
-    "poly6",
-    "cubic-spline",
-    "quintic-spline",
-    "gaussian",
+# The library's names and defaults, from the package (so they cannot drift from the command
+# line's): kernels, surface methods, the array names recognised as volume, mass and density,
+# and the criterion's thresholds.
+KERNELS = tuple(sphmoments.KERNELS)
+SURFACE_METHODS = tuple(sphmoments.SURFACE_METHODS)
+VOLUME_NAMES = tuple(sphmoments.VOLUME_NAMES)
+MASS_NAMES = tuple(sphmoments.MASS_NAMES)
+DENSITY_NAMES = tuple(sphmoments.DENSITY_NAMES)
+CLASSIFY_DEFAULTS = dict(sphmoments.CLASSIFY_DEFAULTS)
+# the panel's first choices: the package's defaults
+DEFAULT_KERNEL = KERNELS.index(inspect.signature(sphmoments.moments).parameters["kernel"].default)
+DEFAULT_SURFACE_METHOD = SURFACE_METHODS.index(
+    inspect.signature(sphmoments.classify).parameters["surface_method"].default
 )
-SURFACE_METHODS = ("paper", "marrone", "both")
-
-# Array names recognised (case-insensitively) when no array is chosen: the command line's
-# (src/io/points.rs).
-VOLUME_NAMES = ("volume", "vol", "volumetricmeasure")
-MASS_NAMES = ("mass", "m")
-DENSITY_NAMES = ("density", "rho", "rhop", "dens")
 
 AUTO = "(auto)"
 NONE = "None"
-
-# Defaults of the criterion's thresholds: those of `sphmoments classify` (criterion::Params).
-CLASSIFY_DEFAULTS = {
-    "surface_drop": 0.2,
-    "lambda_candidate": 0.8,
-    "lambda_isolated": 0.2,
-    "resolution_drop": 0.5,
-    "coarsen_margin": 0.5,
-}
-
 
 # ---------------------------------------------------------------------------------------------
 # Property declarations. ParaView orders a Python proxy's properties by method name, so the
@@ -172,7 +178,7 @@ def _shared_properties(p):
         _enum([(2, "2"), (3, "3")]),
     )
     p.integer(
-        "Kernel", "Kernel", "kernel", 0,
+        "Kernel", "Kernel", "kernel", DEFAULT_KERNEL,
         "Kernel shape (sphmoments kernels lists α_d and c_K of each).",
         _enum(list(enumerate(KERNELS))),
     )
@@ -268,7 +274,7 @@ def _classify_properties(cls):
     p = _Props()
     _shared_properties(p)
     p.integer(
-        "SurfaceMethod", "Surface Method", "surface_method", 0,
+        "SurfaceMethod", "Surface Method", "surface_method", DEFAULT_SURFACE_METHOD,
         "Free-surface detector: paper (diagonal of the first-order block against its median), "
         "marrone (Marrone et al. 2010, λ_min and scan region) or both (surface where both "
         "agree; both sets of columns are written).",
@@ -328,6 +334,32 @@ def _point_array(data, name, what):
             "%s: array `%s` has %d components, expected 1" % (what, name, arr.GetNumberOfComponents())
         )
     return numpy_support.vtk_to_numpy(arr).astype(np.float64)
+
+
+def _as_point_set(data, what):
+    """A point set as it is; the point-set blocks of a multiblock (or any composite data set)
+    appended into one unstructured grid, keeping the point arrays all blocks have."""
+    if data is None or data.IsA("vtkPointSet"):
+        return data
+    if not data.IsA("vtkCompositeDataSet"):
+        raise SPHFilterError("%s: a %s is not a point set" % (what, data.GetClassName()))
+    append = vtkAppendFilter()
+    append.MergePointsOff()
+    it = data.NewIterator()
+    it.InitTraversal()
+    blocks = 0
+    while not it.IsDoneWithTraversal():
+        leaf = it.GetCurrentDataObject()
+        if leaf is not None and leaf.IsA("vtkPointSet") and leaf.GetNumberOfPoints() > 0:
+            append.AddInputData(leaf)
+            blocks += 1
+        it.GoToNextItem()
+    if blocks == 0:
+        raise SPHFilterError("%s: the multiblock data set has no block with points" % what)
+    append.Update()
+    merged = vtkUnstructuredGrid()
+    merged.ShallowCopy(append.GetOutput())
+    return merged
 
 
 def _array_names(data):
@@ -466,7 +498,7 @@ class _SPHFilterBase(VTKPythonAlgorithmBase):
 
     _DEFAULTS = {
         "dimension": 2,
-        "kernel": 0,
+        "kernel": DEFAULT_KERNEL,
         "h": 0.0,
         "smoothing_length_array": NONE,
         "support_factor": 0.0,
@@ -491,7 +523,8 @@ class _SPHFilterBase(VTKPythonAlgorithmBase):
         self._options.update(self._EXTRA_DEFAULTS)
 
     def FillInputPortInformation(self, port, info):
-        info.Set(vtkAlgorithm.INPUT_REQUIRED_DATA_TYPE(), "vtkPointSet")
+        # a point set, or a multiblock of point sets (merged here, as Merge Blocks would)
+        info.Set(vtkAlgorithm.INPUT_REQUIRED_DATA_TYPE(), "vtkDataObject")
         if port == 1:
             info.Set(vtkAlgorithm.INPUT_IS_OPTIONAL(), 1)
         return 1
@@ -502,17 +535,18 @@ class _SPHFilterBase(VTKPythonAlgorithmBase):
             return 0
         out_info = outInfo.GetInformationObject(0)
         out = out_info.Get(vtkDataObject.DATA_OBJECT())
-        if out is None or out.GetClassName() != inp.GetClassName():
-            out = inp.NewInstance()
+        kind = inp.GetClassName() if inp.IsA("vtkPointSet") else "vtkUnstructuredGrid"
+        if out is None or out.GetClassName() != kind:
+            out = inp.NewInstance() if inp.IsA("vtkPointSet") else vtkUnstructuredGrid()
             out_info.Set(vtkDataObject.DATA_OBJECT(), out)
         return 1
 
     def RequestData(self, request, inInfo, outInfo):
-        inp = vtkPointSet.GetData(inInfo[0])
+        inp = _as_point_set(vtkDataObject.GetData(inInfo[0]), "Input")
         out = vtkPointSet.GetData(outInfo)
         boundary = None
         if inInfo[1].GetNumberOfInformationObjects() > 0:
-            boundary = vtkPointSet.GetData(inInfo[1])
+            boundary = _as_point_set(vtkDataObject.GetData(inInfo[1]), "Boundary")
         out.ShallowCopy(inp)
         columns, rows = self.compute(inp, boundary)
         n = inp.GetNumberOfPoints()
@@ -605,17 +639,6 @@ def _to_vtk(name, values, rows, n):
     return arr
 
 
-def _package():
-    try:
-        import sphmoments
-    except ImportError as e:
-        raise ImportError(
-            "the SPH Moments / SPH Classify filters need the sphmoments Python package in "
-            "ParaView's Python (put its directory on PYTHONPATH; see docs/paraview.md): %s" % e
-        ) from e
-    return sphmoments
-
-
 @smproxy.filter(name="SPHMomentsFilter", label="SPH Moments")
 @smhint.xml('<ShowInMenu category="sphmoments"/>')
 @smproperty.input(name="Boundary", port_index=1)
@@ -624,9 +647,9 @@ def _package():
     "Optional boundary (wall) particles: they complete the kernel supports of the input's "
     "particles and take part in M_a, but get no arrays of their own."
 )
-@smdomain.datatype(dataTypes=["vtkPointSet"], composite_data_supported=False)
+@smdomain.datatype(dataTypes=["vtkPointSet", "vtkCompositeDataSet"], composite_data_supported=True)
 @smproperty.input(name="Input", port_index=0)
-@smdomain.datatype(dataTypes=["vtkPointSet"], composite_data_supported=False)
+@smdomain.datatype(dataTypes=["vtkPointSet", "vtkCompositeDataSet"], composite_data_supported=True)
 @_moments_properties
 class SPHMomentsFilter(_SPHFilterBase):
     """Per-particle moments matrix and diagnostics (sphmoments moments)."""
@@ -635,7 +658,7 @@ class SPHMomentsFilter(_SPHFilterBase):
     _ACTIVE = "det_err"
 
     def call(self, positions, volumes, kw, o):
-        return _package().moments(positions, volumes, cheap=bool(o["cheap"]), **kw)
+        return sphmoments.moments(positions, volumes, cheap=bool(o["cheap"]), **kw)
 
 
 @smproxy.filter(name="SPHClassifyFilter", label="SPH Classify")
@@ -646,15 +669,15 @@ class SPHMomentsFilter(_SPHFilterBase):
     "Optional boundary (wall) particles: they complete the kernel supports of the input's "
     "particles and take part in M_a, but are not classified."
 )
-@smdomain.datatype(dataTypes=["vtkPointSet"], composite_data_supported=False)
+@smdomain.datatype(dataTypes=["vtkPointSet", "vtkCompositeDataSet"], composite_data_supported=True)
 @smproperty.input(name="Input", port_index=0)
-@smdomain.datatype(dataTypes=["vtkPointSet"], composite_data_supported=False)
+@smdomain.datatype(dataTypes=["vtkPointSet", "vtkCompositeDataSet"], composite_data_supported=True)
 @_classify_properties
 class SPHClassifyFilter(_SPHFilterBase):
     """Moments diagnostics plus the adaptivity criterion's flags (sphmoments classify)."""
 
     _EXTRA_DEFAULTS = {
-        "surface_method": 0,
+        "surface_method": DEFAULT_SURFACE_METHOD,
         "surface_drop": CLASSIFY_DEFAULTS["surface_drop"],
         "lambda_candidate": CLASSIFY_DEFAULTS["lambda_candidate"],
         "lambda_isolated": CLASSIFY_DEFAULTS["lambda_isolated"],
@@ -664,7 +687,7 @@ class SPHClassifyFilter(_SPHFilterBase):
     _ACTIVE = "refine"
 
     def call(self, positions, volumes, kw, o):
-        return _package().classify(
+        return sphmoments.classify(
             positions,
             volumes,
             surface_method=SURFACE_METHODS[o["surface_method"]],
