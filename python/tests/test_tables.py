@@ -107,3 +107,21 @@ def test_table_errors(tmp_path):
     a = sphmoments.moments({"x": t["x"], "y": t["y"]}, 2.5e-3, 0.15)
     b = sphmoments.moments(np.column_stack([t["x"], t["y"]]), 2.5e-3, 0.15)
     assert_columns_equal(a, b)
+
+
+def test_boundary_where_and_boundary_file_equal_cli(cli, tmp_path):
+    """Tagged rows and a second boundary set together, in the command line's order (tagged
+    rows first)."""
+    path, cols, dx = tank(tmp_path)
+    top = {"x": cols["x"][cols["y"] < 2 * dx], "y": cols["y"][cols["y"] < 2 * dx] + 0.65}
+    top["volume"] = np.full(len(top["x"]), dx * dx)
+    lid = tmp_path / "lid.csv"
+    sphmoments.write(lid, top)
+    out = tmp_path / "m.csv"
+    cli("moments", "-i", path, "--dim", 2, "--h", 3.1 * dx, "--boundary-where", "Type=1",
+        "--boundary", lid, "-o", out)
+    result = sphmoments.moments(
+        sphmoments.read(path), h=3.1 * dx, boundary_where="Type=1",
+        boundary=(np.column_stack([top["x"], top["y"]]), top["volume"]))
+    expected = read_csv(out)
+    assert_columns_equal(result, expected, [n for n in result if n not in ("matrix", "phase")])

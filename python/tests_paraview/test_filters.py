@@ -143,6 +143,35 @@ def polydata_from_vtu(path):
     return pd
 
 
+def multiblock_and_names(water, walls, h, common, exp_c, nf, n, carried):
+    """7. a multiblock input (a fluid block and a wall block) needs no Merge Blocks: the
+    blocks are appended in order, so the rows and the sums are those of the tag-array run;
+    8. the plugin's version and choices come from the package."""
+    from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet
+
+    SPHClassify = globals()["SPHClassify"]
+
+    mb = vtkMultiBlockDataSet()
+    mb.SetNumberOfBlocks(2)
+    mb.SetBlock(0, servermanager.Fetch(water))
+    mb.SetBlock(1, servermanager.Fetch(walls))
+    prod_mb = PVTrivialProducer()
+    prod_mb.GetClientSideObject().SetOutput(mb)
+    cmb = SPHClassify(Input=prod_mb, SupportRadius=h, **common)
+    got_mb, cls_mb = arrays(cmb)
+    check(cls_mb == "vtkUnstructuredGrid", "SPH Classify on a multiblock gives %s" % cls_mb)
+    compare("classify (multiblock)", got_mb, exp_c, np.arange(nf), n, carried=carried)
+
+    # 8. the plugin's version and choices come from the package
+    import sphmoments
+    import sphmoments_filters as sf
+
+    check(sf.paraview_plugin_version == sphmoments.__version__, "plugin version %r" % sf.paraview_plugin_version)
+    check(list(sf.KERNELS) == sphmoments.kernels()["kernel"], "the plugin's kernels are the package's")
+    check(sf.SPHClassifyFilter._EXTRA_DEFAULTS["surface_drop"] == sphmoments.CLASSIFY_DEFAULTS["surface_drop"],
+          "the plugin's Surface Drop default is the package's")
+
+
 def main():
     snapshot, work = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
     os.makedirs(work, exist_ok=True)
@@ -273,29 +302,8 @@ def main():
         check(not same(first, det), "time series: det_err changes between the time steps")
         print("time series: %d steps" % len(times))
 
-    # 7. a multiblock input (a fluid block and a wall block) needs no Merge Blocks: the blocks
-    # are appended in order, so the rows and the sums are those of the tag-array run
-    from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet
-
-    mb = vtkMultiBlockDataSet()
-    mb.SetNumberOfBlocks(2)
-    mb.SetBlock(0, servermanager.Fetch(water))
-    mb.SetBlock(1, servermanager.Fetch(walls))
-    prod_mb = PVTrivialProducer()
-    prod_mb.GetClientSideObject().SetOutput(mb)
-    cmb = SPHClassify(Input=prod_mb, SupportRadius=h, **common)
-    got_mb, cls_mb = arrays(cmb)
-    check(cls_mb == "vtkUnstructuredGrid", "SPH Classify on a multiblock gives %s" % cls_mb)
-    compare("classify (multiblock)", got_mb, exp_c, np.arange(nf), n, carried=carried)
-
-    # 8. the plugin's version and choices come from the package
-    import sphmoments
+    multiblock_and_names(water, walls, h, common, exp_c, nf, n, carried)
     import sphmoments_filters as sf
-
-    check(sf.paraview_plugin_version == sphmoments.__version__, "plugin version %r" % sf.paraview_plugin_version)
-    check(list(sf.KERNELS) == sphmoments.kernels()["kernel"], "the plugin's kernels are the package's")
-    check(sf.SPHClassifyFilter._EXTRA_DEFAULTS["surface_drop"] == sphmoments.CLASSIFY_DEFAULTS["surface_drop"],
-          "the plugin's Surface Drop default is the package's")
 
     # 9. errors name the property to change (the algorithm called directly)
     def error_of(**options):
