@@ -66,6 +66,7 @@ fn _sphmoments(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(generate::generate, m)?)?;
     m.add_function(wrap_pyfunction!(files::read, m)?)?;
     m.add_function(wrap_pyfunction!(files::write, m)?)?;
+    m.add_function(wrap_pyfunction!(table::table_particles, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     // the library's names and defaults, for the stub's test and the ParaView plugin
     m.add("CLASSIFY_DEFAULTS", moments::classify_defaults(m.py())?)?;

@@ -185,3 +185,44 @@ impl<'py> Columns<'py> {
         Ok(select.rows(&column))
     }
 }
+
+/// A volume per particle, as a NumPy array.
+type Volumes<'py> = Bound<'py, numpy::PyArray1<f64>>;
+
+/// Positions (N, dim) and volumes (None when the table has no volume columns) of a table, by
+/// the library's rules: the x-y or x-z plane in 2D, the named or recognised volume, mass and
+/// density columns. For the ParaView plugin, which reads its point arrays into a table.
+#[pyfunction]
+#[pyo3(signature = (table, dim, volume_from=None, mass_from=None, density_from=None))]
+pub fn table_particles<'py>(
+    table: &Bound<'py, PyAny>,
+    dim: usize,
+    volume_from: Option<String>,
+    mass_from: Option<String>,
+    density_from: Option<String>,
+) -> PyResult<(Bound<'py, PyAny>, Option<Volumes<'py>>)> {
+    let py = table.py();
+    let columns = Columns::from_py(table)?;
+    let source = VolumeSource {
+        volume: volume_from,
+        mass: mass_from,
+        density: density_from,
+    };
+    fn flat<const D: usize>(
+        columns: &Columns<'_>,
+        source: &VolumeSource,
+    ) -> PyResult<(Vec<f64>, Option<Vec<f64>>)> {
+        let (positions, volumes, _) = columns.particles::<D>(source)?;
+        Ok((positions.into_iter().flatten().collect(), volumes))
+    }
+    let (positions, volumes) = match dim {
+        2 => flat::<2>(&columns, &source)?,
+        3 => flat::<3>(&columns, &source)?,
+        d => return Err(value_error(format!("dim must be 2 or 3, got {d}"))),
+    };
+    let n = positions.len() / dim;
+    let positions = numpy::PyArray1::from_vec(py, positions)
+        .into_any()
+        .call_method1("reshape", ((n, dim),))?;
+    Ok((positions, volumes.map(|v| numpy::PyArray1::from_vec(py, v))))
+}

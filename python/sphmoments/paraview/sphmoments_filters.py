@@ -51,13 +51,10 @@ paraview_plugin_name = "sphmoments"
 paraview_plugin_version = sphmoments.__version__
 
 # The library's names and defaults, from the package (so they cannot drift from the command
-# line's): kernels, surface methods, the array names recognised as volume, mass and density,
-# and the criterion's thresholds.
+# line's): kernels, surface methods and the criterion's thresholds. Positions and volumes are
+# chosen by the package too (`_particles`).
 KERNELS = tuple(sphmoments.KERNELS)
 SURFACE_METHODS = tuple(sphmoments.SURFACE_METHODS)
-VOLUME_NAMES = tuple(sphmoments.VOLUME_NAMES)
-MASS_NAMES = tuple(sphmoments.MASS_NAMES)
-DENSITY_NAMES = tuple(sphmoments.DENSITY_NAMES)
 CLASSIFY_DEFAULTS = dict(sphmoments.CLASSIFY_DEFAULTS)
 # the panel's first choices: the package's defaults
 DEFAULT_KERNEL = KERNELS.index(inspect.signature(sphmoments.moments).parameters["kernel"].default)
@@ -367,73 +364,47 @@ def _array_names(data):
     return [pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays())]
 
 
-def _recognised(data, names):
-    for n in _array_names(data):
-        if n is not None and n.lower() in names:
-            return n
-    return None
-
-
-def _positive(values, name, what):
-    bad = np.flatnonzero(~(np.isfinite(values) & (values > 0)))
-    if bad.size:
-        raise SPHFilterError(
-            "%s: array `%s` must be positive and finite, point %d has %r"
-            % (what, name, bad[0], values[bad[0]])
-        )
-    return values
-
-
-def _volumes(data, o, what):
-    """V = m/ρ per point, chosen as the command line does (src/io/points.rs)."""
-    n = data.GetNumberOfPoints()
-    vname = None if o["volume_array"] in (AUTO, "") else o["volume_array"]
-    mname = None if o["mass_array"] in (AUTO, "") else o["mass_array"]
-    dname = None if o["density_array"] in (AUTO, "") else o["density_array"]
-    explicit_md = mname is not None or dname is not None
-    if vname is not None or not explicit_md:
-        v = vname if vname is not None else _recognised(data, VOLUME_NAMES)
-        if v is not None:
-            return _positive(_point_array(data, v, what), v, what)
-    m = mname if mname is not None else _recognised(data, MASS_NAMES)
-    d = dname if dname is not None else _recognised(data, DENSITY_NAMES)
-    if m is not None and d is not None:
-        mv = _positive(_point_array(data, m, what), m, what)
-        dv = _positive(_point_array(data, d, what), d, what)
-        return mv / dv
-    if explicit_md:
-        raise SPHFilterError(
-            "%s: no %s array found (arrays: %s); choose it as %s"
-            % (
-                what,
-                "mass" if m is None else "density",
-                ", ".join(_array_names(data)) or "none",
-                "Mass Array" if m is None else "Density Array",
-            )
-        )
-    if o["volume"] > 0 and np.isfinite(o["volume"]):
-        return np.full(n, o["volume"])
-    raise SPHFilterError(
-        "%s: no volume (or mass and density) array; set Volume, or choose Volume Array or "
-        "Mass Array and Density Array" % what
-    )
-
-
-def _points(data, dim, what):
-    """Positions (n, dim): 2D uses x, y when every z is 0, else x, z when every y is 0."""
-    n = data.GetNumberOfPoints()
-    if n == 0:
-        return np.zeros((0, dim))
+def _table(data):
+    """The points as columns x, y, z and every one-component numeric point array (but those
+    named x, y or z), as float64: a table for the package."""
     p = numpy_support.vtk_to_numpy(data.GetPoints().GetData()).astype(np.float64)
-    if dim == 3:
-        return np.ascontiguousarray(p)
-    if np.all(p[:, 2] == 0):
-        return np.ascontiguousarray(p[:, :2])
-    if np.all(p[:, 1] == 0):
-        return np.ascontiguousarray(p[:, [0, 2]])
-    raise SPHFilterError(
-        "%s: the points are not in the x-y or x-z plane, but Dimension is 2 (use 3)" % what
-    )
+    table = {"x": p[:, 0], "y": p[:, 1], "z": p[:, 2]}
+    pd = data.GetPointData()
+    for i in range(pd.GetNumberOfArrays()):
+        a = pd.GetArray(i)  # None for arrays that are not numeric
+        if a is None or a.GetNumberOfComponents() != 1 or a.GetName() in (None, "x", "y", "z"):
+            continue
+        table[a.GetName()] = numpy_support.vtk_to_numpy(a).astype(np.float64)
+    return table
+
+
+def _particles(data, o, dim, what):
+    """Positions (n, dim) and volumes V = m/ρ, chosen by the package as the command line
+    chooses them (2D: the x-y plane when every z is 0, else x-z when every y is 0; the Volume,
+    Mass and Density Arrays, or the recognised names), else the Volume property."""
+    if data.GetNumberOfPoints() == 0:
+        return np.zeros((0, dim)), np.zeros(0)
+
+    def chosen(key):
+        return None if o[key] in (AUTO, "") else o[key]
+
+    try:
+        pos, vol = sphmoments._sphmoments.table_particles(
+            _table(data), dim, chosen("volume_array"), chosen("mass_array"),
+            chosen("density_array"),
+        )
+    except ValueError as e:
+        raise SPHFilterError(
+            "%s: %s (see Dimension, Volume Array, Mass Array, Density Array)" % (what, e)
+        ) from None
+    if vol is None:
+        if not (o["volume"] > 0 and np.isfinite(o["volume"])):
+            raise SPHFilterError(
+                "%s: no volume (or mass and density) array; set Volume, or choose Volume Array "
+                "or Mass Array and Density Array" % what
+            )
+        vol = np.full(len(pos), o["volume"])
+    return np.ascontiguousarray(pos), vol
 
 
 def _smoothing_lengths(data, o, what):
@@ -564,8 +535,7 @@ class _SPHFilterBase(VTKPythonAlgorithmBase):
         if dim not in (2, 3):
             raise SPHFilterError("Dimension must be 2 or 3, got %r" % dim)
         n = inp.GetNumberOfPoints()
-        pos = _points(inp, dim, "Input")
-        vol = _volumes(inp, o, "Input") if n else np.zeros(0)
+        pos, vol = _particles(inp, o, dim, "Input")
         hs = _smoothing_lengths(inp, o, "Input") if n else None
         tag = _tag_rows(inp, o)
         rows = np.arange(n) if tag is None else np.flatnonzero(~tag)
@@ -573,8 +543,9 @@ class _SPHFilterBase(VTKPythonAlgorithmBase):
         bvol = [] if tag is None else [vol[tag]]
         bhs = [] if tag is None or hs is None else [hs[tag]]
         if boundary is not None and boundary.GetNumberOfPoints() > 0:
-            bpos.append(_points(boundary, dim, "Boundary"))
-            bvol.append(_volumes(boundary, o, "Boundary"))
+            p, v = _particles(boundary, o, dim, "Boundary")
+            bpos.append(p)
+            bvol.append(v)
             if hs is not None:
                 bhs.append(_smoothing_lengths(boundary, o, "Boundary"))
         if hs is None and not (np.isfinite(o["h"]) and o["h"] > 0):
