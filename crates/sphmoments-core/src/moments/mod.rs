@@ -36,9 +36,11 @@
 //! assert_eq!(d.n_h[c], 24); // lattice points with i² + j² < 9
 //! ```
 
+pub mod boundary_where;
 pub mod input;
 mod pair_kernel;
 mod search;
+pub mod support;
 mod table;
 mod variable;
 
