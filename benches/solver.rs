@@ -29,7 +29,7 @@ fn warmed(text: &str, resolution: f64) -> (Case, sphmoments::solver::Solver<2>) 
 
 fn copy(s: &Solver<2>) -> Solver<2> {
     Solver::from_state(
-        s.params,
+        s.params.clone(),
         s.particles.clone(),
         s.acceleration().to_vec(),
         s.time,

@@ -20,7 +20,7 @@ fn dam_break_3d_collapses() {
     let prm = setup::params::<3>(&case);
     let geometry = setup::geometry::<3>(&case);
     let particles = setup::build(&geometry, &prm.eos, case.file.fluid.gravity).unwrap();
-    let mut s = Solver::new(prm, particles).unwrap();
+    let mut s = Solver::new(prm.clone(), particles).unwrap();
     let dx = prm.spacing;
     let (rho0, g, hh) = (1000.0, 9.81, 0.6);
     // Bottom-wall pressure under the column, first wall layer, from the Adami extrapolation.

@@ -42,8 +42,10 @@
 //! ```
 
 mod adaptivity;
+mod obstacle;
 
 pub use adaptivity::{AdaptivitySpec, StencilPattern, Trigger};
+pub use obstacle::ObstacleSpec;
 
 use crate::error::Error;
 use crate::kernel::KernelKind;
@@ -126,6 +128,9 @@ pub struct CaseFile {
     /// Pressure probes.
     #[serde(default)]
     pub probe: Vec<ProbeSpec>,
+    /// Solid boxes inside the tank ([`ObstacleSpec`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub obstacle: Vec<ObstacleSpec>,
     /// Variable resolution (splitting, merging, shifting); absent for uniform runs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub adaptivity: Option<AdaptivitySpec>,
@@ -343,6 +348,7 @@ impl Case {
             a.validate(f.dimension)?;
         }
         validate_probes(&f.probe, f.dimension)?;
+        obstacle::validate(&f.obstacle, &f.geometry, f.dimension, self.spacing())?;
         if let Some(e) = f.experiment
             && f.scaling.time_factor != e.time_factor()
         {

@@ -23,18 +23,24 @@ pub struct LostParticle<const D: usize> {
 
 impl<const D: usize> Solver<D> {
     /// Remove the fluid particles that have left the tank (beyond its walls' outer faces or
-    /// below the floor) or lie inside a wall ([`super::tank::TankWalls::is_in_wall`]: among the wall
-    /// particles), with their accelerations, and return them (in id
+    /// below the floor) or lie inside a wall or an obstacle
+    /// ([`super::tank::TankWalls::is_in_wall`], [`super::tank::TankWalls::is_in_obstacle`]:
+    /// among the wall particles), with their accelerations, and return them (in id
     /// order). Nothing is removed without [`super::Params::tank`]. After a removal the cell order and
     /// the pairs are rebuilt ([`Solver::refresh`]).
     pub fn exclude_lost(&mut self) -> Result<Vec<LostParticle<D>>, Error> {
-        let Some(tank) = self.params.tank else {
+        let Some(tank) = &self.params.tank else {
             return Ok(Vec::new());
         };
         let p = &self.particles;
         let lost = |a: usize| {
             let x = &p.position[a];
-            !p.is_wall[a] && !tank.is_inside_tank(x) && (tank.is_outside(x) || tank.is_in_wall(x))
+            !p.is_wall[a]
+                && if tank.is_inside_tank(x) {
+                    tank.is_in_obstacle(x)
+                } else {
+                    tank.is_outside(x) || tank.is_in_wall(x)
+                }
         };
         if !(0..p.len()).any(lost) {
             return Ok(Vec::new());

@@ -381,7 +381,7 @@ impl<const D: usize> Solver<D> {
     /// packing the momentum loop's records of all particles in the same pass; then the walls'
     /// p_w and ρ_w into the particle arrays.
     fn wall_states(&mut self) {
-        let prm = self.params;
+        let prm = &self.params;
         let p = &self.particles;
         let walls = WallStage {
             particles: p,
@@ -404,7 +404,7 @@ impl<const D: usize> Solver<D> {
     /// dv/dt and the density gradient of every fluid particle, forming the step's compact pairs
     /// from the Verlet candidates in the same loop.
     fn momentum(&mut self) {
-        let prm = self.params;
+        let prm = &self.params;
         let acc = Acceleration {
             particles: &self.particles,
             neighbors: &self.momentum_neighbors,
@@ -414,7 +414,7 @@ impl<const D: usize> Solver<D> {
             base_support: prm.support_radius,
             mixed: self.is_mixed(),
             wall: prm.wall,
-            tank: prm.tank,
+            tank: prm.tank.as_ref(),
             sound_speed: prm.eos.speed_of_sound,
         };
         acc.run(

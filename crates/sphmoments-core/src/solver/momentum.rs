@@ -128,7 +128,7 @@ pub(crate) struct Acceleration<'a, const D: usize> {
     pub wall: WallCondition,
     /// The tank, whose nearest inner face gives a fluid particle the wall normal of the wall's
     /// acoustic dissipation; `None`: no dissipation.
-    pub tank: Option<super::tank::TankWalls<D>>,
+    pub tank: Option<&'a super::tank::TankWalls<D>>,
     /// Speed of sound c₀ (m/s), for the wall's acoustic dissipation.
     pub sound_speed: f64,
 }

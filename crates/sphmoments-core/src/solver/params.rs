@@ -7,7 +7,7 @@ use super::{tank, time_step};
 use crate::kernel::KernelKind;
 
 /// Physical and numerical parameters of a run.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Params<const D: usize> {
     /// Equation of state (rest density kg/m^D, speed of sound m/s).
     pub eos: Tait,

@@ -220,7 +220,7 @@ fn check_momentum(mixed: bool, seed: u64) {
         }
     }
     let prm = params(dx);
-    let s = Solver::new(prm, p).unwrap();
+    let s = Solver::new(prm.clone(), p).unwrap();
     assert_eq!(s.is_mixed(), mixed);
     let (p, acc) = (&s.particles, s.acceleration());
     let (mut total, mut scale) = ([0.0; 2], 0.0);
@@ -292,6 +292,7 @@ fn tank(wall: WallCondition) -> Solver<2> {
         spacing: dx,
         wall_layers: 3,
         support_radius: 3.0 * dx,
+        obstacles: Vec::new(),
     };
     let prm = Params { wall, ..params(dx) };
     let particles = setup::build(&geometry, &prm.eos, G).unwrap();
@@ -492,7 +493,7 @@ fn time_step_limits_and_which_binds() {
     let (dx, mut rng) = (0.01, Pcg64::seed_from_u64(7));
     let h = |x: [f64; 2]| if x[0] > 0.04 { 2.0 * dx } else { 3.0 * dx };
     let s = Solver::new(params(dx), block((8, 8), dx, 0.0, |_| RHO0, h, &mut rng)).unwrap();
-    let (p, prm) = (&s.particles, s.params);
+    let (p, prm) = (&s.particles, s.params.clone());
     let (vm, am) = time_step::maxima(&p.velocity, s.acceleration(), &p.is_wall);
     let want = limits(dx, prm.eos.speed_of_sound, prm.alpha, prm.cfl).dt(vm, am);
     assert_eq!(s.stable_dt(), want);

@@ -10,11 +10,12 @@
 use super::Params;
 use super::eos::Tait;
 use super::particles::Particles;
+use super::tank::Obstacle;
 use crate::case::Case;
 use crate::error::Error;
 
 /// Tank and column geometry (lengths in m).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Geometry<const D: usize> {
     /// Inner tank size (m), before rounding to multiples of the spacing.
     pub tank: [f64; D],
@@ -28,6 +29,8 @@ pub struct Geometry<const D: usize> {
     pub wall_layers: usize,
     /// Kernel support radius h (m) of every particle at the start.
     pub support_radius: f64,
+    /// Solid boxes inside the tank, filled with wall particles.
+    pub obstacles: Vec<Obstacle<D>>,
 }
 
 impl<const D: usize> Geometry<D> {
@@ -43,6 +46,7 @@ impl<const D: usize> Geometry<D> {
             size: self.tank_size(),
             thickness: self.wall_layers as f64 * self.spacing,
             spacing: self.spacing,
+            obstacles: self.obstacles.clone(),
         }
     }
 
@@ -129,7 +133,36 @@ pub fn build<const D: usize>(
             );
         }
     });
+    for o in &geometry.obstacles {
+        obstacle_particles(
+            o,
+            dx,
+            eos.rest_density,
+            geometry.support_radius,
+            &mut particles,
+        );
+    }
     Ok(particles)
+}
+
+/// Fill the box `o` with wall particles at the centres of a lattice whose cells tile the box
+/// exactly: n_k = max(1, round(L_k/dx)) cells of L_k/n_k on each axis (within a factor
+/// 1 ± 1/(2 n_k) of dx), so the box's faces are the wall surfaces where its corners say.
+fn obstacle_particles<const D: usize>(
+    o: &Obstacle<D>,
+    dx: f64,
+    rho0: f64,
+    support_radius: f64,
+    particles: &mut Particles<D>,
+) {
+    let cells: [i64; D] =
+        std::array::from_fn(|k| ((o.max[k] - o.min[k]) / dx).round().max(1.0) as i64);
+    let side: [f64; D] = std::array::from_fn(|k| (o.max[k] - o.min[k]) / cells[k] as f64);
+    let vol: f64 = side.iter().product();
+    for_each_index([0; D], cells, |i| {
+        let x: [f64; D] = std::array::from_fn(|k| o.min[k] + (i[k] as f64 + 0.5) * side[k]);
+        particles.push(x, rho0, rho0 * vol, support_radius, true);
+    });
 }
 
 /// The solver of a case at t = 0: its parameters, the tank and column particles, the initial
@@ -175,6 +208,15 @@ pub fn geometry<const D: usize>(case: &Case) -> Geometry<D> {
         spacing: case.spacing(),
         wall_layers: case.file.discretization.support_over_spacing.ceil() as usize,
         support_radius: case.file.discretization.support_over_spacing * case.spacing(),
+        obstacles: case
+            .file
+            .obstacle
+            .iter()
+            .map(|o| Obstacle {
+                min: arr(&o.min),
+                max: arr(&o.max),
+            })
+            .collect(),
     }
 }
 

@@ -9,8 +9,8 @@
 //! the normal of the wall face a fluid particle approaches) and by the exclusion of lost
 //! particles ([`super::Solver::exclude_lost`]).
 
-/// The tank's inner size and wall thickness (m).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The tank's inner size and wall thickness (m), and the solid boxes inside it.
+#[derive(Clone, Debug, PartialEq)]
 pub struct TankWalls<const D: usize> {
     /// Inner tank size [L_0, …, L_{D−1}] (m), rounded to whole cells.
     pub size: [f64; D],
@@ -18,12 +18,70 @@ pub struct TankWalls<const D: usize> {
     pub thickness: f64,
     /// Particle spacing dx (m) of the walls.
     pub spacing: f64,
+    /// Solid boxes (obstacles) inside the tank, filled with wall particles.
+    pub obstacles: Vec<Obstacle<D>>,
+}
+
+/// A solid box inside the tank (m): its faces are wall surfaces; a box standing on the floor
+/// (`min` on the last axis at 0 or below) has no exposed bottom face.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Obstacle<const D: usize> {
+    /// Lower corner (m).
+    pub min: [f64; D],
+    /// Upper corner (m).
+    pub max: [f64; D],
+}
+
+impl<const D: usize> Obstacle<D> {
+    /// Distance (m) from `x` to the box when `x` is outside it (0 on or inside it), and the
+    /// outward unit normal of the face nearest to `x`: for a point outside, the face it lies
+    /// farthest beyond; for a point inside, the face of least depth.
+    pub fn distance_and_normal(&self, x: &[f64; D]) -> (f64, [f64; D]) {
+        let mut outside2 = 0.0;
+        let (mut beyond, mut axis, mut sign) = (f64::NEG_INFINITY, 0, 1.0);
+        for k in 0..D {
+            let below = self.min[k] - x[k];
+            let above = x[k] - self.max[k];
+            let (d, s) = if above >= below {
+                (above, 1.0)
+            } else {
+                (below, -1.0)
+            };
+            if d > 0.0 {
+                outside2 += d * d;
+            }
+            // the floor face of a box on the floor is not a surface
+            let exposed = !(k == D - 1 && s < 0.0 && self.min[k] <= 0.0);
+            if exposed && d > beyond {
+                (beyond, axis, sign) = (d, k, s);
+            }
+        }
+        let mut n = [0.0; D];
+        n[axis] = sign;
+        (outside2.sqrt(), n)
+    }
+
+    /// Depth (m) of `x` inside the box below its nearest exposed face; ≤ 0 outside.
+    pub fn depth(&self, x: &[f64; D]) -> f64 {
+        let mut depth = f64::INFINITY;
+        for k in 0..D {
+            if x[k] <= self.min[k] || x[k] >= self.max[k] {
+                return 0.0;
+            }
+            if !(k == D - 1 && self.min[k] <= 0.0) {
+                depth = depth.min(x[k] - self.min[k]);
+            }
+            depth = depth.min(self.max[k] - x[k]);
+        }
+        depth
+    }
 }
 
 impl<const D: usize> TankWalls<D> {
-    /// Unit normal into the tank of the inner wall face nearest to `x` (m): +e_k for the face
+    /// Unit normal into the fluid of the wall face nearest to `x` (m): +e_k for the face
     /// x_k = 0, −e_k for x_k = L_k (side walls), +e_{D−1} for the floor; on a tie the floor,
-    /// then the lower axis and the lower face.
+    /// then the lower axis and the lower face; an obstacle's face (outward from the box) when
+    /// the box is strictly nearer ([`Obstacle::distance_and_normal`]).
     pub fn nearest_face_normal(&self, x: &[f64; D]) -> [f64; D] {
         let v = D - 1;
         let mut best = (x[v].abs(), v, 1.0);
@@ -36,7 +94,22 @@ impl<const D: usize> TankWalls<D> {
         }
         let mut n = [0.0; D];
         n[best.1] = best.2;
+        for o in &self.obstacles {
+            let (d, normal) = o.distance_and_normal(x);
+            if d < best.0 {
+                best.0 = d;
+                n = normal;
+            }
+        }
         n
+    }
+
+    /// True when `x` (m) lies inside an obstacle deeper than half a spacing below its surface
+    /// (among its wall particles).
+    pub fn is_in_obstacle(&self, x: &[f64; D]) -> bool {
+        self.obstacles
+            .iter()
+            .any(|o| o.depth(x) > 0.5 * self.spacing)
     }
 
     /// True when `x` (m) lies inside the tank, above the floor and between the side walls'
@@ -84,6 +157,7 @@ mod tests {
             size: [2.0, 1.0],
             thickness: 0.3,
             spacing: 0.1,
+            obstacles: Vec::new(),
         }
     }
 
@@ -108,6 +182,7 @@ mod tests {
             size: [2.0, 1.0, 1.0],
             thickness: 0.3,
             spacing: 0.1,
+            obstacles: Vec::new(),
         };
         assert_eq!(t3.nearest_face_normal(&[1.0, 0.95, 0.5]), [0.0, -1.0, 0.0]);
         assert_eq!(t3.nearest_face_normal(&[1.0, 0.05, 0.5]), [0.0, 1.0, 0.0]);
