@@ -31,6 +31,13 @@ fn shipped_cases_parse() {
 fn bad_cases_are_rejected_with_the_expected_message() {
     let bad = files("tests/cases_bad");
     assert!(bad.len() >= 8);
+    for gauge in [
+        "gauge_outside",
+        "gauge_wrong_length",
+        "gauge_duplicate_name",
+    ] {
+        assert!(bad.iter().any(|p| p.ends_with(format!("{gauge}.toml"))));
+    }
     for path in bad {
         let text = std::fs::read_to_string(&path).unwrap();
         let expected = text

@@ -9,7 +9,10 @@
 //!   (x < dx);
 //! * pressure at a point x: Shepard interpolation over fluid particles,
 //!   p(x) = Σ_b p_b V_b W(x − x_b) / Σ_b V_b W(x − x_b) (0 when no fluid particle is within h),
-//!   as the probes of pysph's `db_2d_buchner.py` (the wall half of the support is left out).
+//!   as the probes of pysph's `db_2d_buchner.py` (the wall half of the support is left out);
+//! * water height at a gauge (`[[gauge]]`, column `h_NAME`): the highest z on the vertical line
+//!   where the kernel-interpolated fluid fraction reaches ½ ([`super::gauge::water_height`]);
+//!   the columns exist only in cases with gauges.
 
 use super::Solver;
 use super::particles::Particles;
@@ -96,10 +99,15 @@ pub fn header(case: &crate::case::Case) -> Vec<String> {
         h.push(format!("p_{}", p.name));
         h.push(format!("P_{}", p.name));
     }
+    for g in &case.file.gauge {
+        h.push(format!("h_{}", g.name));
+    }
     h
 }
 
-/// One probes.csv row: t, T, front, Z, height, height/L, then p and P per probe.
+/// One probes.csv row: t, T, front, Z, height, height/L, then p and P per probe, then the
+/// water height per gauge (NaN where a gauge's position does not fit the dimension, which
+/// case validation rules out).
 pub fn row<const D: usize>(case: &Case, solver: &Solver<D>) -> Vec<f64> {
     let f = &case.file;
     let (g, l, rho0) = (f.fluid.gravity, f.scaling.length, f.fluid.rest_density);
@@ -122,6 +130,12 @@ pub fn row<const D: usize>(case: &Case, solver: &Solver<D>) -> Vec<f64> {
         let pr = pressure_at(p, solver.kernel(), x);
         row.push(pr);
         row.push(pr / (rho0 * g * l));
+    }
+    for gauge in &f.gauge {
+        let at: Vec<f64> = (gauge.position.iter().zip(tank))
+            .map(|(&x, t)| x.clamp(0.0, t))
+            .collect();
+        row.push(super::gauge::water_height(p, solver.kernel(), &at, dx).unwrap_or(f64::NAN));
     }
     row
 }

@@ -1,6 +1,9 @@
 //! The validation data and measures of a run: the experiments' series compiled in (copies of
 //! `cases/data/*.csv`, sources in their headers), and the numbers a run is compared by (surge
 //! front against Koshizuka & Oka 1996, wall pressure P1 against Buchner 2002, the Fig. 5 slope).
+//! [`spheric`]: the data and measures of SPHERIC Benchmark Test 2 (Kleefsman et al. 2005).
+
+pub mod spheric;
 
 use crate::case::{Case, Experiment};
 use serde::Serialize;

@@ -39,11 +39,14 @@
 //! [[probe]]
 //! name = "P1"
 //! position = [3.2196, 0.12]             # m; clamped into the discretised tank
+//! # [[gauge]] name = "H1", position = [1.5]: water height, m; [x] in 2D, [x, y] in 3D
 //! ```
 
 mod adaptivity;
+mod gauge;
 
 pub use adaptivity::{AdaptivitySpec, StencilPattern, Trigger};
+pub use gauge::GaugeSpec;
 
 use crate::error::Error;
 use crate::kernel::KernelKind;
@@ -126,6 +129,9 @@ pub struct CaseFile {
     /// Pressure probes.
     #[serde(default)]
     pub probe: Vec<ProbeSpec>,
+    /// Water-height gauges.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub gauge: Vec<GaugeSpec>,
     /// Variable resolution (splitting, merging, shifting); absent for uniform runs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub adaptivity: Option<AdaptivitySpec>,
@@ -343,6 +349,7 @@ impl Case {
             a.validate(f.dimension)?;
         }
         validate_probes(&f.probe, f.dimension)?;
+        gauge::validate(&f.gauge, &f.geometry.tank, f.dimension)?;
         if let Some(e) = f.experiment
             && f.scaling.time_factor != e.time_factor()
         {

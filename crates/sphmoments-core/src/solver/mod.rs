@@ -26,6 +26,7 @@ pub mod adami2012;
 pub mod adaptivity;
 pub mod continuity;
 pub mod eos;
+pub mod gauge;
 pub mod integrator;
 pub mod lost;
 pub mod momentum;
