@@ -47,6 +47,9 @@ fn a_gauge_in_a_tank_at_rest_reads_the_fill_height_in_2d() {
         let h = column(&c, &s, name);
         assert!((h - fill).abs() <= 0.5 * dx, "{name} = {h}, fill {fill}");
     }
+    // the gauges survive the case text that checkpoints and summaries store
+    let again = Case::parse(&c.to_toml(), Path::new("stored.toml")).unwrap();
+    assert_eq!(again.file.gauge, c.file.gauge);
 }
 
 #[test]
