@@ -39,12 +39,15 @@
 //! [[probe]]
 //! name = "P1"
 //! position = [3.2196, 0.12]             # m; clamped into the discretised tank
+//! # [[gauge]] name = "H1", position = [1.5]: water height, m; [x] in 2D, [x, y] in 3D
 //! ```
 
 mod adaptivity;
+mod gauge;
 mod obstacle;
 
 pub use adaptivity::{AdaptivitySpec, StencilPattern, Trigger};
+pub use gauge::GaugeSpec;
 pub use obstacle::ObstacleSpec;
 
 use crate::error::Error;
@@ -131,6 +134,9 @@ pub struct CaseFile {
     /// Solid boxes inside the tank ([`ObstacleSpec`]).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub obstacle: Vec<ObstacleSpec>,
+    /// Water-height gauges.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub gauge: Vec<GaugeSpec>,
     /// Variable resolution (splitting, merging, shifting); absent for uniform runs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub adaptivity: Option<AdaptivitySpec>,
@@ -349,6 +355,7 @@ impl Case {
         }
         validate_probes(&f.probe, f.dimension)?;
         obstacle::validate(&f.obstacle, &f.geometry, f.dimension, self.spacing())?;
+        gauge::validate(&f.gauge, &f.geometry.tank, f.dimension)?;
         if let Some(e) = f.experiment
             && f.scaling.time_factor != e.time_factor()
         {
