@@ -30,6 +30,48 @@ enum StudyCommand {
     /// reference), a uniform run of equal cost and two controls; runs are reused when their
     /// directory holds the same completed case (an interrupted study continues).
     Adaptivity(AdaptivityArgs),
+    /// SPHERIC Benchmark Test 2 (Kleefsman et al. 2005, 3D dam break on a box) at one or more
+    /// resolutions against the measured heights H2, H4 and box pressures P1, P3: arrival times,
+    /// window means, the P1 peak, the series and the criterion in 3D (docs/solver.md). Runs are
+    /// reused when their directory holds the same completed case.
+    Spheric2(Spheric2Args),
+}
+
+/// Arguments of `sphmoments study spheric2`.
+#[derive(clap::Args, Debug)]
+struct Spheric2Args {
+    /// Output directory: one directory per resolution (H<r>), figures, report.md.
+    #[arg(long, default_value = "out/study_spheric2")]
+    out: PathBuf,
+    /// Resolutions H/dx (H = 0.55 m), comma-separated, coarse to fine; the last one is gated.
+    #[arg(long, value_name = "H/dx", value_delimiter = ',', default_value = "18")]
+    resolution: Vec<f64>,
+    /// End time in s (default: the case's 6 s).
+    #[arg(long, value_name = "SECONDS")]
+    end_time: Option<f64>,
+}
+
+fn run_spheric2(args: Spheric2Args) -> anyhow::Result<()> {
+    use crate::study::spheric2::{Options, run_and_report};
+    if args
+        .resolution
+        .iter()
+        .any(|r| !(r.is_finite() && *r >= 4.0))
+    {
+        return Err(super::usage("--resolution values must be at least 4"));
+    }
+    if args.end_time.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
+        return Err(super::usage("--end-time must be positive"));
+    }
+    let options = Options {
+        resolutions: args.resolution,
+        end_time: args.end_time,
+        progress: true,
+    };
+    let section = run_and_report(&args.out, &options)?;
+    println!("{}", section.markdown);
+    println!("wrote {}", args.out.join("report.md").display());
+    Ok(())
 }
 
 /// Arguments of `sphmoments study adaptivity`.
@@ -86,8 +128,10 @@ fn run_adaptivity(args: AdaptivityArgs) -> anyhow::Result<()> {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    if let Some(StudyCommand::Adaptivity(a)) = args.command {
-        return run_adaptivity(a);
+    match args.command {
+        Some(StudyCommand::Adaptivity(a)) => return run_adaptivity(a),
+        Some(StudyCommand::Spheric2(a)) => return run_spheric2(a),
+        None => {}
     }
     let start = Instant::now();
     let options = StudyOptions {

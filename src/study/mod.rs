@@ -25,6 +25,7 @@ pub mod cases;
 pub mod criterion_evaluation;
 pub mod figures;
 pub mod fit;
+pub mod spheric2;
 pub mod sweeps;
 pub mod tables;
 mod text;

@@ -1,0 +1,461 @@
+//! `sphmoments study spheric2`: SPHERIC Benchmark Test 2 (Kleefsman et al. 2005, the 3D dam
+//! break on a box) run at one or more resolutions and compared with the measured heights H2, H4
+//! and box pressures P1, P3.
+//!
+//! Each resolution runs `cases/spheric_test2.toml` into `out/H<r>` (reused when that directory
+//! holds the same completed case, so an interrupted study continues). The comparison reads each
+//! run's `probes.csv` (`h_H2`, `h_H4`, `p_P1`, `p_P3`) and gives, against the experiment:
+//! arrival times (H2 > 0.01 m, P1 and P3 > 500 Pa), the mean absolute difference of 0.25 s
+//! window means (heights over 0–6 s; pressures over 0.5–6 s, also relative to the experiment's
+//! mean), and the P1 peak, raw and after a centred 5 ms moving average (reported, not gated).
+//! Figures: the four series over the experiment's, and side views (x–z) of the finest run at
+//! t = 0.4, 1 and 2 s coloured by the paper's criterion flags.
+
+use crate::case::Case;
+use crate::error::Error;
+use crate::io::{Column, Table};
+use crate::plot::{Chart, Series, Style, save_grid};
+use crate::report::Section;
+use crate::solver::summary::Outcome;
+use crate::solver::validation::spheric::{
+    HEIGHT_ARRIVAL, HEIGHT_SPAN, PRESSURE_ARRIVAL, PRESSURE_SPAN, WINDOW, WindowComparison,
+    arrival_time, compare_windows, kleefsman, moving_average, peak,
+};
+use crate::solver::{RunOptions, RunStatus, run_case};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The case, as shipped.
+pub const CASE: &str = include_str!("../../cases/spheric_test2.toml");
+
+/// Arrival-time tolerance of the goals (s).
+pub const ARRIVAL_TOLERANCE: f64 = 0.03;
+/// Height goal: mean absolute window-mean difference (m), 4.5 % of the column height.
+pub const HEIGHT_GOAL: f64 = 0.025;
+/// Pressure goal: mean absolute window-mean difference relative to the experiment's mean.
+pub const PRESSURE_GOAL: f64 = 0.20;
+/// Width of the moving average the P1 peak is also reported after (s).
+pub const PEAK_FILTER: f64 = 0.005;
+/// Times of the snapshot figure (s).
+pub const SNAPSHOT_TIMES: [f64; 3] = [0.4, 1.0, 2.0];
+
+/// What to run.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Resolutions H/dx (H = 0.55 m), coarse to fine.
+    pub resolutions: Vec<f64>,
+    /// End time (s); the case's 6 s by default.
+    pub end_time: Option<f64>,
+    /// Progress bars of the runs.
+    pub progress: bool,
+}
+
+/// One run's measures against the experiment (`None` where a series never crosses).
+#[derive(Clone, Debug, Default)]
+pub struct Measures {
+    /// Resolution H/dx.
+    pub resolution: f64,
+    /// Arrival times (s): H2, P1, P3, simulated.
+    pub arrival: [Option<f64>; 3],
+    /// Window comparisons of H2, H4 (m) and P1, P3 (Pa).
+    pub windows: [Option<WindowComparison>; 4],
+    /// P1 peak (t s, p Pa), raw and filtered.
+    pub peak_raw: Option<(f64, f64)>,
+    /// P1 peak after the moving average.
+    pub peak_filtered: Option<(f64, f64)>,
+}
+
+/// The measured series of the four compared quantities (t s, value in m or Pa).
+fn experiment() -> Result<Quantities, Error> {
+    let get = |c: &str| kleefsman(c).map_err(|e| Error::InvalidInput(e.0));
+    Ok([get("H2_m")?, get("H4_m")?, get("P1_Pa")?, get("P3_Pa")?])
+}
+
+/// The four compared series of a run (t s, value in m or Pa): H2, H4, P1, P3.
+type Quantities = [Vec<(f64, f64)>; 4];
+/// A run: its directory, measures and series.
+type Run = (PathBuf, Measures, Quantities);
+
+/// The probes.csv columns of the four quantities.
+const COLUMNS: [&str; 4] = ["h_H2", "h_H4", "p_P1", "p_P3"];
+/// Their labels.
+const LABELS: [&str; 4] = ["H2", "H4", "P1", "P3"];
+
+/// The case at resolution `r` (H/dx) with an optional end time.
+pub fn case(r: f64, end_time: Option<f64>) -> Result<Case, Error> {
+    Case::parse(CASE, Path::new("cases/spheric_test2.toml"))?.with_overrides(
+        Some(r),
+        end_time,
+        None,
+    )
+}
+
+/// Run `case` into `dir`, or reuse a completed run of the same case there.
+fn run_one(dir: &Path, case: &Case, progress: bool) -> Result<(), Error> {
+    let key = dir.join("study_case.toml");
+    let text = case.to_toml();
+    let finished = Outcome::read(dir)
+        .ok()
+        .flatten()
+        .is_some_and(|o| o.status == RunStatus::Completed);
+    if finished && std::fs::read_to_string(&key).is_ok_and(|k| k == text) {
+        eprintln!("{}: reusing the completed run", dir.display());
+        return Ok(());
+    }
+    eprintln!("{}: running …", dir.display());
+    let _ = std::fs::remove_file(&key);
+    let summary = run_case(
+        case,
+        &RunOptions {
+            out: dir.to_path_buf(),
+            progress,
+            figures: false,
+            ..Default::default()
+        },
+    )?;
+    if summary.status != RunStatus::Completed {
+        return Err(Error::Simulation(format!(
+            "{} stopped at t = {} s ({})",
+            dir.display(),
+            summary.time,
+            summary.status
+        )));
+    }
+    crate::io::atomic_write(&key, |w| std::io::Write::write_all(w, text.as_bytes()))
+}
+
+/// The series (t, column) of a probes table.
+fn series(table: &Table, name: &str) -> Result<Vec<(f64, f64)>, Error> {
+    let col = |n: &str| match table.get(n) {
+        Some(Column::F64(v)) => Ok(v.clone()),
+        _ => Err(Error::InvalidInput(format!(
+            "probes.csv has no numeric column `{n}`"
+        ))),
+    };
+    Ok(col("t")?.into_iter().zip(col(name)?).collect())
+}
+
+/// The measures of one run's four series against the experiment's.
+pub fn measure(resolution: f64, sim: &Quantities, exp: &Quantities) -> Measures {
+    let spans = [HEIGHT_SPAN, HEIGHT_SPAN, PRESSURE_SPAN, PRESSURE_SPAN];
+    Measures {
+        resolution,
+        arrival: [
+            arrival_time(&sim[0], HEIGHT_ARRIVAL),
+            arrival_time(&sim[2], PRESSURE_ARRIVAL),
+            arrival_time(&sim[3], PRESSURE_ARRIVAL),
+        ],
+        windows: std::array::from_fn(|k| compare_windows(&sim[k], &exp[k], spans[k], WINDOW)),
+        peak_raw: peak(&sim[2]),
+        peak_filtered: peak(&moving_average(&sim[2], PEAK_FILTER)),
+    }
+}
+
+/// Run every resolution of `options` into `out` and write the comparison (figures, table,
+/// report.md); returns the report section.
+pub fn run_and_report(out: &Path, options: &Options) -> Result<Section, Error> {
+    let exp = experiment()?;
+    let mut runs = Vec::new();
+    for &r in &options.resolutions {
+        let dir = out.join(format!("H{r}"));
+        run_one(&dir, &case(r, options.end_time)?, options.progress)?;
+        let table = crate::io::read_table(&dir.join("probes.csv"))?;
+        let sim: Quantities = [
+            series(&table, COLUMNS[0])?,
+            series(&table, COLUMNS[1])?,
+            series(&table, COLUMNS[2])?,
+            series(&table, COLUMNS[3])?,
+        ];
+        runs.push((dir, measure(r, &sim, &exp), sim));
+    }
+    let mut section =
+        Section::with_markdown("SPHERIC Test 2: 3D dam break on a box", table(&runs, &exp));
+    section.figures.push(series_figure(out, &runs, &exp)?);
+    if let Some((dir, _, _)) = runs.last()
+        && let Some(fig) = snapshot_figure(out, dir)?
+    {
+        section.figures.push(fig);
+    }
+    crate::report::write(
+        out,
+        "sphmoments study spheric2",
+        std::slice::from_ref(&section),
+    )?;
+    Ok(section)
+}
+
+/// `x` to three decimals, or "–".
+fn opt(x: Option<f64>, digits: usize) -> String {
+    x.map_or("–".into(), |v| format!("{v:.digits$}"))
+}
+
+/// The measures table (Markdown), with the goals at the finest resolution.
+fn table(runs: &[Run], exp: &Quantities) -> String {
+    let e_arr = [
+        arrival_time(&exp[0], HEIGHT_ARRIVAL),
+        arrival_time(&exp[2], PRESSURE_ARRIVAL),
+        arrival_time(&exp[3], PRESSURE_ARRIVAL),
+    ];
+    let mut md = String::from(
+        "| H/dx | H2 arrives (s) | P1 arrives (s) | P3 arrives (s) | H2 window diff (m) | H4 window diff (m) | P1 window diff / mean | P3 window diff / mean | P1 peak raw (kPa at s) | P1 peak, 5 ms mean (kPa at s) |\n|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    let _ = writeln!(
+        md,
+        "| experiment | {} | {} | {} | – | – | – | – | {} | {} |",
+        opt(e_arr[0], 3),
+        opt(e_arr[1], 3),
+        opt(e_arr[2], 3),
+        peak(&exp[2]).map_or("–".into(), |(t, p)| format!("{:.2} at {t:.3}", p / 1e3)),
+        peak(&moving_average(&exp[2], PEAK_FILTER))
+            .map_or("–".into(), |(t, p)| format!("{:.2} at {t:.3}", p / 1e3)),
+    );
+    for (_, m, _) in runs {
+        let rel = |w: &Option<WindowComparison>| {
+            w.map_or("–".into(), |w| {
+                format!("{:.3}", w.mean_abs_difference / w.experiment_mean.abs())
+            })
+        };
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            m.resolution,
+            opt(m.arrival[0], 3),
+            opt(m.arrival[1], 3),
+            opt(m.arrival[2], 3),
+            opt(m.windows[0].map(|w| w.mean_abs_difference), 4),
+            opt(m.windows[1].map(|w| w.mean_abs_difference), 4),
+            rel(&m.windows[2]),
+            rel(&m.windows[3]),
+            m.peak_raw
+                .map_or("–".into(), |(t, p)| format!("{:.2} at {t:.3}", p / 1e3)),
+            m.peak_filtered
+                .map_or("–".into(), |(t, p)| format!("{:.2} at {t:.3}", p / 1e3)),
+        );
+    }
+    if let Some((_, m, _)) = runs.last() {
+        md.push_str(&goals(m, &e_arr));
+    }
+    md
+}
+
+/// The goals at the finest resolution, each met or missed.
+fn goals(m: &Measures, e_arr: &[Option<f64>; 3]) -> String {
+    let yes = |ok: bool| if ok { "met" } else { "**missed**" };
+    let mut md = format!("\nGoals at H/dx = {}:\n\n", m.resolution);
+    for (k, what) in ["H2 wets", "P1 rises", "P3 rises"].iter().enumerate() {
+        let ok = matches!((m.arrival[k], e_arr[k]), (Some(s), Some(e)) if (s - e).abs() <= ARRIVAL_TOLERANCE);
+        let _ = writeln!(
+            md,
+            "- {what} within {ARRIVAL_TOLERANCE} s of the experiment: {}",
+            yes(ok)
+        );
+    }
+    for k in 0..2 {
+        let ok = m.windows[k].is_some_and(|w| w.mean_abs_difference <= HEIGHT_GOAL);
+        let _ = writeln!(
+            md,
+            "- {} window means within {HEIGHT_GOAL} m: {}",
+            LABELS[k],
+            yes(ok)
+        );
+    }
+    for k in 2..4 {
+        let ok = m.windows[k]
+            .is_some_and(|w| w.mean_abs_difference <= PRESSURE_GOAL * w.experiment_mean.abs());
+        let _ = writeln!(
+            md,
+            "- {} window means within {:.0} % of the experiment's mean: {}",
+            LABELS[k],
+            100.0 * PRESSURE_GOAL,
+            yes(ok)
+        );
+    }
+    md
+}
+
+/// H2, H4, P1 and P3 of every run over the experiment's, one panel each.
+fn series_figure(out: &Path, runs: &[Run], exp: &Quantities) -> Result<(PathBuf, String), Error> {
+    let mut charts = Vec::new();
+    for k in 0..4 {
+        let unit = if k < 2 { "height (m)" } else { "pressure (Pa)" };
+        let mut c = Chart::new(LABELS[k], "t (s)", unit);
+        c.series.push(
+            Series::line("Kleefsman et al. 2005", exp[k].clone())
+                .with_color(7)
+                .with_style(Style::Points(1)),
+        );
+        for (i, (_, m, sim)) in runs.iter().enumerate() {
+            c.series.push(
+                Series::line(format!("SPH, H/dx = {}", m.resolution), sim[k].clone()).with_color(i),
+            );
+        }
+        charts.push(c);
+    }
+    let stem = out.join("spheric2_series");
+    save_grid(
+        &charts,
+        2,
+        "SPHERIC Test 2 against the experiment",
+        &stem,
+        (1400, 1000),
+    )?;
+    Ok((
+        stem.with_extension("png"),
+        "H2, H4 (water heights) and P1, P3 (box pressures) against Kleefsman et al. (2005)".into(),
+    ))
+}
+
+/// Side views (x–z) of the fluid at [`SNAPSHOT_TIMES`], coloured by the criterion's flags
+/// (surface, refine, neither); `None` without snapshots.
+fn snapshot_figure(out: &Path, dir: &Path) -> Result<Option<(PathBuf, String)>, Error> {
+    let mut charts = Vec::new();
+    for t in SNAPSHOT_TIMES {
+        let Some(path) = snapshot_at(dir, t)? else {
+            continue;
+        };
+        let set = crate::io::vtk_xml::read(&path)?;
+        let get = |name: &str| set.arrays.iter().find(|a| a.name == name);
+        let (Some(wall), Some(surface), Some(refine)) =
+            (get("wall"), get("surface"), get("refine"))
+        else {
+            continue;
+        };
+        let mut groups: [Vec<(f64, f64)>; 3] = Default::default();
+        for a in 0..set.points.len() {
+            if wall.values[a] != 0.0 {
+                continue;
+            }
+            let g = if surface.values[a] != 0.0 {
+                0
+            } else if refine.values[a] != 0.0 {
+                1
+            } else {
+                2
+            };
+            groups[g].push((set.points[a][0], set.points[a][2]));
+        }
+        let mut c = Chart::new(format!("t = {t} s"), "x (m)", "z (m)");
+        c.equal_aspect = true;
+        c.x_range = Some((0.0, 3.22));
+        c.y_range = Some((0.0, 1.0));
+        for (g, label) in [(2, "neither"), (0, "free surface"), (1, "refine")] {
+            c.series.push(
+                Series::points(
+                    format!("{label} ({})", groups[g].len()),
+                    std::mem::take(&mut groups[g]),
+                )
+                .with_color(g)
+                .with_style(Style::Points(1)),
+            );
+        }
+        charts.push(c);
+    }
+    if charts.is_empty() {
+        return Ok(None);
+    }
+    let stem = out.join("spheric2_criterion");
+    save_grid(
+        &charts,
+        1,
+        "The paper's criterion in 3D (side view)",
+        &stem,
+        (1400, 1500),
+    )?;
+    Ok(Some((
+        stem.with_extension("png"),
+        "Side view of the finest run, fluid particles coloured by the criterion's flags".into(),
+    )))
+}
+
+/// The snapshot file of `dir` at time `t` (s) by its `snapshots.pvd` entry; `None` without one
+/// within half a millisecond.
+fn snapshot_at(dir: &Path, t: f64) -> Result<Option<PathBuf>, Error> {
+    let Ok(text) = std::fs::read_to_string(dir.join("snapshots.pvd")) else {
+        return Ok(None);
+    };
+    for l in text.lines() {
+        let attr = |name: &str| {
+            let start = l.find(&format!("{name}=\""))? + name.len() + 2;
+            let end = start + l[start..].find('"')?;
+            Some(l[start..end].to_string())
+        };
+        if let (Some(ts), Some(file)) = (attr("timestep"), attr("file"))
+            && ts.parse::<f64>().is_ok_and(|x| (x - t).abs() < 5e-4)
+        {
+            return Ok(Some(dir.join(file)));
+        }
+    }
+    Ok(None)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_experiment_against_itself_meets_every_goal() {
+        let exp = experiment().unwrap();
+        let m = measure(1.0, &exp, &exp);
+        for w in m.windows {
+            assert_eq!(w.unwrap().mean_abs_difference, 0.0);
+        }
+        // the data's landmarks: H2 wets at about 0.36 s, P1 rises at about 0.39 s
+        assert!(
+            (m.arrival[0].unwrap() - 0.36).abs() < 0.03,
+            "{:?}",
+            m.arrival
+        );
+        assert!(
+            (m.arrival[1].unwrap() - 0.39).abs() < 0.03,
+            "{:?}",
+            m.arrival
+        );
+        let e_arr = [m.arrival[0], m.arrival[1], m.arrival[2]];
+        let g = goals(&m, &e_arr);
+        assert!(!g.contains("missed"), "{g}");
+        // a height series 0.03 m too high misses the height goal, not the others
+        let mut high = exp.clone();
+        for p in &mut high[0] {
+            p.1 += 0.03;
+        }
+        let m = measure(1.0, &high, &exp);
+        let g = goals(&m, &e_arr);
+        assert!(
+            g.contains("H2 window means within 0.025 m: **missed**"),
+            "{g}"
+        );
+        assert!(g.contains("H4 window means within 0.025 m: met"), "{g}");
+    }
+
+    #[test]
+    fn the_shipped_case_is_the_benchmark() {
+        let c = case(18.0, None).unwrap();
+        let f = &c.file;
+        assert_eq!(f.geometry.tank, [3.22, 1.0, 1.0]);
+        assert_eq!(f.geometry.column_min, [1.992, 0.0, 0.0]);
+        assert_eq!(f.geometry.column_max, [3.22, 1.0, 0.55]);
+        assert_eq!(f.obstacle[0].min, [0.6635, 0.2985, 0.0]);
+        assert_eq!(f.obstacle[0].max, [0.8245, 0.7015, 0.161]);
+        let gauges: Vec<(&str, f64)> = f
+            .gauge
+            .iter()
+            .map(|g| (g.name.as_str(), g.position[0]))
+            .collect();
+        assert_eq!(
+            gauges,
+            [("H3", 0.496), ("H2", 0.992), ("H1", 1.488), ("H4", 2.638)]
+        );
+        assert_eq!(f.probe.len(), 8);
+        assert!(
+            f.probe[..4]
+                .iter()
+                .all(|p| p.position[0] == 0.8245 && p.position[1] == 0.5)
+        );
+        assert!(
+            f.probe[4..]
+                .iter()
+                .all(|p| p.position[2] == 0.161 && p.position[1] == 0.5)
+        );
+        assert_eq!(f.output.end_time, 6.0);
+    }
+}
