@@ -63,6 +63,8 @@ pub struct Measures {
     pub peak_raw: Option<(f64, f64)>,
     /// P1 peak after the moving average.
     pub peak_filtered: Option<(f64, f64)>,
+    /// Why the run stopped early (measured up to its last good state); `None` when completed.
+    pub failure: Option<String>,
 }
 
 /// The measured series of the four compared quantities (t s, value in m or Pa).
@@ -90,21 +92,23 @@ pub fn case(r: f64, end_time: Option<f64>) -> Result<Case, Error> {
     )
 }
 
-/// Run `case` into `dir`, or reuse a completed run of the same case there.
-fn run_one(dir: &Path, case: &Case, progress: bool) -> Result<(), Error> {
+/// Run `case` into `dir`, or reuse a finished run of the same case there. A run that the
+/// solver stopped (its density check, or more excluded mass than the case allows) is kept and
+/// measured up to its last good state: returns its failure message, and the study goes on.
+fn run_one(dir: &Path, case: &Case, progress: bool) -> Result<Option<String>, Error> {
     let key = dir.join("study_case.toml");
     let text = case.to_toml();
-    let finished = Outcome::read(dir)
-        .ok()
-        .flatten()
-        .is_some_and(|o| o.status == RunStatus::Completed);
-    if finished && std::fs::read_to_string(&key).is_ok_and(|k| k == text) {
-        eprintln!("{}: reusing the completed run", dir.display());
-        return Ok(());
+    let outcome = || Outcome::read(dir).ok().flatten();
+    if std::fs::read_to_string(&key).is_ok_and(|k| k == text)
+        && let Some(o) = outcome().filter(|o| o.status.is_finished())
+    {
+        eprintln!("{}: reusing the finished run", dir.display());
+        return Ok(o.failure);
     }
     eprintln!("{}: running …", dir.display());
     let _ = std::fs::remove_file(&key);
-    let summary = run_case(
+    let _ = std::fs::remove_file(dir.join("summary.json"));
+    let result = run_case(
         case,
         &RunOptions {
             out: dir.to_path_buf(),
@@ -112,16 +116,25 @@ fn run_one(dir: &Path, case: &Case, progress: bool) -> Result<(), Error> {
             figures: false,
             ..Default::default()
         },
-    )?;
-    if summary.status != RunStatus::Completed {
-        return Err(Error::Simulation(format!(
-            "{} stopped at t = {} s ({})",
-            dir.display(),
-            summary.time,
-            summary.status
-        )));
-    }
-    crate::io::atomic_write(&key, |w| std::io::Write::write_all(w, text.as_bytes()))
+    );
+    let failure = match result {
+        Ok(s) if s.status == RunStatus::Completed => None,
+        Ok(s) => {
+            return Err(Error::Simulation(format!(
+                "{} stopped at t = {} s ({})",
+                dir.display(),
+                s.time,
+                s.status
+            )));
+        }
+        Err(Error::Simulation(m)) if outcome().is_some_and(|o| o.status == RunStatus::Failed) => {
+            eprintln!("{}: {m}", dir.display());
+            Some(m)
+        }
+        Err(e) => return Err(e),
+    };
+    crate::io::atomic_write(&key, |w| std::io::Write::write_all(w, text.as_bytes()))?;
+    Ok(failure)
 }
 
 /// The series (t, column) of a probes table.
@@ -148,6 +161,7 @@ pub fn measure(resolution: f64, sim: &Quantities, exp: &Quantities) -> Measures 
         windows: std::array::from_fn(|k| compare_windows(&sim[k], &exp[k], spans[k], WINDOW)),
         peak_raw: peak(&sim[2]),
         peak_filtered: peak(&moving_average(&sim[2], PEAK_FILTER)),
+        failure: None,
     }
 }
 
@@ -158,7 +172,7 @@ pub fn run_and_report(out: &Path, options: &Options) -> Result<Section, Error> {
     let mut runs = Vec::new();
     for &r in &options.resolutions {
         let dir = out.join(format!("H{r}"));
-        run_one(&dir, &case(r, options.end_time)?, options.progress)?;
+        let failure = run_one(&dir, &case(r, options.end_time)?, options.progress)?;
         let table = crate::io::read_table(&dir.join("probes.csv"))?;
         let sim: Quantities = [
             series(&table, COLUMNS[0])?,
@@ -166,7 +180,9 @@ pub fn run_and_report(out: &Path, options: &Options) -> Result<Section, Error> {
             series(&table, COLUMNS[2])?,
             series(&table, COLUMNS[3])?,
         ];
-        runs.push((dir, measure(r, &sim, &exp), sim));
+        let mut m = measure(r, &sim, &exp);
+        m.failure = failure;
+        runs.push((dir, m, sim));
     }
     let mut section =
         Section::with_markdown("SPHERIC Test 2: 3D dam break on a box", table(&runs, &exp));
@@ -231,6 +247,16 @@ fn table(runs: &[Run], exp: &Quantities) -> String {
             m.peak_filtered
                 .map_or("–".into(), |(t, p)| format!("{:.2} at {t:.3}", p / 1e3)),
         );
+    }
+    for (_, m, sim) in runs {
+        if let Some(f) = &m.failure {
+            let t = sim[0].last().map_or(0.0, |p| p.0);
+            let _ = writeln!(
+                md,
+                "\nH/dx = {} stopped early, measured to t = {t:.3} s: {f}",
+                m.resolution
+            );
+        }
     }
     if let Some((_, m, _)) = runs.last() {
         md.push_str(&goals(m, &e_arr));
