@@ -385,7 +385,7 @@ fn snapshot_figure(out: &Path, dir: &Path) -> Result<Option<(PathBuf, String)>, 
         1,
         "The paper's criterion in 3D (side view)",
         &stem,
-        (1400, 1500),
+        (1800, 650),
     )?;
     Ok(Some((
         stem.with_extension("png"),
