@@ -399,39 +399,29 @@ fn the_core_crate_has_none_of_the_application_dependencies() {
         .split("\n[")
         .next()
         .unwrap();
+    let architecture = std::fs::read_to_string(root().join("ARCHITECTURE.md")).unwrap();
+    let forbidden = [
+        "clap",
+        "plotters",
+        "dejavu",
+        "ctrlc",
+        "anyhow",
+        "mpi",
+        "serde_json",
+    ];
     for line in deps
         .lines()
         .map(str::trim)
         .filter(|l| !l.is_empty() && !l.starts_with('#'))
     {
         let name = line.split(['=', ' ']).next().unwrap();
-        assert!(
-            ![
-                "clap",
-                "plotters",
-                "dejavu",
-                "ctrlc",
-                "anyhow",
-                "mpi",
-                "serde_json"
-            ]
-            .contains(&name),
-            "the core depends on `{name}`"
-        );
+        assert!(!forbidden.contains(&name), "the core depends on `{name}`");
         if name == "indicatif" {
             assert!(
                 line.contains("optional = true"),
                 "indicatif must be optional: {line}"
             );
         }
-    }
-    let architecture = std::fs::read_to_string(root().join("ARCHITECTURE.md")).unwrap();
-    for line in deps
-        .lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty() && !l.starts_with('#'))
-    {
-        let name = line.split(['=', ' ']).next().unwrap();
         assert!(
             architecture.contains(&format!("`{name}`")),
             "ARCHITECTURE.md does not name the core's dependency `{name}`"

@@ -101,8 +101,9 @@ impl std::io::Seek for SyncingFile {
     }
 }
 
-/// Read a whole file into memory, with a clear error for directories and missing files.
-pub fn read_bytes(path: &Path) -> Result<Vec<u8>, Error> {
+/// Open `path` for reading behind a byte progress bar, with a clear error for directories and
+/// missing files; also returns the file's size in bytes (0 when unknown).
+pub fn open_with_progress(path: &Path) -> Result<(progress::Reader<std::fs::File>, u64), Error> {
     if path.is_dir() {
         return Err(Error::io(
             path,
@@ -111,8 +112,16 @@ pub fn read_bytes(path: &Path) -> Result<Vec<u8>, Error> {
     }
     let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
     let size = file.metadata().map(|m| m.len()).unwrap_or(0);
+    Ok((
+        progress::Reader::new(file, progress::bytes(size, "reading")),
+        size,
+    ))
+}
+
+/// Read a whole file into memory, with a clear error for directories and missing files.
+pub fn read_bytes(path: &Path) -> Result<Vec<u8>, Error> {
+    let (mut reader, size) = open_with_progress(path)?;
     let mut bytes = Vec::with_capacity(size as usize);
-    let mut reader = progress::Reader::new(file, progress::bytes(size, "reading"));
     std::io::Read::read_to_end(&mut reader, &mut bytes).map_err(|e| Error::io(path, e))?;
     Ok(bytes)
 }

@@ -1,8 +1,8 @@
 //! File formats by extension, and reading particles from / writing tables to any of them.
 
 use super::{
-    Column, ColumnView, Table, TableView, VolumeSource, atomic_write, csv, npz, points, progress,
-    pvtu, view, vtk_legacy, vtk_xml,
+    Column, ColumnView, Table, TableView, VolumeSource, atomic_write, csv, npz, points, pvtu, view,
+    vtk_legacy, vtk_xml,
 };
 use crate::error::Error;
 use std::path::Path;
@@ -72,15 +72,7 @@ fn read_csv<const D: usize>(
     path: &Path,
     source: &VolumeSource,
 ) -> Result<csv::ParticleFile<D>, Error> {
-    if path.is_dir() {
-        return Err(Error::io(
-            path,
-            std::io::Error::other("is a directory, expected a file"),
-        ));
-    }
-    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    let size = file.metadata().map(|m| m.len()).unwrap_or(0);
-    let reader = progress::Reader::new(file, progress::bytes(size, "reading"));
+    let (reader, _) = super::file::open_with_progress(path)?;
     let p =
         csv::read_particles_from::<D>(std::io::BufReader::with_capacity(1 << 20, reader), path)?;
     csv_volumes(p, source, path)

@@ -1,8 +1,7 @@
-//! The solver's physics pieces against their formulas: the Tait equation of state, continuity
-//! (velocity divergence against the moments matrix, δ-SPH exact for linear densities and
-//! volume-conserving), momentum (pairwise antisymmetry: Σ m_a a_a = Σ m_a g exactly, and a
-//! brute-force re-implementation), the Adami wall pressure against hydrostatics, the
-//! kick–drift–kick integrator and the time-step limits.
+//! The solver's physics against its formulas: the Tait EOS, continuity (velocity divergence
+//! against the moments matrix, δ-SPH exact for linear densities and volume-conserving), momentum
+//! (pairwise antisymmetry: Σ m_a a_a = Σ m_a g exactly, and a brute-force re-implementation), the
+//! Adami wall pressure against hydrostatics, the kick–drift–kick integrator and time-step limits.
 
 use super::adami2012::{WallStage, WallState};
 use super::eos::{GAMMA, Tait};
