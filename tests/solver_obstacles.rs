@@ -2,6 +2,8 @@
 //! exactly, a blob shot at a box's side and top at 20 m/s does not reach its wall particles (2D
 //! and 3D), and a fluid particle that ends inside a box is excluded.
 
+mod common;
+
 use sphmoments::case::Case;
 use sphmoments::solver::{Solver, setup};
 use std::path::Path;
@@ -105,15 +107,7 @@ fn obstacle_particles_tile_the_box() {
 /// fluid particle reached inside the box (0 when none entered) and the largest |ρ/ρ₀ − 1|.
 fn shoot<const D: usize>(case: &Case, v: [f64; D], t_end: f64) -> (f64, f64) {
     let mut s: Solver<D> = setup::solver(case).unwrap();
-    {
-        let (p, _) = s.state_mut();
-        for a in 0..p.len() {
-            if !p.is_wall[a] {
-                p.velocity[a] = v;
-            }
-        }
-    }
-    s.refresh().unwrap();
+    common::launch(&mut s, v);
     let o = s.params.tank.as_ref().unwrap().obstacles[0];
     let (mut depth, mut dev) = (0.0f64, 0.0f64);
     while s.time < t_end {

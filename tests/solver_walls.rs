@@ -2,6 +2,8 @@
 //! floor at 20 m/s must not cross the wall surface, in 2D and 3D; particles that leave the tank
 //! are excluded with exact mass accounting; a tank at rest excludes nothing.
 
+mod common;
+
 use sphmoments::case::Case;
 use sphmoments::solver::{Solver, setup};
 use std::path::Path;
@@ -60,15 +62,7 @@ time_factor = 1.0
 fn shoot<const D: usize>(case: &Case, v: [f64; D], t_end: f64) -> (f64, f64) {
     let mut s: Solver<D> = setup::solver(case).unwrap();
     let size = setup::geometry::<D>(case).tank_size();
-    {
-        let (p, _) = s.state_mut();
-        for a in 0..p.len() {
-            if !p.is_wall[a] {
-                p.velocity[a] = v;
-            }
-        }
-    }
-    s.refresh().unwrap();
+    common::launch(&mut s, v);
     let n0 = s.particles.n_fluid();
     let (mut beyond, mut dev) = (f64::NEG_INFINITY, 0.0f64);
     while s.time < t_end {
@@ -146,15 +140,7 @@ fn particles_leaving_the_tank_are_excluded_with_their_mass() {
         m
     };
     let mass0 = s.particles.fluid_mass();
-    {
-        let (p, _) = s.state_mut();
-        for a in 0..p.len() {
-            if !p.is_wall[a] {
-                p.velocity[a] = [2.0, 5.0];
-            }
-        }
-    }
-    s.refresh().unwrap();
+    common::launch(&mut s, [2.0, 5.0]);
     let mut lost = Vec::new();
     while s.time < 0.5 {
         let dt = s.stable_dt();

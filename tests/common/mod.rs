@@ -57,3 +57,14 @@ pub fn dev_from_identity(m: &[f64], side: usize) -> f64 {
         .map(|k| (m[k] - if k / side == k % side { 1.0 } else { 0.0 }).abs())
         .fold(0.0, f64::max)
 }
+
+/// Give every fluid particle of `s` the velocity `v` (m/s), then refresh the solver's pairs.
+pub fn launch<const D: usize>(s: &mut sphmoments::solver::Solver<D>, v: [f64; D]) {
+    let (p, _) = s.state_mut();
+    for a in 0..p.len() {
+        if !p.is_wall[a] {
+            p.velocity[a] = v;
+        }
+    }
+    s.refresh().unwrap();
+}
