@@ -69,6 +69,7 @@ fn block<const D: usize>(n: usize) -> Solver<D> {
         wall: sphmoments::case::WallCondition::FreeSlip,
         cfl: 1.0,
         max_density_deviation: 0.3,
+        pressure_gradient: Default::default(),
         tank: None,
     };
     Solver::new(prm, p).unwrap()
@@ -93,6 +94,8 @@ fn region_params<const D: usize>(lo: [f64; D], hi: [f64; D], finest: f64) -> Par
             slope: 0.2,
             rate: 0.05,
         },
+        support_rule: Default::default(),
+        wall_clearance: 0.0,
     }
 }
 
@@ -236,9 +239,39 @@ fn adaptivity_that_triggers_nothing_leaves_the_run_bitwise_unchanged() {
 /// which refines the band) and check the pressure against ρ₀ g (H − z) at depth ≥ h on both
 /// sides of the interfaces, the drift and the largest velocity.
 fn refined_tank<const D: usize>(file: &str, h_col: f64, max_drift: f64) {
-    let c = case(file, None);
-    let mut s = solver_of::<D>(&c);
-    let ap = setup::adaptivity_params::<D>(&c).unwrap();
+    let m = tank_measures::<D>(&case(file, None), h_col);
+    println!("{file}: {m:?}");
+    assert!(m.coarse < 0.02, "coarse side: {}", m.coarse);
+    assert!(m.fine < 0.02, "refined side: {}", m.fine);
+    assert!(m.drift < max_drift, "a particle drifted {} dx", m.drift);
+    assert!(
+        m.v_max < 0.01 * (9.81 * h_col).sqrt(),
+        "spurious current {} m/s",
+        m.v_max
+    );
+}
+
+/// What a refined tank run measured.
+#[derive(Debug)]
+#[allow(dead_code)]
+struct TankMeasures {
+    /// Largest relative pressure error at depth ≥ h, base and refined particles.
+    coarse: f64,
+    fine: f64,
+    /// Largest drift (dx) and speed (m/s).
+    drift: f64,
+    v_max: f64,
+    /// v_max / √(gH).
+    v_rel: f64,
+    /// Fluid particles at the end, smallest h / h₀.
+    fluid: usize,
+    h_min: f64,
+}
+
+/// The refined tank of case `c` (fill height `h_col`, m) run for 1 s.
+fn tank_measures<const D: usize>(c: &Case, h_col: f64) -> TankMeasures {
+    let mut s = solver_of::<D>(c);
+    let ap = setup::adaptivity_params::<D>(c).unwrap();
     let mut st = State::new(s.particles.len() as u32);
     let mass0 = s.particles.fluid_mass();
     while s.steps < ap.every {
@@ -261,6 +294,16 @@ fn refined_tank<const D: usize>(file: &str, h_col: f64, max_drift: f64) {
         if depth >= h {
             let e = (p.pressure[a] - rho0 * g * depth).abs() / (rho0 * g * depth);
             if p.refinement[a].level > 0 {
+                if e > worst_fine && std::env::var_os("TANK_DEBUG").is_some() {
+                    println!(
+                        "fine worst so far: x {:?} depth {depth:.4} h/h0 {:.3} p {:.1} expected {:.1} m/m0 {:.3}",
+                        x,
+                        p.support_radius[a] / h,
+                        p.pressure[a],
+                        rho0 * g * depth,
+                        p.mass[a] / (rho0 * dx.powi(D as i32))
+                    );
+                }
                 worst_fine = worst_fine.max(e);
             } else {
                 worst_coarse = worst_coarse.max(e);
@@ -273,21 +316,56 @@ fn refined_tank<const D: usize>(file: &str, h_col: f64, max_drift: f64) {
             drift = drift.max(d);
         }
     }
-    println!(
-        "{file}: pressure error coarse {worst_coarse:.4}, fine {worst_fine:.4}; \
-         largest |v| {v_max:.3e} m/s ({:.2e} sqrt(gH)); drift {drift:.4} dx; {} fluid particles",
-        v_max / (g * h_col).sqrt(),
-        p.n_fluid()
-    );
-    assert!(worst_coarse < 0.02, "coarse side: {worst_coarse}");
-    assert!(worst_fine < 0.02, "refined side: {worst_fine}");
-    assert!(drift < max_drift, "a particle drifted {drift} dx");
-    assert!(
-        v_max < 0.01 * (g * h_col).sqrt(),
-        "spurious current {v_max} m/s"
-    );
     let m = s.particles.fluid_mass();
     assert!((m - mass0).abs() <= 1e-12 * mass0);
+    TankMeasures {
+        coarse: worst_coarse,
+        fine: worst_fine,
+        drift,
+        v_max,
+        v_rel: v_max / (g * h_col).sqrt(),
+        fluid: p.n_fluid(),
+        h_min: p.support_range().0 / h,
+    }
+}
+
+/// The refined tanks with every support rule and pressure gradient (measurements printed;
+/// `cargo test --release --test solver_adaptivity graded -- --ignored --nocapture`).
+#[test]
+#[ignore]
+fn graded_tank_variants() {
+    for (file, h_col, dim) in [
+        ("hydrostatic_tank_2d_refined.toml", 0.5, 2),
+        ("hydrostatic_tank_3d_refined.toml", 0.2, 3),
+    ] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("cases")
+            .join(file);
+        let text = std::fs::read_to_string(&path).unwrap();
+        let rules = std::env::var("TANK_RULES").unwrap_or("parent,spacing".into());
+        let grads = std::env::var("TANK_GRADS").unwrap_or("pair-support,own-support".into());
+        let dims = std::env::var("TANK_DIMS").unwrap_or("2,3".into());
+        if !dims.contains(&dim.to_string()) {
+            continue;
+        }
+        let extra = std::env::var("TANK_EXTRA")
+            .unwrap_or_default()
+            .replace(';', "\n");
+        for rule in rules.split(',') {
+            for grad in grads.split(',') {
+                let t = format!(
+                    "{text}\nsupport_rule = \"{rule}\"\npressure_gradient = \"{grad}\"\n{extra}\n"
+                );
+                let c = Case::parse(&t, &path).unwrap();
+                let m = if dim == 2 {
+                    tank_measures::<2>(&c, h_col)
+                } else {
+                    tank_measures::<3>(&c, h_col)
+                };
+                println!("{file} {rule} {grad}: {m:?}");
+            }
+        }
+    }
 }
 
 #[test]

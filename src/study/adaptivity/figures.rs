@@ -118,7 +118,7 @@ fn levels(study: &Study, out: &Path, figs: &mut Vec<(PathBuf, String)>) -> Resul
     for run in &study.runs {
         let shown = match run.role {
             Role::Adaptive => times.to_vec(),
-            Role::Band(_) | Role::Random(_) => vec![times[0]],
+            Role::Band(_) | Role::Random(_) | Role::Vorticity(_) => vec![times[0]],
             _ => vec![],
         };
         for t in shown {

@@ -79,6 +79,8 @@ pub enum Role {
     Band(f64),
     /// Random control with the refined mass fraction.
     Random(f64),
+    /// The physical peer: the refined mass fraction with the largest vorticity.
+    Vorticity(f64),
 }
 
 /// One finished run.
@@ -301,6 +303,7 @@ pub fn run(out: &Path, options: &Options) -> Result<Study, Error> {
     for (trigger, name, role) in [
         (Trigger::SurfaceBand, "control_band", Role::Band(f)),
         (Trigger::Random, "control_random", Role::Random(f)),
+        (Trigger::Vorticity, "peer_vorticity", Role::Vorticity(f)),
     ] {
         let control = AdaptivitySpec {
             trigger,

@@ -23,6 +23,7 @@ fn role_label(run: &Run, base: f64) -> String {
         Role::EqualCost(r) => format!("uniform H/dx = {r} (equal cost)"),
         Role::Band(f) => format!("control: surface band, f = {:.3}", f),
         Role::Random(f) => format!("control: random, f = {:.3}", f),
+        Role::Vorticity(f) => format!("peer: vorticity, f = {:.3}", f),
     }
 }
 
@@ -221,6 +222,7 @@ fn goals(study: &Study, adaptive: &Run) -> String {
     ) else {
         return String::new();
     };
+    let peer = get(&|r| matches!(r, Role::Vorticity(_)));
     let e_a = errors(adaptive, reference);
     let ratio = |other: &Run| -> Vec<Option<f64>> {
         e_a.iter()
@@ -252,11 +254,21 @@ fn goals(study: &Study, adaptive: &Run) -> String {
     );
     let _ = writeln!(
         md,
-        "* beats uniform at equal cost (≤ 0.5 on each) and both controls (< 1 on each): equal cost {}; band {}; random {} — {}\n",
+        "* beats uniform at equal cost (≤ 0.5 on each) and both controls (< 1 on each): equal cost {}; band {}; random {} — {}",
         fmt(&r_eq),
         fmt(&r_band),
         fmt(&r_rand),
         yes(all_half(&r_eq) && below_one(&r_band) && below_one(&r_rand))
     );
+    if let Some(peer) = peer {
+        let r_peer = ratio(peer);
+        let _ = writeln!(
+            md,
+            "* beats the physical peer (vorticity, same budget; < 1 on each): {} — {}",
+            fmt(&r_peer),
+            yes(below_one(&r_peer))
+        );
+    }
+    md.push('\n');
     md
 }

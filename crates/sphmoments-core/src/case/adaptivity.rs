@@ -6,7 +6,8 @@
 //! version = 1                 # format of this section
 //! trigger = "region"          # "region", "criterion", "region-or-criterion", "region-and-criterion",
 //!                             # "criterion-or-surface", or the controls "surface-band" and
-//!                             # "random" (with refined_fraction)
+//!                             # "random", and the physical peer "vorticity" (with
+//!                             # refined_fraction)
 //! refined_fraction = 0.05     # controls: fraction of the fluid mass to refine
 //! every = 10                  # adapt every K steps
 //! region_min = [0.0, 0.0]     # m: refinement box (needed by the region triggers)
@@ -19,6 +20,11 @@
 //! merge_margin = 1.0          # region hysteresis: merge only outside the box grown by this × h₀
 //! support_slope = 0.2         # refined h relaxes to κ Δx as a field with |dh/dx| ≤ this
 //! support_rate = 0.0          # … by at most this fraction per adaptation (0: off, h = α h_p)
+//! support_rule = "parent"     # "parent": h = α h_p (relaxed by support_rate); "spacing":
+//!                             # h = κ (m/ρ)^{1/D}, graded by support_slope, at every adaptation
+//! wall_clearance = 0.0        # × h₀: no refinement nearer to a wall surface (0: off)
+//! pressure_gradient = "pair-support" # mixed pairs: W(h_ab) ("pair-support") or each
+//!                             # particle's own h ("own-support", Price 2012)
 //! shifting = false            # particle shifting (Sun et al. 2017) at every adaptation
 //! shifting_coefficient = 0.02 # β in δr = −β h² Σ (1 + R (W/W(Δx))⁴) ∇W V (dimensionless)
 //! shifting_iterations = 1
@@ -49,6 +55,9 @@ pub enum Trigger {
     /// Control: a fixed random fraction `refined_fraction` of the fluid mass (each set-up
     /// particle and its descendants are drawn once, by a hash of the set-up particle's id).
     Random,
+    /// The physical peer: the fraction `refined_fraction` of the fluid mass with the largest
+    /// vorticity magnitude |ω| (a solution-based indicator, no moments matrix).
+    Vorticity,
 }
 
 impl Trigger {
@@ -62,12 +71,15 @@ impl Trigger {
 
     /// True when the trigger needs the criterion's flags.
     pub fn uses_criterion(self) -> bool {
-        !matches!(self, Trigger::Region | Trigger::Random)
+        !matches!(self, Trigger::Region | Trigger::Random | Trigger::Vorticity)
     }
 
-    /// True for the two controls, which need `refined_fraction`.
+    /// True for the two controls and the vorticity peer, which need `refined_fraction`.
     pub fn is_control(self) -> bool {
-        matches!(self, Trigger::SurfaceBand | Trigger::Random)
+        matches!(
+            self,
+            Trigger::SurfaceBand | Trigger::Random | Trigger::Vorticity
+        )
     }
 }
 
@@ -82,6 +94,36 @@ pub enum StencilPattern {
     Hexagon,
     /// 3D icosahedron + centre of Vacondio et al. (2016).
     Icosahedron,
+}
+
+/// Which kernel support the pressure term of a pair of mixed resolution uses
+/// (the solver's momentum equation). Both conserve linear momentum exactly.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PressureGradient {
+    /// −Σ_b m_b (p_a/ρ_a² + p_b/ρ_b²) ∇_a W(r_ab, h_ab), h_ab = (h_a + h_b)/2, over the pairs
+    /// with |r_ab| < h_ab.
+    #[default]
+    PairSupport,
+    /// −Σ_b m_b [p_a/ρ_a² ∇_a W(r_ab, h_a) + p_b/ρ_b² ∇_a W(r_ab, h_b)] over the pairs with
+    /// |r_ab| < max(h_a, h_b): each particle's own support (the grad-h pair of Price 2012,
+    /// J. Comput. Phys. 231:759, Eq. 83, with Ω = 1 because h_a is held fixed between
+    /// adaptations). A coarse particle next to fine ones keeps its full support.
+    OwnSupport,
+}
+
+/// How a refined particle's support radius h_a is set.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SupportRule {
+    /// Daughters take α h_p (the stencil's `support_ratio`), optionally relaxed by
+    /// `support_rate` per adaptation.
+    #[default]
+    Parent,
+    /// At every adaptation h_a = κ (m_a/ρ_a)^{1/D} (κ = `support_over_spacing`), graded so that
+    /// h_a ≥ h_b − s |r_ab| for every neighbour (s = `support_slope`), at most h₀: a refined
+    /// region has the resolution of its own spacing.
+    Spacing,
 }
 
 /// `[adaptivity]`, with the documented defaults.
@@ -135,6 +177,16 @@ pub struct AdaptivitySpec {
     /// Largest relative change of a refined particle's h per adaptation.
     #[serde(default = "default_rate")]
     pub support_rate: f64,
+    /// How refined particles get their support radius h_a.
+    #[serde(default)]
+    pub support_rule: SupportRule,
+    /// No fluid particle nearer than `wall_clearance` h₀ to a wall surface (tank or obstacle)
+    /// is split, and refined particles there merge back (0: off).
+    #[serde(default)]
+    pub wall_clearance: f64,
+    /// The kernel support of the pressure term in pairs of mixed resolution.
+    #[serde(default)]
+    pub pressure_gradient: PressureGradient,
     /// Particle shifting at every adaptation.
     #[serde(default)]
     pub shifting: bool,
@@ -302,6 +354,12 @@ impl AdaptivitySpec {
                 self.support_slope
             ));
         }
+        if !(self.wall_clearance.is_finite() && self.wall_clearance >= 0.0) {
+            return Err(format!(
+                "`adaptivity.wall_clearance` must be ≥ 0 (in base support radii), got {}",
+                self.wall_clearance
+            ));
+        }
         if !(self.support_rate.is_finite() && self.support_rate >= 0.0 && self.support_rate < 1.0) {
             return Err(format!(
                 "`adaptivity.support_rate` must lie in [0, 1), got {}",
@@ -333,5 +391,6 @@ fn trigger_name(t: Trigger) -> &'static str {
         Trigger::CriterionOrSurface => "criterion-or-surface",
         Trigger::SurfaceBand => "surface-band",
         Trigger::Random => "random",
+        Trigger::Vorticity => "vorticity",
     }
 }

@@ -46,7 +46,7 @@ mod adaptivity;
 mod gauge;
 mod obstacle;
 
-pub use adaptivity::{AdaptivitySpec, StencilPattern, Trigger};
+pub use adaptivity::{AdaptivitySpec, PressureGradient, StencilPattern, SupportRule, Trigger};
 pub use gauge::GaugeSpec;
 pub use obstacle::ObstacleSpec;
 

@@ -392,6 +392,20 @@ impl<const D: usize, S: Shape> TypedKernel<D, S> {
         }
     }
 
+    /// s with ∇_a W(r_ab, h) = s r_ab (1/m^{D+2}) for a support radius `h` (m) at squared
+    /// distance `r2` (m²), 0 for r² ≥ h². `h0` is this kernel's own support radius: where h
+    /// equals it, the kernel's own constants are used (bit for bit).
+    #[inline(always)]
+    pub fn gradient_factor_with(&self, h0: f64, h: f64, r2: f64) -> f64 {
+        if r2 >= h * h {
+            0.0
+        } else if h == h0 {
+            self.value_and_gradient_factor(r2).1
+        } else {
+            self.with_support(h).value_and_gradient_factor(r2).1
+        }
+    }
+
     /// W and ∇_a W for r_ab with r² = |r_ab|² (same values as [`Kernel::value_and_gradient`]).
     #[inline(always)]
     pub fn value_and_gradient(&self, r_ab: [f64; D], r2: f64) -> (f64, [f64; D]) {

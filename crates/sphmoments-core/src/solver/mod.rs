@@ -43,12 +43,14 @@ pub mod timings;
 pub(crate) mod verlet;
 
 #[cfg(test)]
+mod momentum_tests;
+#[cfg(test)]
 mod physics_tests;
 #[cfg(test)]
 mod tests;
 
 pub use lost::LostParticle;
-pub use params::Params;
+pub use params::{Params, PressureGradient};
 pub use particles::Particles;
 pub use pool::{busy_wait_enabled, in_pool};
 use timings::Phase;
@@ -218,7 +220,14 @@ impl<const D: usize> Solver<D> {
             &self.kernel,
             &self.particles.is_wall,
             support,
+            self.own_support(),
         );
+    }
+
+    /// True when the pressure term of mixed pairs uses each particle's own support
+    /// ([`PressureGradient::OwnSupport`]) and the set is mixed.
+    fn own_support(&self) -> bool {
+        self.params.pressure_gradient == PressureGradient::OwnSupport && self.is_mixed()
     }
 
     /// Fill the full pair list (r_ab, W_ab, s_ab per pair) at the current positions, for the
@@ -414,6 +423,7 @@ impl<const D: usize> Solver<D> {
             smoothing_length: prm.smoothing_length(),
             base_support: prm.support_radius,
             mixed: self.is_mixed(),
+            own_support: self.own_support(),
             wall: prm.wall,
             tank: prm.tank.as_ref(),
             sound_speed: prm.eos.speed_of_sound,

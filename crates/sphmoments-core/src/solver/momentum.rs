@@ -15,6 +15,11 @@
 //! Mixed resolution: W and ∇W use h_ab = (h_a + h_b)/2, and μ_ab, η and the viscous coefficient
 //! use h_s,ab = h_ab/2. The pair force m_a m_b (…)∇_a W_ab is then antisymmetric in a and b,
 //! so linear momentum is conserved exactly (up to rounding) with any mix of masses and h.
+//! With [`super::PressureGradient::OwnSupport`] the pressure term is instead
+//! −Σ_b m_b [p_a/ρ_a² ∇_a W(r_ab, h_a) + p_b/ρ_b² ∇_a W(r_ab, h_b)] (Price 2012, J. Comput.
+//! Phys. 231:759, Eq. 83, Ω = 1) over the pairs within max(h_a, h_b): the pair force
+//! m_a m_b [P_a ∇_aW(h_a) + P_b ∇_aW(h_b)] is again antisymmetric (∇_aW(r_ab, h) = −∇_bW(r_ba, h)).
+//! The viscous term keeps h_ab.
 
 use super::adami2012::{WallCondition, WallStage, WallState};
 use super::continuity::{GradientSums, renormalise};
@@ -22,7 +27,7 @@ use super::pair_loop::{StepPairs, fluid_row, support_ratio};
 use super::particles::Particles;
 use super::rows::CHUNK;
 use super::verlet::VerletList;
-use crate::kernel::Kernel;
+use crate::kernel::{Kernel, Shape, TypedKernel};
 use rayon::prelude::*;
 
 /// What the momentum loop reads of a neighbour, packed per particle so that a pair loads one
@@ -124,6 +129,9 @@ pub(crate) struct Acceleration<'a, const D: usize> {
     pub base_support: f64,
     /// True when some particle's h differs from h₀ (otherwise no per-pair factor is formed).
     pub mixed: bool,
+    /// With `mixed`: the pressure term uses each particle's own support
+    /// ([`super::PressureGradient::OwnSupport`]).
+    pub own_support: bool,
     /// Wall velocity condition.
     pub wall: WallCondition,
     /// The tank, whose nearest inner face gives a fluid particle the wall normal of the wall's
@@ -171,15 +179,34 @@ impl<const D: usize> Acceleration<'_, D> {
                     return ([0.0; D], [0.0; D]);
                 }
                 let start = b_out.len();
-                fluid_row(&k, list.row(a), &p.position, support, h0, a, b_out, s_out);
-                self.particle_row(a, &b_out[start..], &s_out[start..])
+                let own = self.own_support;
+                fluid_row(
+                    &k,
+                    list.row(a),
+                    &p.position,
+                    support,
+                    own,
+                    h0,
+                    a,
+                    b_out,
+                    s_out,
+                );
+                self.particle_row(&k, h0, a, &b_out[start..], &s_out[start..])
             })
         })
     }
 
-    /// dv/dt and ⟨∇ρ⟩ᴸ of particle `a` from its neighbours `nb` with their s_ab.
+    /// dv/dt and ⟨∇ρ⟩ᴸ of particle `a` from its neighbours `nb` with their s_ab (kernel `k`
+    /// of support `h0`, for the own-support pressure term).
     #[inline(always)]
-    fn particle_row(&self, a: usize, nb: &[u32], s: &[f64]) -> ([f64; D], [f64; D]) {
+    fn particle_row<S: Shape>(
+        &self,
+        k: &TypedKernel<D, S>,
+        h0: f64,
+        a: usize,
+        nb: &[u32],
+        s: &[f64],
+    ) -> ([f64; D], [f64; D]) {
         let p = self.particles;
         if p.is_wall[a] {
             return ([0.0; D], [0.0; D]);
@@ -212,10 +239,24 @@ impl<const D: usize> Acceleration<'_, D> {
             }
             let r2: f64 = r_ab.iter().map(|x| x * x).sum();
             let rho_b = n.rho;
-            let mut coef = p_a + n.pressure_term;
-            if n.wall {
-                coef += dp_wall / (rho_b * rho_b);
-            }
+            // pressure: (P_a + P_b) ∇W(h_ab), or P_a ∇W(h_a) + P_b ∇W(h_b) with own supports;
+            // `coef` multiplies s_ab, `own` is the own-support part (a factor of r_ab)
+            let (mut coef, own) = if self.own_support {
+                let mut p_b = n.pressure_term;
+                if n.wall {
+                    p_b += dp_wall / (rho_b * rho_b);
+                }
+                let h = &p.support_radius;
+                let s_a = k.gradient_factor_with(h0, h[a], r2);
+                let s_b = k.gradient_factor_with(h0, h[b], r2);
+                (0.0, p_a * s_a + p_b * s_b)
+            } else {
+                let mut coef = p_a + n.pressure_term;
+                if n.wall {
+                    coef += dp_wall / (rho_b * rho_b);
+                }
+                (coef, 0.0)
+            };
             if !n.wall {
                 gradient.add(r_ab, s, (rho_b - rho_a) * n.volume, n.volume);
             }
@@ -224,17 +265,21 @@ impl<const D: usize> Acceleration<'_, D> {
                 for d in 0..D {
                     vr += (v_a[d] - n.v[d]) * r_ab[d];
                 }
-                let k = if self.mixed {
+                let q = if self.mixed {
                     support_ratio(&p.support_radius, a, b, self.base_support)
                 } else {
                     1.0
                 };
                 // evaluated for every pair and selected (no branch on the sign of v_ab·r_ab)
                 let viscous = coef
-                    - (self.viscosity * k) * vr / ((r2 + eta2 * k * k) * 0.5 * (rho_a + rho_b));
+                    - (self.viscosity * q) * vr / ((r2 + eta2 * q * q) * 0.5 * (rho_a + rho_b));
                 coef = if vr < 0.0 { viscous } else { coef };
             }
-            let f = -n.mass * coef * s;
+            let f = if self.own_support {
+                -n.mass * (coef * s + own)
+            } else {
+                -n.mass * coef * s
+            };
             for d in 0..D {
                 acc[d] += f * r_ab[d];
             }

@@ -149,7 +149,8 @@ impl<const D: usize> StepPairs<D> {
             });
     }
 
-    /// Fill the fluid rows as [`PairList::fill`] (same pairs, same order, same s_ab).
+    /// Fill the fluid rows as [`PairList::fill`] (same pairs, same order, same s_ab), with
+    /// `own_support` also the pairs within max(h_a, h_b) ([`fluid_row`]).
     pub fn fill(
         &mut self,
         list: &VerletList<D>,
@@ -157,12 +158,13 @@ impl<const D: usize> StepPairs<D> {
         kernel: &Kernel<D>,
         is_wall: &[bool],
         support: Option<&[f64]>,
+        own_support: bool,
     ) {
         let h0 = kernel.support_radius();
         crate::with_typed_kernel!(kernel, |k| {
             self.rows.fill(list.len(), |a, (b, s)| {
                 if !is_wall[a] {
-                    fluid_row(&k, list.row(a), x, support, h0, a, b, s);
+                    fluid_row(&k, list.row(a), x, support, own_support, h0, a, b, s);
                 }
             })
         })
@@ -170,7 +172,8 @@ impl<const D: usize> StepPairs<D> {
 }
 
 /// The compact pairs (b, s_ab) of fluid particle `a` from its candidates `cand`, appended to
-/// `b_out` and `s_out`.
+/// `b_out` and `s_out`: those within h (uniform) or h_ab (mixed), and with `own_support` (mixed
+/// only) also those within max(h_a, h_b), with s_ab = 0 beyond h_ab.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn fluid_row<const D: usize, S: Shape>(
@@ -178,18 +181,28 @@ pub fn fluid_row<const D: usize, S: Shape>(
     cand: &[u32],
     x: &[[f64; D]],
     support: Option<&[f64]>,
+    own_support: bool,
     h0: f64,
     a: usize,
     b_out: &mut Vec<u32>,
     s_out: &mut Vec<f64>,
 ) {
     let xa = x[a];
-    if support.is_some() {
+    if let Some(h) = support {
         for &b in cand {
             let r2 = distance2(xa, x[b as usize]);
-            if let Some((_, s)) = pair_kernel(k, support, h0, a, b as usize, r2) {
+            let values = pair_kernel(k, support, h0, a, b as usize, r2);
+            if let Some((_, s)) = values {
                 b_out.push(b);
                 s_out.push(s);
+            } else if own_support {
+                // the own-support pressure term also needs the pairs within the larger of the
+                // two supports beyond h_ab; their h_ab terms are zero
+                let h_max = h[a].max(h[b as usize]);
+                if r2 < h_max * h_max {
+                    b_out.push(b);
+                    s_out.push(0.0);
+                }
             }
         }
         return;

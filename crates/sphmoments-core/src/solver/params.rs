@@ -4,6 +4,7 @@
 use super::adami2012::WallCondition;
 use super::eos::Tait;
 use super::{tank, time_step};
+pub use crate::case::PressureGradient;
 use crate::kernel::KernelKind;
 
 /// Physical and numerical parameters of a run.
@@ -33,6 +34,9 @@ pub struct Params<const D: usize> {
     /// ([`super::momentum::wall_dissipation`]) and the exclusion of fluid particles that leave the tank
     /// or end inside a wall ([`super::Solver::exclude_lost`]); `None`: neither.
     pub tank: Option<tank::TankWalls<D>>,
+    /// The kernel support of the pressure term in a pair of mixed resolution (uniform runs:
+    /// no difference).
+    pub pressure_gradient: PressureGradient,
 }
 
 impl<const D: usize> Params<D> {

@@ -1,6 +1,5 @@
 //! The solver's physics against its formulas: the Tait EOS, continuity (velocity divergence
-//! against the moments matrix, δ-SPH exact for linear densities and volume-conserving), momentum
-//! (pairwise antisymmetry: Σ m_a a_a = Σ m_a g exactly, and a brute-force re-implementation), the
+//! against the moments matrix, δ-SPH exact for linear densities and volume-conserving), the
 //! Adami wall pressure against hydrostatics, the kick–drift–kick integrator and time-step limits.
 
 use super::adami2012::{WallStage, WallState};
@@ -14,11 +13,11 @@ use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 use std::path::Path;
 
-const RHO0: f64 = 1000.0;
-const G: f64 = 9.81;
+pub(super) const RHO0: f64 = 1000.0;
+pub(super) const G: f64 = 9.81;
 
 /// The Colagrossi case's parameters with spacing `dx` and support radius 3 dx.
-fn params(dx: f64) -> Params<2> {
+pub(super) fn params(dx: f64) -> Params<2> {
     let case = Case::parse(COLAGROSSI, Path::new("dambreak_colagrossi_2d.toml")).unwrap();
     Params {
         spacing: dx,
@@ -29,7 +28,7 @@ fn params(dx: f64) -> Params<2> {
 
 /// An nx × ny block of fluid particles on a lattice of spacing dx from (0, 0), jittered by up
 /// to `jitter`·dx, with density ρ(x), mass ρ dx² and support radius h(x).
-fn block(
+pub(super) fn block(
     (nx, ny): (usize, usize),
     dx: f64,
     jitter: f64,
@@ -52,7 +51,7 @@ fn d2(x: [f64; 2], y: [f64; 2]) -> f64 {
     (x[0] - y[0]).powi(2) + (x[1] - y[1]).powi(2)
 }
 
-fn max_abs(x: impl IntoIterator<Item = f64>) -> f64 {
+pub(super) fn max_abs(x: impl IntoIterator<Item = f64>) -> f64 {
     x.into_iter().fold(0.0, |m, v| m.max(v.abs()))
 }
 
@@ -198,85 +197,6 @@ fn delta_sph_conserves_volume_weighted_density_and_smooths_a_bump() {
             assert!(s.density_rate[b] > 0.0, "{b}: {}", s.density_rate[b]);
         }
     }
-}
-
-// ----------------------------------------------------------------------------- momentum
-
-/// Random fluid particles (no walls) with random densities, masses, velocities and, when
-/// `mixed`, support radii: the pressure and viscous pair forces are antisymmetric, so
-/// Σ_a m_a a_a = Σ_a m_a g to rounding; and every a_a equals a direct evaluation of
-/// −Σ_b m_b (p_a/ρ_a² + p_b/ρ_b² + Π_ab) ∇_a W(r_ab, h_ab) + g over all particles.
-fn check_momentum(mixed: bool, seed: u64) {
-    let dx = 0.01;
-    let mut rng = Pcg64::seed_from_u64(seed);
-    let mut p = block((11, 9), dx, 0.2, |_| RHO0, |_| 3.0 * dx, &mut rng);
-    for a in 0..p.len() {
-        p.density[a] = RHO0 * (1.0 + 0.02 * rng.random_range(-1.0..1.0));
-        p.mass[a] = p.density[a] * dx * dx * (1.0 + 0.2 * rng.random_range(-1.0..1.0));
-        p.velocity[a] = [0, 1].map(|_| rng.random_range(-1.0..1.0));
-        if mixed {
-            p.support_radius[a] = 3.0 * dx * (1.0 + 0.4 * rng.random_range(0.0..1.0));
-        }
-    }
-    let prm = params(dx);
-    let s = Solver::new(prm.clone(), p).unwrap();
-    assert_eq!(s.is_mixed(), mixed);
-    let (p, acc) = (&s.particles, s.acceleration());
-    let (mut total, mut scale) = ([0.0; 2], 0.0);
-    for a in 0..p.len() {
-        for k in 0..2 {
-            total[k] += p.mass[a] * (acc[a][k] - prm.gravity[k]);
-            scale += p.mass[a] * (acc[a][k] - prm.gravity[k]).abs();
-        }
-    }
-    assert!(scale > 0.0);
-    assert!(
-        total.iter().all(|t| t.abs() < 1e-13 * scale),
-        "{total:?} of {scale}"
-    );
-    // brute force, every pair within h_ab
-    let c0 = prm.eos.speed_of_sound;
-    for a in 0..p.len() {
-        let (mut want, mut size) = (prm.gravity, G);
-        for b in (0..p.len()).filter(|&b| b != a) {
-            let h_ab = 0.5 * (p.support_radius[a] + p.support_radius[b]);
-            let r: [f64; 2] = std::array::from_fn(|k| p.position[a][k] - p.position[b][k]);
-            let r2 = r[0] * r[0] + r[1] * r[1];
-            if r2 >= h_ab * h_ab {
-                continue;
-            }
-            let grad = Kernel::<2>::new(prm.kernel, h_ab).unwrap().gradient(r);
-            let (pa, pb) = (p.pressure[a], p.pressure[b]);
-            let (ra, rb) = (p.density[a], p.density[b]);
-            let vr: f64 = (0..2)
-                .map(|k| (p.velocity[a][k] - p.velocity[b][k]) * r[k])
-                .sum();
-            let hs_ab = 0.5 * h_ab;
-            let mu = hs_ab * vr / (r2 + 0.01 * hs_ab * hs_ab);
-            let pi = if vr < 0.0 {
-                -prm.alpha * c0 * mu / (0.5 * (ra + rb))
-            } else {
-                0.0
-            };
-            for k in 0..2 {
-                let term = p.mass[b] * (pa / (ra * ra) + pb / (rb * rb) + pi) * grad[k];
-                want[k] -= term;
-                size += term.abs();
-            }
-        }
-        let err = max_abs((0..2).map(|k| acc[a][k] - want[k]));
-        assert!(err < 1e-12 * size, "{a}: {:?} vs {want:?}", acc[a]);
-    }
-}
-
-#[test]
-fn momentum_is_conserved_and_matches_brute_force_with_uniform_h() {
-    check_momentum(false, 4);
-}
-
-#[test]
-fn momentum_is_conserved_and_matches_brute_force_with_mixed_h() {
-    check_momentum(true, 5);
 }
 
 // ----------------------------------------------------------------------------- adami2012

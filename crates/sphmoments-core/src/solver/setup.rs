@@ -194,6 +194,10 @@ pub fn params<const D: usize>(case: &Case) -> Params<D> {
         cfl: f.numerics.cfl,
         max_density_deviation: f.numerics.max_density_deviation,
         tank: Some(geometry::<D>(case).walls()),
+        pressure_gradient: f
+            .adaptivity
+            .as_ref()
+            .map_or(Default::default(), |a| a.pressure_gradient),
     }
 }
 

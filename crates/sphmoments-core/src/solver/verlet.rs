@@ -1,9 +1,11 @@
 //! Verlet neighbour list with a skin: the candidate pairs of every particle within its search
 //! radius plus a skin, kept over several steps.
 //!
-//! A pair (a, b) is a candidate when |r_ab| < h_ab + skin at the positions of the last rebuild
-//! (h_ab = (h_a + h_b)/2, or h for a uniform set). As long as no particle has moved more than
-//! skin/2 since then, every pair with |r_ab| < h_ab now is a candidate (the distance of two
+//! A pair (a, b) is a candidate when |r_ab| < max(h_a, h_b) + skin at the positions of the last
+//! rebuild (h for a uniform set; the larger support covers both the pair support
+//! h_ab = (h_a + h_b)/2 and the own supports of [`super::PressureGradient::OwnSupport`]). As long
+//! as no particle has moved more than skin/2 since then, every pair with |r_ab| < max(h_a, h_b)
+//! now is a candidate (the distance of two
 //! particles changes by at most the sum of their displacements), so filtering the candidates
 //! by the current distance gives exactly the pairs of a fresh search. The solver rebuilds the
 //! list (and reorders the particles by cell) only when some particle has moved farther
@@ -94,7 +96,9 @@ impl<const D: usize> VerletList<D> {
                     return;
                 }
                 if let Some(h) = support {
-                    let reach = crate::kernel::pair_support(h[a], h[b]) + skin;
+                    // the larger support covers both pair rules (h_ab, and each particle's
+                    // own h of the own-support pressure term)
+                    let reach = h[a].max(h[b]) + skin;
                     if r2 >= reach * reach {
                         return;
                     }
@@ -228,7 +232,7 @@ mod tests {
         for a in 0..40 {
             for b in 0..40 {
                 let r = (x[a][0] - x[b][0]).abs();
-                let expected = a != b && !(wall[a] && wall[b]) && r < 0.5 * (h[a] + h[b]) + 0.02;
+                let expected = a != b && !(wall[a] && wall[b]) && r < h[a].max(h[b]) + 0.02;
                 assert_eq!(list.row(a).contains(&(b as u32)), expected, "({a}, {b})");
             }
         }

@@ -12,7 +12,9 @@
 //!    other refined particles in mutual-nearest pairs, never beyond the coarsest mass;
 //! 3. **split** ([`split`]): triggered particles older than `min_age` whose daughters stay at or
 //!    above the finest mass are replaced by the stencil's daughters ([`stencil`]);
-//! 4. **relax** ([`resolution`]): refined particles move h towards κ Δx as a graded field;
+//! 4. **relax** ([`resolution`]): refined particles move h towards κ Δx as a graded field
+//!    (`support_rule = "parent"` with `support_rate` > 0), or take the graded κ (m/ρ)^{1/d} at
+//!    once (`support_rule = "spacing"`, [`resolution::from_spacing`]);
 //! 5. **shift** ([`shifting`], optional): δ⁺-SPH particle shifting with the free-surface flags.
 //!
 //! The accelerations of the last evaluation travel with the particles (daughters take the
@@ -27,10 +29,11 @@ pub mod shifting;
 pub mod split;
 pub mod stencil;
 pub mod stencil_error;
+pub mod vorticity;
 
 use super::Solver;
 use super::output;
-use crate::case::{AdaptivitySpec, Trigger};
+use crate::case::{AdaptivitySpec, SupportRule, Trigger};
 use crate::error::Error;
 use std::collections::BTreeMap;
 
@@ -63,6 +66,10 @@ pub struct Params<const D: usize> {
     pub shifting: Option<shifting::Params>,
     /// Support-radius relaxation of refined particles.
     pub relaxation: resolution::Params,
+    /// How refined particles get their h.
+    pub support_rule: SupportRule,
+    /// No refinement nearer than this to a wall surface (m; 0: off).
+    pub wall_clearance: f64,
 }
 
 impl<const D: usize> Params<D> {
@@ -97,6 +104,8 @@ impl<const D: usize> Params<D> {
                 slope: spec.support_slope,
                 rate: spec.support_rate,
             },
+            support_rule: spec.support_rule,
+            wall_clearance: spec.wall_clearance * h0,
         }
     }
 }
@@ -146,6 +155,25 @@ pub struct Outcome {
     pub shifted: bool,
 }
 
+/// True when some fluid particle is lighter than the base mass (kg per m^{3−D}).
+fn has_refined<const D: usize>(p: &super::Particles<D>, base_mass: f64) -> bool {
+    (0..p.len()).any(|a| !p.is_wall[a] && p.mass[a] < base_mass * (1.0 - 1e-9))
+}
+
+/// Distance (m) from `x` to the nearest wall surface: the floor, a side wall's inner face or
+/// an obstacle's box (0 on or behind a surface).
+fn wall_distance<const D: usize>(tank: &super::tank::TankWalls<D>, x: &[f64; D]) -> f64 {
+    let v = D - 1;
+    let mut d = x[v];
+    for k in 0..v {
+        d = d.min(x[k]).min(tank.size[k] - x[k]);
+    }
+    for o in &tank.obstacles {
+        d = d.min(o.distance_and_normal(x).0);
+    }
+    d.max(0.0)
+}
+
 fn inside<const D: usize>(x: &[f64; D], lo: &[f64; D], hi: &[f64; D], margin: f64) -> bool {
     (0..D).all(|k| x[k] >= lo[k] - margin && x[k] <= hi[k] + margin)
 }
@@ -175,7 +203,8 @@ pub fn adapt<const D: usize>(
     // support radii of the refined particles relax on the current pairs (merged and split
     // particles get theirs below)
     let gradients = split::parent_gradients(solver, &splits);
-    let relaxed = params.relaxation.rate > 0.0
+    let relaxed = params.support_rule == SupportRule::Parent
+        && params.relaxation.rate > 0.0
         && resolution::relax(solver, &params.relaxation, params.base_mass);
     if outcome_merges > 0 || outcome_splits > 0 {
         let h0 = solver.params.support_radius;
@@ -200,7 +229,16 @@ pub fn adapt<const D: usize>(
     } else if relaxed {
         solver.refresh()?;
     }
-    // 4. shifting
+    // 4. h from the particles' own spacing, graded (on the new set's pairs)
+    if params.support_rule == SupportRule::Spacing
+        && has_refined(&solver.particles, params.base_mass)
+    {
+        solver.fill_full_pairs();
+        if resolution::from_spacing(solver, params.relaxation.slope, params.base_mass) {
+            solver.refresh()?;
+        }
+    }
+    // 5. shifting
     let shifted = shift(solver, params)?;
     Ok(Outcome {
         splits: outcome_splits,
@@ -234,12 +272,26 @@ fn triggers<const D: usize>(
             state,
             params.refined_fraction,
         )),
+        (Trigger::Vorticity, _) => Some(vorticity::largest(
+            &solver.particles,
+            &vorticity::magnitude(solver),
+            params.refined_fraction,
+        )),
         _ => None,
     };
+    let tank = solver.params.tank.as_ref();
     let p = &mut solver.particles;
     let mut triggered = vec![false; n];
     for a in 0..n {
         if p.is_wall[a] {
+            continue;
+        }
+        if params.wall_clearance > 0.0
+            && tank.is_some_and(|t| wall_distance(t, &p.position[a]) < params.wall_clearance)
+        {
+            // too near a wall: no split, and a refined particle counts as calm
+            let r = &mut p.refinement[a];
+            r.calm = r.calm.saturating_add(1);
             continue;
         }
         let in_box = |margin: f64| {
@@ -266,7 +318,7 @@ fn triggers<const D: usize>(
                 let surface = flags.as_ref().is_some_and(|f| f.surface[a] != 0);
                 (flagged || surface, !coarsen)
             }
-            Trigger::SurfaceBand | Trigger::Random => {
+            Trigger::SurfaceBand | Trigger::Random | Trigger::Vorticity => {
                 let chosen = control.as_ref().is_some_and(|c| c[a]);
                 (chosen, chosen)
             }
