@@ -48,8 +48,9 @@ fn the_study_runs_end_to_end_and_reuses_completed_runs() {
     }
     assert!(section.markdown.contains("uniform H/dx = 32 (reference)"));
     assert!(section.markdown.contains("closes the gap cheaply"));
+    assert!(section.markdown.contains("beats the physical peer"));
     let study = adaptivity::run(dir.path(), &options).unwrap();
-    assert_eq!(study.runs.len(), 8);
+    assert_eq!(study.runs.len(), 9);
     let reference = study.reference();
     assert_eq!(reference.role, Role::Uniform(32.0));
     for run in &study.runs {
@@ -64,6 +65,12 @@ fn the_study_runs_end_to_end_and_reuses_completed_runs() {
     // the adaptive runs refine, the uniform ones do not
     let fluid_max = |role: Role| study.find(|r| r == role).unwrap().measures.fluid_max;
     assert!(fluid_max(Role::Adaptive) > fluid_max(Role::Uniform(8.0)));
+    let peer = study
+        .find(|r| matches!(r, Role::Vorticity(_)))
+        .unwrap()
+        .measures
+        .fluid_max;
+    assert!(peer > fluid_max(Role::Uniform(8.0)), "the vorticity peer refines");
     assert_eq!(
         fluid_max(Role::Uniform(16.0)),
         4.0 * fluid_max(Role::Uniform(8.0))

@@ -204,8 +204,9 @@ impl<const D: usize> Solver<D> {
         let support = self
             .is_mixed()
             .then_some(self.particles.support_radius.as_slice());
+        let own = self.own_support();
         self.verlet
-            .rebuild(&cells, &self.particles.is_wall, support, skin);
+            .rebuild(&cells, &self.particles.is_wall, support, own, skin);
         self.rebuilds += 1;
         Ok(())
     }

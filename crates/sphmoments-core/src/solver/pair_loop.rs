@@ -299,7 +299,7 @@ mod tests {
                 cells.order().iter().map(|&i| is_wall[i as usize]).collect();
             let x = cells.sorted_positions();
             let mut list = VerletList::default();
-            list.rebuild(&cells, &wall_sorted, None, skin);
+            list.rebuild(&cells, &wall_sorted, None, false, skin);
             let mut uniform = PairList::default();
             uniform.fill(&list, x, &kernel, None);
             let same = vec![h; 400];

@@ -1,11 +1,10 @@
 //! Verlet neighbour list with a skin: the candidate pairs of every particle within its search
 //! radius plus a skin, kept over several steps.
 //!
-//! A pair (a, b) is a candidate when |r_ab| < max(h_a, h_b) + skin at the positions of the last
-//! rebuild (h for a uniform set; the larger support covers both the pair support
-//! h_ab = (h_a + h_b)/2 and the own supports of [`super::PressureGradient::OwnSupport`]). As long
-//! as no particle has moved more than skin/2 since then, every pair with |r_ab| < max(h_a, h_b)
-//! now is a candidate (the distance of two
+//! A pair (a, b) is a candidate when |r_ab| < h_ab + skin at the positions of the last rebuild
+//! (h_ab = (h_a + h_b)/2, or h for a uniform set; max(h_a, h_b) with the own supports of
+//! [`super::PressureGradient::OwnSupport`]). As long as no particle has moved more than skin/2
+//! since then, every pair with |r_ab| < h_ab (or max(h_a, h_b)) now is a candidate (the distance of two
 //! particles changes by at most the sum of their displacements), so filtering the candidates
 //! by the current distance gives exactly the pairs of a fresh search. The solver rebuilds the
 //! list (and reorders the particles by cell) only when some particle has moved farther
@@ -64,12 +63,14 @@ impl<const D: usize> VerletList<D> {
     /// Rebuild from a cell list of the current (cell-sorted) positions whose search radius is
     /// at least the largest h_ab + `skin` (m). `support` holds h_a per particle (m) when the
     /// resolution is mixed, `None` when every particle has the same support radius (all the
-    /// cell list's neighbours are then candidates).
+    /// cell list's neighbours are then candidates); `own_support` takes max(h_a, h_b) instead of
+    /// h_ab as a pair's reach.
     pub fn rebuild(
         &mut self,
         cells: &CellList<D>,
         is_wall: &[bool],
         support: Option<&[f64]>,
+        own_support: bool,
         skin: f64,
     ) {
         let n = cells.len();
@@ -96,9 +97,12 @@ impl<const D: usize> VerletList<D> {
                     return;
                 }
                 if let Some(h) = support {
-                    // the larger support covers both pair rules (h_ab, and each particle's
-                    // own h of the own-support pressure term)
-                    let reach = h[a].max(h[b]) + skin;
+                    // h_ab, or the larger support for the own-support pressure term
+                    let reach = if own_support {
+                        h[a].max(h[b])
+                    } else {
+                        crate::kernel::pair_support(h[a], h[b])
+                    } + skin;
                     if r2 >= reach * reach {
                         return;
                     }
@@ -190,7 +194,7 @@ mod tests {
         let sorted = cells.sorted_positions().to_vec();
         let is_wall = vec![false; pos.len()];
         let mut list = VerletList::default();
-        list.rebuild(&cells, &is_wall, None, skin);
+        list.rebuild(&cells, &is_wall, None, false, skin);
         // deterministic displacements just below skin/2, in varying directions
         let moved: Vec<[f64; 2]> = sorted
             .iter()
@@ -228,12 +232,15 @@ mod tests {
         let h: Vec<f64> = cells.order().iter().map(|&i| support[i as usize]).collect();
         let x = cells.sorted_positions();
         let mut list = VerletList::default();
-        list.rebuild(&cells, &wall, Some(&h), 0.02);
-        for a in 0..40 {
-            for b in 0..40 {
-                let r = (x[a][0] - x[b][0]).abs();
-                let expected = a != b && !(wall[a] && wall[b]) && r < h[a].max(h[b]) + 0.02;
-                assert_eq!(list.row(a).contains(&(b as u32)), expected, "({a}, {b})");
+        for own in [false, true] {
+            list.rebuild(&cells, &wall, Some(&h), own, 0.02);
+            for a in 0..40 {
+                for b in 0..40 {
+                    let r = (x[a][0] - x[b][0]).abs();
+                    let reach = if own { h[a].max(h[b]) } else { 0.5 * (h[a] + h[b]) };
+                    let expected = a != b && !(wall[a] && wall[b]) && r < reach + 0.02;
+                    assert_eq!(list.row(a).contains(&(b as u32)), expected, "({a}, {b})");
+                }
             }
         }
     }
