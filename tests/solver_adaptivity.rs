@@ -447,7 +447,9 @@ fn dam_break_with_a_refinement_region_keeps_p1_within_the_validation_bounds() {
 
 #[test]
 fn adaptive_runs_are_bitwise_identical_on_one_and_two_threads() {
-    let run = |threads: usize| {
+    // 0: region trigger with shifting; 1: the own-spacing rule, the own-support pressure term
+    // and the wall clearance; 2: the vorticity peer
+    let run = |threads: usize, variant: usize| {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
@@ -456,21 +458,36 @@ fn adaptive_runs_are_bitwise_identical_on_one_and_two_threads() {
             let c = case("hydrostatic_tank_2d_refined.toml", Some(16.0));
             let mut s = solver_of::<2>(&c);
             let mut ap = setup::adaptivity_params::<2>(&c).unwrap();
-            ap.shifting = Some(adaptivity::shifting::Params {
-                coefficient: 0.02,
-                iterations: 1,
-                max_shift: 0.1,
-            });
+            match variant {
+                0 => {
+                    ap.shifting = Some(adaptivity::shifting::Params {
+                        coefficient: 0.02,
+                        iterations: 1,
+                        max_shift: 0.1,
+                    })
+                }
+                1 => {
+                    ap.support_rule = sphmoments::case::SupportRule::Spacing;
+                    ap.wall_clearance = s.params.support_radius;
+                    s.params.pressure_gradient = sphmoments::solver::PressureGradient::OwnSupport;
+                }
+                _ => {
+                    ap.trigger = sphmoments::case::Trigger::Vorticity;
+                    ap.refined_fraction = 0.1;
+                }
+            }
             let mut st = State::new(10_000);
             advance(&mut s, Some((&ap, &mut st)), 0.04);
-            assert!(st.splits > 0);
+            assert!(st.splits > 0, "variant {variant}");
             s.particles
         })
     };
-    assert!(
-        run(1) == run(2),
-        "1-thread and 2-thread adaptive runs differ"
-    );
+    for variant in 0..3 {
+        assert!(
+            run(1, variant) == run(2, variant),
+            "1-thread and 2-thread adaptive runs differ (variant {variant})"
+        );
+    }
 }
 
 #[test]

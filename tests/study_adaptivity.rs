@@ -70,7 +70,10 @@ fn the_study_runs_end_to_end_and_reuses_completed_runs() {
         .unwrap()
         .measures
         .fluid_max;
-    assert!(peer > fluid_max(Role::Uniform(8.0)), "the vorticity peer refines");
+    assert!(
+        peer > fluid_max(Role::Uniform(8.0)),
+        "the vorticity peer refines"
+    );
     assert_eq!(
         fluid_max(Role::Uniform(16.0)),
         4.0 * fluid_max(Role::Uniform(8.0))

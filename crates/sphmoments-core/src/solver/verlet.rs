@@ -237,7 +237,11 @@ mod tests {
             for a in 0..40 {
                 for b in 0..40 {
                     let r = (x[a][0] - x[b][0]).abs();
-                    let reach = if own { h[a].max(h[b]) } else { 0.5 * (h[a] + h[b]) };
+                    let reach = if own {
+                        h[a].max(h[b])
+                    } else {
+                        0.5 * (h[a] + h[b])
+                    };
                     let expected = a != b && !(wall[a] && wall[b]) && r < reach + 0.02;
                     assert_eq!(list.row(a).contains(&(b as u32)), expected, "({a}, {b})");
                 }

@@ -109,15 +109,21 @@ mod tests {
                 };
             }
             let prm = Params {
+                eos: crate::solver::eos::Tait {
+                    rest_density: 1000.0,
+                    speed_of_sound: 20.0,
+                },
+                gravity: [0.0, 0.0],
+                kernel: crate::kernel::KernelKind::WendlandC2,
                 spacing: dx,
                 support_radius: 3.0 * dx,
-                ..crate::solver::setup::params::<2>(
-                    &crate::case::Case::parse(
-                        crate::case::COLAGROSSI,
-                        std::path::Path::new("c.toml"),
-                    )
-                    .unwrap(),
-                )
+                delta: 0.1,
+                alpha: 0.1,
+                wall: crate::case::WallCondition::FreeSlip,
+                cfl: 1.0,
+                max_density_deviation: 0.3,
+                tank: None,
+                pressure_gradient: Default::default(),
             };
             let mut s = Solver::new(prm, p).unwrap();
             s.fill_full_pairs();
