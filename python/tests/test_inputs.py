@@ -82,8 +82,12 @@ def test_the_gil_is_released_during_the_computation():
         time.sleep(0.001)
     worker.join()
     gaps = np.diff(ticks)
-    # with the GIL held the main thread would stall for the whole call
-    assert len(ticks) > 3 and gaps.max() < 0.5 * stamps[0], (gaps.max(), stamps[0])
+    # With the GIL held the main thread would stall for the whole call (at most a tick before
+    # it). Released, it ticks every ~1 ms while the moments are computed; building the result
+    # arrays at the end holds the GIL again, legitimately, so only a share of the call is
+    # required to be covered by short gaps.
+    ticking = gaps[gaps < 0.01].sum()
+    assert len(ticks) > 10 and ticking > 0.25 * stamps[0], (ticking, stamps[0], gaps.max())
 
 
 def test_a_one_element_array_is_per_particle():
