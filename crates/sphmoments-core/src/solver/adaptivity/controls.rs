@@ -25,9 +25,8 @@ pub fn surface_band<const D: usize>(
         .filter(|&&a| surface[a] != 0)
         .map(|&a| p.position[a])
         .collect();
-    let mut out = vec![false; n];
     if targets.is_empty() {
-        return out;
+        return vec![false; n];
     }
     let grid = Grid::new(&targets, cell);
     let mut by_distance: Vec<(f64, u32, usize)> = fluid
@@ -35,9 +34,22 @@ pub fn surface_band<const D: usize>(
         .map(|&a| (grid.nearest(&p.position[a]), p.id[a], a))
         .collect();
     by_distance.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-    let total: f64 = fluid.iter().map(|&a| p.mass[a]).sum();
+    let order: Vec<usize> = by_distance.iter().map(|e| e.2).collect();
+    leading_mass_fraction(p, &order, fraction)
+}
+
+/// Flags of the leading fluid particles of `order` (all fluid particles, in the order of
+/// choice) up to the fraction `fraction` of their total mass: the particle that crosses the
+/// fraction is the last one chosen.
+pub fn leading_mass_fraction<const D: usize>(
+    p: &Particles<D>,
+    order: &[usize],
+    fraction: f64,
+) -> Vec<bool> {
+    let total: f64 = order.iter().map(|&a| p.mass[a]).sum();
+    let mut out = vec![false; p.len()];
     let mut acc = 0.0;
-    for &(_, _, a) in &by_distance {
+    for &a in order {
         if acc >= fraction * total {
             break;
         }

@@ -24,6 +24,7 @@
 //! with the walls counted, 5.9 % without).
 
 use crate::solver::Solver;
+use crate::solver::pair_loop::Pair;
 use rayon::prelude::*;
 
 /// Relaxation parameters.
@@ -56,10 +57,7 @@ pub fn relax<const D: usize>(solver: &mut Solver<D>, rp: &Params, base_mass: f64
             } else {
                 kappa * (p.mass[a] / rho0).powf(1.0 / D as f64)
             };
-            for pair in pairs.row(a) {
-                let r = pair.r.iter().map(|x| x * x).sum::<f64>().sqrt();
-                goal = goal.max(p.support_radius[pair.b as usize] - rp.slope * r);
-            }
+            goal = graded(goal, pairs.row(a), &p.support_radius, rp.slope);
             goal.clamp((1.0 - rp.rate) * h, (1.0 + rp.rate) * h).min(h0)
         })
         .collect();
@@ -100,13 +98,8 @@ pub fn from_spacing<const D: usize>(solver: &mut Solver<D>, slope: f64, base_mas
                 if fixed(a) {
                     return h0;
                 }
-                let mut goal = floor[a];
                 // wall neighbours (h₀) count: next to a wall of the base spacing h rises to h₀
-                for pair in pairs.row(a) {
-                    let r = pair.r.iter().map(|x| x * x).sum::<f64>().sqrt();
-                    goal = goal.max(h[pair.b as usize] - slope * r);
-                }
-                goal.min(h0)
+                graded(floor[a], pairs.row(a), &h, slope).min(h0)
             })
             .collect();
         let done = next == h;
@@ -118,4 +111,12 @@ pub fn from_spacing<const D: usize>(solver: &mut Solver<D>, slope: f64, base_mas
     let changed = h != solver.particles.support_radius;
     solver.particles.support_radius = h;
     changed
+}
+
+/// max(`goal`, max_b (h_b − s |r_ab|)) over the pairs `row` (support radii `h`, m; slope s).
+fn graded<const D: usize>(goal: f64, row: &[Pair<D>], h: &[f64], slope: f64) -> f64 {
+    row.iter().fold(goal, |g, pair| {
+        let r = pair.r.iter().map(|x| x * x).sum::<f64>().sqrt();
+        g.max(h[pair.b as usize] - slope * r)
+    })
 }

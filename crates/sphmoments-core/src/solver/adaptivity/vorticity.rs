@@ -66,17 +66,8 @@ pub fn largest<const D: usize>(
         .map(|a| (omega[a], p.id[a], a))
         .collect();
     fluid.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
-    let total: f64 = fluid.iter().map(|e| p.mass[e.2]).sum();
-    let mut out = vec![false; p.len()];
-    let mut acc = 0.0;
-    for &(_, _, a) in &fluid {
-        if acc >= fraction * total {
-            break;
-        }
-        out[a] = true;
-        acc += p.mass[a];
-    }
-    out
+    let order: Vec<usize> = fluid.iter().map(|e| e.2).collect();
+    super::controls::leading_mass_fraction(p, &order, fraction)
 }
 
 #[cfg(test)]
