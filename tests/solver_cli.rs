@@ -291,6 +291,53 @@ fn busy_wait_off_gives_the_same_bits() {
     }
 }
 
+/// SPHERIC Test 2 (3D, the box, gauges and face sensors) through the impact on the box, on one
+/// and two threads: the same probes (heights and pressures), snapshot and checkpoint, byte for
+/// byte.
+#[test]
+fn spheric_test2_is_bitwise_the_same_on_one_and_two_threads() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/spheric_test2.toml");
+    let mut outs = Vec::new();
+    for threads in ["2", "1"] {
+        let out = dir.path().join(threads);
+        let o = bin()
+            .args(["run", case.to_str().unwrap(), "--resolution", "8"])
+            .args([
+                "--end-time",
+                "0.5",
+                "--output-interval",
+                "0.25",
+                "--no-figures",
+            ])
+            .arg("--out")
+            .arg(&out)
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        outs.push(out);
+    }
+    // the front has reached the box: P1 has risen
+    let probes = String::from_utf8(bytes(outs[0].join("probes.csv"))).unwrap();
+    let mut rows = probes.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<&str> = rows.next().unwrap().split(',').collect();
+    let p1 = header.iter().position(|&c| c == "p_P1").unwrap();
+    let peak = rows
+        .map(|l| l.split(',').nth(p1).unwrap().parse::<f64>().unwrap())
+        .fold(0.0, f64::max);
+    assert!(
+        peak > 500.0,
+        "P1 peak {peak} Pa: the flow has not reached the box"
+    );
+    for f in ["probes.csv", "snapshot_0002.vtu", "checkpoint.bin"] {
+        assert!(
+            bytes(outs[0].join(f)) == bytes(outs[1].join(f)),
+            "{f} differs between 2 and 1 threads"
+        );
+    }
+}
+
 #[test]
 fn bench_solver_prints_one_row_per_resolution_and_rejects_zero_counts() {
     let o = bin()
