@@ -34,7 +34,9 @@ impl Dimension {
     }
 }
 
-/// Determinant of the n×n row-major matrix `m` (n = 2, 3 or 4).
+/// Determinant of the n×n row-major matrix `m` (n = 2, 3 or 4). Inlined, so that a caller
+/// with a constant n (the solver's renormalisation, per fluid particle and step) keeps one arm.
+#[inline]
 pub fn det(m: &[f64], n: usize) -> f64 {
     match n {
         2 => Matrix2::from_row_slice(&m[..4]).determinant(),
@@ -67,7 +69,8 @@ pub fn sym_eigenvalues(b: &[f64], d: usize) -> [f64; 3] {
     }
 }
 
-/// Inverse of the d×d row-major block (d = 2 or 3), `None` when singular.
+/// Inverse of the d×d row-major block (d = 2 or 3), `None` when singular (inlined as [`det`]).
+#[inline]
 pub fn inverse(b: &[f64], d: usize) -> Option<[f64; 9]> {
     let mut out = [0.0; 9];
     match d {
