@@ -461,6 +461,35 @@ fn check_variable<const D: usize>(kind: KernelKind) {
             );
         }
     }
+    // some rows only, in any order: those rows of the whole set's result, bit for bit
+    let rows: Vec<usize> = (0..pos.len()).rev().filter(|a| a % 3 != 1).collect();
+    let some = moments::compute_variable_rows(&pos, &vol, &h, kind, true, &rows).unwrap();
+    let all = moments::compute_variable(&pos, &vol, &h, kind, true).unwrap();
+    assert_eq!(some.len(), rows.len());
+    let con = (
+        some.det_err_con.as_ref().unwrap(),
+        all.det_err_con.as_ref().unwrap(),
+    );
+    let offset = (
+        some.mean_offset.as_ref().unwrap(),
+        all.mean_offset.as_ref().unwrap(),
+    );
+    for (k, &a) in rows.iter().enumerate() {
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(some.matrix(k)), bits(all.matrix(a)), "row {a}");
+        for (x, y) in [
+            (some.det_err[k], all.det_err[a]),
+            (some.sum_r[k], all.sum_r[a]),
+            (some.lambda_min[k], all.lambda_min[a]),
+            (con.0[k], con.1[a]),
+            (offset.0[k], offset.1[a]),
+        ] {
+            assert_eq!(x.to_bits(), y.to_bits(), "row {a}");
+        }
+        assert_eq!(some.n_h[k], all.n_h[a]);
+    }
+    let outside = [pos.len()];
+    assert!(moments::compute_variable_rows(&pos, &vol, &h, kind, false, &outside).is_err());
 }
 
 #[test]

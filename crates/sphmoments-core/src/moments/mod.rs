@@ -47,7 +47,7 @@ mod variable;
 pub use input::MomentsInput;
 use pair_kernel::{PairKernel, Uniform, Variable};
 pub use search::{NeighborSearch, compute_subset};
-pub use variable::compute_variable;
+pub use variable::{compute_variable, compute_variable_rows};
 
 use crate::dim;
 use crate::error::Error;

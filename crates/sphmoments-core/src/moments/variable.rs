@@ -19,6 +19,38 @@ pub fn compute_variable<const D: usize>(
     kind: crate::kernel::KernelKind,
     cheap: bool,
 ) -> Result<Diagnostics, Error> {
+    compute_variable_impl(positions, volumes, support, kind, cheap, None)
+}
+
+/// [`compute_variable`] for the particles `rows` only (input indices; the output holds them
+/// in that order), summed over all particles: each row's values are those of
+/// [`compute_variable`] bit for bit (the solver's outputs compute the fluid rows, with the walls
+/// completing their supports).
+pub fn compute_variable_rows<const D: usize>(
+    positions: &[[f64; D]],
+    volumes: &[f64],
+    support: &[f64],
+    kind: crate::kernel::KernelKind,
+    cheap: bool,
+    rows: &[usize],
+) -> Result<Diagnostics, Error> {
+    compute_variable_impl(positions, volumes, support, kind, cheap, Some(rows))
+}
+
+fn compute_variable_impl<const D: usize>(
+    positions: &[[f64; D]],
+    volumes: &[f64],
+    support: &[f64],
+    kind: crate::kernel::KernelKind,
+    cheap: bool,
+    rows: Option<&[usize]>,
+) -> Result<Diagnostics, Error> {
+    if let Some(&a) = rows.and_then(|r| r.iter().find(|&&a| a >= positions.len())) {
+        return Err(Error::InvalidInput(format!(
+            "row {a} outside a set of {} particles",
+            positions.len()
+        )));
+    }
     if support.len() != positions.len() {
         return Err(Error::InvalidInput(format!(
             "{} support radii for {} particles",
@@ -36,10 +68,18 @@ pub fn compute_variable<const D: usize>(
     let kernel = Kernel::new(kind, if support.is_empty() { 1.0 } else { h_max })?;
     let cells = CellList::new(positions, kernel.support_radius())?;
     let uniform = support.iter().all(|&h| h == h_max);
+    let picked: Vec<u32>;
+    let targets = match rows {
+        None => cells.rank(),
+        Some(r) => {
+            picked = r.iter().map(|&a| cells.rank()[a]).collect();
+            &picked
+        }
+    };
     let mut out = Diagnostics::default();
     compute_impl(
         &cells,
-        cells.rank(),
+        targets,
         volumes,
         (!uniform).then_some(support),
         &kernel,

@@ -1,15 +1,16 @@
 //! Snapshots: one table per output time with position, velocity, pressure, density, the wall
 //! flag, mass, support radius h_a and refinement level and, on fluid particles, every moments diagnostic and the criterion flags.
 //!
-//! The moments are computed over fluid and wall particles together (walls complete the kernel
-//! support, so only the free surface truncates it); wall rows carry NaN diagnostics and zero
-//! flags. Snapshots are written by [`write_snapshot`] (VTU), the one place that picks the format.
+//! The moments of the fluid particles are summed over fluid and wall particles together (walls
+//! complete the kernel support, so only the free surface truncates it); wall rows carry NaN
+//! diagnostics and zero flags, and are not computed. Snapshots are written by [`write_snapshot`] (VTU), the one place that picks the format.
 
 use super::particles::Particles;
 use crate::error::Error;
 use crate::io::{Column, Table};
 use crate::kernel::Kernel;
 use crate::moments::{self, Diagnostics};
+use crate::neighbors::CellList;
 use std::path::{Path, PathBuf};
 
 /// Per-particle flags of the run-time criterion (fluid rows; walls 0).
@@ -23,24 +24,57 @@ pub struct Flags {
     pub coarsen: Vec<u32>,
 }
 
-/// Moments diagnostics of all particles (volumes m/ρ) with the kernel of the run; with mixed
-/// resolution each pair uses h_ab = (h_a + h_b)/2 ([`moments::compute_variable`]).
+/// Moments diagnostics of the fluid particles (volumes m/ρ) with the kernel of the run, summed
+/// over fluid and wall particles; with mixed resolution each pair uses h_ab = (h_a + h_b)/2
+/// ([`moments::compute_variable_rows`]). The result holds a row per particle: the fluid rows are
+/// those of [`moments::compute`] over all particles bit for bit ([`moments::compute_subset`]),
+/// the wall rows, which no output uses, are NaN (n_h 0) and not computed.
 pub fn diagnostics<const D: usize>(
     p: &Particles<D>,
     kernel: &Kernel<D>,
 ) -> Result<Diagnostics, Error> {
     let volumes: Vec<f64> = (0..p.len()).map(|a| p.mass[a] / p.density[a]).collect();
+    let fluid: Vec<usize> = (0..p.len()).filter(|&a| !p.is_wall[a]).collect();
     let h0 = kernel.support_radius();
-    if p.support_radius.iter().all(|&h| h == h0) {
-        moments::compute(&p.position, &volumes, kernel, false)
+    let sub = if p.support_radius.iter().all(|&h| h == h0) {
+        let cells = CellList::new(&p.position, h0)?;
+        let targets: Vec<u32> = fluid.iter().map(|&a| cells.rank()[a]).collect();
+        moments::compute_subset(&cells, &targets, &volumes, kernel, false)?
     } else {
-        moments::compute_variable(
-            &p.position,
-            &volumes,
-            &p.support_radius,
-            kernel.kind(),
-            false,
-        )
+        let (h, kind) = (&p.support_radius, kernel.kind());
+        moments::compute_variable_rows(&p.position, &volumes, h, kind, false, &fluid)?
+    };
+    Ok(spread::<D>(&sub, &fluid, p.len()))
+}
+
+/// The diagnostics `sub` of the particles `rows` as rows of a set of `n` particles, the others
+/// NaN (n_h 0).
+fn spread<const D: usize>(sub: &Diagnostics, rows: &[usize], n: usize) -> Diagnostics {
+    let side = (D + 1) * (D + 1);
+    let column = |v: &[f64]| {
+        let mut out = vec![f64::NAN; n];
+        for (k, &a) in rows.iter().enumerate() {
+            out[a] = v[k];
+        }
+        out
+    };
+    let mut m = vec![f64::NAN; n * side];
+    for (k, &a) in rows.iter().enumerate() {
+        m[a * side..(a + 1) * side].copy_from_slice(&sub.m[k * side..(k + 1) * side]);
+    }
+    let mut n_h = vec![0; n];
+    for (k, &a) in rows.iter().enumerate() {
+        n_h[a] = sub.n_h[k];
+    }
+    Diagnostics {
+        dim: D,
+        m,
+        det_err: column(&sub.det_err),
+        sum_r: column(&sub.sum_r),
+        n_h,
+        lambda_min: column(&sub.lambda_min),
+        det_err_con: sub.det_err_con.as_deref().map(column),
+        mean_offset: sub.mean_offset.as_deref().map(column),
     }
 }
 

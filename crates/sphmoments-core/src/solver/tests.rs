@@ -129,3 +129,48 @@ fn concurrent_in_pool_calls_finish() {
         assert_eq!(*total, 200 * (499_500 * k + 45) + 199 * 200 / 2);
     }
 }
+
+/// The outputs' diagnostics compute the fluid rows only: each is the row of the moments over
+/// all particles (fluid and walls) bit for bit, and wall rows are NaN with n_h = 0; likewise
+/// with a support radius per particle.
+#[test]
+fn output_diagnostics_are_the_fluid_rows_of_the_whole_set() {
+    let mut s = colagrossi(10.0);
+    for _ in 0..50 {
+        let dt = s.stable_dt();
+        s.step(dt).unwrap();
+    }
+    let kernel = s.kernel().clone();
+    for mixed in [false, true] {
+        let mut p = s.particles.clone();
+        if mixed {
+            for (a, h) in p.support_radius.iter_mut().enumerate() {
+                *h *= if a % 2 == 0 { 0.8 } else { 1.0 };
+            }
+        }
+        let vol: Vec<f64> = (0..p.len()).map(|a| p.mass[a] / p.density[a]).collect();
+        let all = if mixed {
+            let kind = kernel.kind();
+            crate::moments::compute_variable(&p.position, &vol, &p.support_radius, kind, false)
+        } else {
+            crate::moments::compute(&p.position, &vol, &kernel, false)
+        }
+        .unwrap();
+        let out = super::output::diagnostics(&p, &kernel).unwrap();
+        assert_eq!(out.len(), p.len());
+        assert_eq!(out.mean_offset.is_some(), mixed);
+        for a in 0..p.len() {
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            if p.is_wall[a] {
+                assert!(out.matrix(a).iter().all(|x| x.is_nan()) && out.det_err[a].is_nan());
+                assert_eq!(out.n_h[a], 0);
+            } else {
+                assert_eq!(bits(out.matrix(a)), bits(all.matrix(a)), "particle {a}");
+                assert_eq!(out.det_err[a].to_bits(), all.det_err[a].to_bits());
+                assert_eq!(out.sum_r[a].to_bits(), all.sum_r[a].to_bits());
+                assert_eq!(out.lambda_min[a].to_bits(), all.lambda_min[a].to_bits());
+                assert_eq!(out.n_h[a], all.n_h[a]);
+            }
+        }
+    }
+}
