@@ -140,7 +140,7 @@ fn output_diagnostics_are_the_fluid_rows_of_the_whole_set() {
         let dt = s.stable_dt();
         s.step(dt).unwrap();
     }
-    let kernel = s.kernel().clone();
+    let kernel = *s.kernel();
     for mixed in [false, true] {
         let mut p = s.particles.clone();
         if mixed {
