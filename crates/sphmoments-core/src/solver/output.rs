@@ -10,7 +10,6 @@ use crate::error::Error;
 use crate::io::{Column, Table};
 use crate::kernel::Kernel;
 use crate::moments::{self, Diagnostics};
-use crate::neighbors::CellList;
 use std::path::{Path, PathBuf};
 
 /// Per-particle flags of the run-time criterion (fluid rows; walls 0).
@@ -24,26 +23,19 @@ pub struct Flags {
     pub coarsen: Vec<u32>,
 }
 
-/// Moments diagnostics of the fluid particles (volumes m/ρ) with the kernel of the run, summed
-/// over fluid and wall particles; with mixed resolution each pair uses h_ab = (h_a + h_b)/2
-/// ([`moments::compute_variable_rows`]). The result holds a row per particle: the fluid rows are
-/// those of [`moments::compute`] over all particles bit for bit ([`moments::compute_subset`]),
-/// the wall rows, which no output uses, are NaN (n_h 0) and not computed.
+/// Moments diagnostics of the fluid particles (volumes m/ρ) with the run's kernel shape and each
+/// particle's support radius, summed over fluid and wall particles
+/// ([`moments::compute_variable_rows`]: pairs use h_ab = (h_a + h_b)/2; with every h_a equal,
+/// the rows of [`moments::compute`] bit for bit). The result holds a row per particle; the wall
+/// rows, which no output uses, are NaN (n_h 0) and not computed.
 pub fn diagnostics<const D: usize>(
     p: &Particles<D>,
     kernel: &Kernel<D>,
 ) -> Result<Diagnostics, Error> {
     let volumes: Vec<f64> = (0..p.len()).map(|a| p.mass[a] / p.density[a]).collect();
     let fluid: Vec<usize> = (0..p.len()).filter(|&a| !p.is_wall[a]).collect();
-    let h0 = kernel.support_radius();
-    let sub = if p.support_radius.iter().all(|&h| h == h0) {
-        let cells = CellList::new(&p.position, h0)?;
-        let targets: Vec<u32> = fluid.iter().map(|&a| cells.rank()[a]).collect();
-        moments::compute_subset(&cells, &targets, &volumes, kernel, false)?
-    } else {
-        let (h, kind) = (&p.support_radius, kernel.kind());
-        moments::compute_variable_rows(&p.position, &volumes, h, kind, false, &fluid)?
-    };
+    let (h, kind) = (&p.support_radius, kernel.kind());
+    let sub = moments::compute_variable_rows(&p.position, &volumes, h, kind, false, &fluid)?;
     Ok(spread::<D>(&sub, &fluid, p.len()))
 }
 
