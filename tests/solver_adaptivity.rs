@@ -280,8 +280,9 @@ fn tank_measures<const D: usize>(c: &Case, h_col: f64) -> TankMeasures {
     }
     adaptivity::adapt(&mut s, &ap, &mut st).unwrap();
     assert!(st.splits > 100, "{} splits", st.splits);
+    let t_end = after_the_split(&mut s, h_col);
     let start = s.particles.clone();
-    advance(&mut s, Some((&ap, &mut st)), 1.0);
+    advance(&mut s, Some((&ap, &mut st)), t_end);
     let (rho0, g) = (1000.0, 9.81);
     let dx = s.params.spacing;
     let h = s.params.support_radius;
@@ -316,6 +317,24 @@ fn tank_measures<const D: usize>(c: &Case, h_col: f64) -> TankMeasures {
             drift = drift.max(d);
         }
     }
+    if let Some(f) = std::env::var_os("TANK_DUMP") {
+        let rows = (0..p.len()).filter(|&a| !p.is_wall[a]).map(|a| {
+            let x = p.position[a];
+            let x0 = start.position
+                [start_ids[start_ids.binary_search_by_key(&p.id[a], |e| e.0).unwrap()].1];
+            let depth = h_col - x[D - 1];
+            let expected = rho0 * g * depth;
+            [
+                x[0],
+                x[D - 1],
+                (x[0] - x0[0]) / dx,
+                (x[D - 1] - x0[D - 1]) / dx,
+                p.support_radius[a] / h,
+                (p.pressure[a] - expected) / expected,
+            ]
+        });
+        write_csv(&f, "x,z,drift_x,drift_z,h_over_h0,pressure_error", rows);
+    }
     let m = s.particles.fluid_mass();
     assert!((m - mass0).abs() <= 1e-12 * mass0);
     TankMeasures {
@@ -329,8 +348,80 @@ fn tank_measures<const D: usize>(c: &Case, h_col: f64) -> TankMeasures {
     }
 }
 
+/// Diagnostics of the refined tank right after its band was split, chosen by environment
+/// variables (all off in the tests); returns the end time of the measured second.
+///
+/// * `TANK_IMBALANCE=file.csv`: put the exact hydrostatic p and ρ back, zero every velocity and
+///   write each fluid particle's acceleration (in g) after one force evaluation: the imbalance
+///   the split leaves. The measured run then starts from that state.
+/// * `TANK_RELAX=N`, `TANK_DAMP=f`: N steps with every velocity multiplied by f after each
+///   (a damped relaxation), then the measured second starts from the relaxed state.
+fn after_the_split<const D: usize>(s: &mut Solver<D>, h_col: f64) -> f64 {
+    let var = |name: &str| std::env::var(name).ok().and_then(|v| v.parse::<f64>().ok());
+    if let Some(f) = std::env::var_os("TANK_IMBALANCE") {
+        let (eos, g) = (s.params.eos, 9.81);
+        let (p, _) = s.state_mut();
+        for a in (0..p.len()).filter(|&a| !p.is_wall[a]) {
+            let pressure = 1000.0 * g * (h_col - p.position[a][D - 1]).max(0.0);
+            p.density[a] = eos.density(pressure);
+            p.pressure[a] = pressure;
+            p.velocity[a] = [0.0; D];
+        }
+        s.refresh().unwrap();
+        s.step(1e-9).unwrap();
+        let (p, acc, h0) = (&s.particles, s.acceleration(), s.params.support_radius);
+        let rows = (0..p.len()).filter(|&a| !p.is_wall[a]).map(|a| {
+            let x = p.position[a];
+            let (ax, az) = (acc[a][0] / g, acc[a][D - 1] / g);
+            [x[0], x[D - 1], ax, az, p.support_radius[a] / h0]
+        });
+        write_csv(&f, "x,z,ax_over_g,az_over_g,h_over_h0", rows);
+    }
+    let steps = var("TANK_RELAX").unwrap_or(0.0) as usize;
+    let damping = var("TANK_DAMP").unwrap_or(0.0);
+    for k in 0..steps {
+        let dt = s.stable_dt();
+        s.step(dt).unwrap();
+        for v in s.state_mut().0.velocity.iter_mut() {
+            *v = v.map(|x| x * damping);
+        }
+        if k % 500 == 0 || k + 1 == steps {
+            let p = &s.particles;
+            let largest = (0..p.len())
+                .filter(|&a| !p.is_wall[a])
+                .map(|a| {
+                    s.acceleration()[a]
+                        .iter()
+                        .map(|x| x * x)
+                        .sum::<f64>()
+                        .sqrt()
+                })
+                .fold(0.0, f64::max);
+            println!("relaxation step {k}: largest |a| {largest:.3e} m/s²");
+        }
+    }
+    if steps > 0 { s.time + 1.0 } else { 1.0 }
+}
+
+/// Rows of numbers under a CSV header into `path`.
+fn write_csv<const N: usize>(
+    path: &std::ffi::OsStr,
+    header: &str,
+    rows: impl Iterator<Item = [f64; N]>,
+) {
+    use std::io::Write;
+    let mut w = std::io::BufWriter::new(std::fs::File::create(path).unwrap());
+    writeln!(w, "{header}").unwrap();
+    for r in rows {
+        let line: Vec<String> = r.iter().map(|v| v.to_string()).collect();
+        writeln!(w, "{}", line.join(",")).unwrap();
+    }
+}
+
 /// The refined tanks with every support rule and pressure gradient (measurements printed;
-/// `cargo test --release --test solver_adaptivity graded -- --ignored --nocapture`).
+/// `cargo test --release --test solver_adaptivity graded -- --ignored --nocapture`), with the
+/// diagnostics of [`after_the_split`] and `TANK_DUMP=file.csv` (every fluid particle's drift,
+/// h and pressure error at the end).
 #[test]
 #[ignore]
 fn graded_tank_variants() {
@@ -603,4 +694,55 @@ fn the_criterion_trigger_splits_refine_and_merges_coarsen_particles() {
     assert!(s.particles.len() < n_refined);
     let m = s.particles.fluid_mass();
     assert!((m - mass0).abs() <= 1e-12 * mass0);
+}
+
+/// The zeroth kernel moment Σ_b V_b ∂_x W(r_ab, h_ab) (in 1/h₀) at the interface of a base
+/// lattice (spacing dx, x < 0, h₀ = 3 dx) and the dx/2 lattice of its 2^D daughters (x > 0,
+/// h = α h₀), largest over the four columns on each side; Wendland C2, 2D, z unbounded.
+fn interface_zeroth_moment(alpha: f64) -> f64 {
+    let (dx, h0) = (1.0, 3.0);
+    let columns = |fine: bool| -> Vec<(f64, f64, f64, f64)> {
+        // (x, z, V, h) of one side, 12 h₀ tall and 3 h₀ wide
+        let (d, h) = if fine { (dx / 2.0, alpha * h0) } else { (dx, h0) };
+        let n = (3.0 * h0 / d) as i64;
+        let mut out = Vec::new();
+        for i in 0..n {
+            for k in -2 * n..2 * n {
+                let x = (i as f64 + 0.5) * d;
+                out.push((if fine { x } else { -x }, (k as f64 + 0.5) * d, d * d, h));
+            }
+        }
+        out
+    };
+    let all: Vec<_> = columns(false).into_iter().chain(columns(true)).collect();
+    let mut worst = 0.0f64;
+    for &(xa, za, _, ha) in all.iter().filter(|q| q.0.abs() < 4.0 * dx && q.1.abs() < dx) {
+        let mut sum = 0.0;
+        for &(xb, zb, vb, hb) in &all {
+            let r = [xa - xb, za - zb];
+            let h = 0.5 * (ha + hb);
+            if r[0] * r[0] + r[1] * r[1] > 0.0 {
+                let k = sphmoments::kernel::Kernel::<2>::new(KernelKind::WendlandC2, h).unwrap();
+                sum += vb * k.gradient(r)[0];
+            }
+        }
+        worst = worst.max((sum * h0).abs());
+    }
+    worst
+}
+
+#[test]
+fn the_support_ratio_0_9_cancels_most_of_the_interface_error_of_a_lattice_split() {
+    // a daughter lattice with its parent's h (α = 1) leaves Σ V ∇W ≠ 0 at the interface (the
+    // midpoint rules of the two spacings end at the same plane with different errors); with
+    // h_ab and α = 0.9 the larger support of the coarse side's pairs cancels most of it
+    let (same_h, stencil_h) = (
+        interface_zeroth_moment(1.0),
+        interface_zeroth_moment(0.9),
+    );
+    println!("interface Σ V ∂W h₀: α = 1 {same_h:.4}, α = 0.9 {stencil_h:.4}");
+    assert!(same_h > 0.03, "{same_h}");
+    assert!(stencil_h < 0.25 * same_h, "{stencil_h} against {same_h}");
+    // a sharper jump, α = 0.5 (h following a level-1 daughter's own spacing), is far worse
+    assert!(interface_zeroth_moment(0.5) > 5.0 * same_h);
 }
