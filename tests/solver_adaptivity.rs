@@ -703,7 +703,11 @@ fn interface_zeroth_moment(alpha: f64) -> f64 {
     let (dx, h0) = (1.0, 3.0);
     let columns = |fine: bool| -> Vec<(f64, f64, f64, f64)> {
         // (x, z, V, h) of one side, 12 h₀ tall and 3 h₀ wide
-        let (d, h) = if fine { (dx / 2.0, alpha * h0) } else { (dx, h0) };
+        let (d, h) = if fine {
+            (dx / 2.0, alpha * h0)
+        } else {
+            (dx, h0)
+        };
         let n = (3.0 * h0 / d) as i64;
         let mut out = Vec::new();
         for i in 0..n {
@@ -716,7 +720,10 @@ fn interface_zeroth_moment(alpha: f64) -> f64 {
     };
     let all: Vec<_> = columns(false).into_iter().chain(columns(true)).collect();
     let mut worst = 0.0f64;
-    for &(xa, za, _, ha) in all.iter().filter(|q| q.0.abs() < 4.0 * dx && q.1.abs() < dx) {
+    for &(xa, za, _, ha) in all
+        .iter()
+        .filter(|q| q.0.abs() < 4.0 * dx && q.1.abs() < dx)
+    {
         let mut sum = 0.0;
         for &(xb, zb, vb, hb) in &all {
             let r = [xa - xb, za - zb];
@@ -736,10 +743,7 @@ fn the_support_ratio_0_9_cancels_most_of_the_interface_error_of_a_lattice_split(
     // a daughter lattice with its parent's h (α = 1) leaves Σ V ∇W ≠ 0 at the interface (the
     // midpoint rules of the two spacings end at the same plane with different errors); with
     // h_ab and α = 0.9 the larger support of the coarse side's pairs cancels most of it
-    let (same_h, stencil_h) = (
-        interface_zeroth_moment(1.0),
-        interface_zeroth_moment(0.9),
-    );
+    let (same_h, stencil_h) = (interface_zeroth_moment(1.0), interface_zeroth_moment(0.9));
     println!("interface Σ V ∂W h₀: α = 1 {same_h:.4}, α = 0.9 {stencil_h:.4}");
     assert!(same_h > 0.03, "{same_h}");
     assert!(stencil_h < 0.25 * same_h, "{stencil_h} against {same_h}");
