@@ -320,8 +320,11 @@ fn tank_measures<const D: usize>(c: &Case, h_col: f64) -> TankMeasures {
     if let Some(f) = std::env::var_os("TANK_DUMP") {
         let rows = (0..p.len()).filter(|&a| !p.is_wall[a]).map(|a| {
             let x = p.position[a];
-            let x0 = start.position
-                [start_ids[start_ids.binary_search_by_key(&p.id[a], |e| e.0).unwrap()].1];
+            // particles created after the start (later splits and merges) have no drift
+            let x0 = match start_ids.binary_search_by_key(&p.id[a], |e| e.0) {
+                Ok(k) => start.position[start_ids[k].1],
+                Err(_) => [f64::NAN; D],
+            };
             let depth = h_col - x[D - 1];
             let expected = rho0 * g * depth;
             [
