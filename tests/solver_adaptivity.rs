@@ -95,6 +95,7 @@ fn region_params<const D: usize>(lo: [f64; D], hi: [f64; D], finest: f64) -> Par
             rate: 0.05,
         },
         support_rule: Default::default(),
+        interface_support: None,
         wall_clearance: 0.0,
     }
 }
@@ -421,16 +422,37 @@ fn write_csv<const N: usize>(
     }
 }
 
+/// `text` (a case whose `[adaptivity]` section comes last) with the `key = value` entries of
+/// `keys` (separated by `;`) set, replacing the lines that set the same keys.
+fn with_adaptivity_keys(text: &str, keys: &str) -> String {
+    let entries: Vec<&str> = keys
+        .split(';')
+        .map(str::trim)
+        .filter(|e| !e.is_empty())
+        .collect();
+    let key = |line: &str| line.split('=').next().unwrap_or("").trim().to_string();
+    let set: Vec<String> = entries.iter().map(|e| key(e)).collect();
+    let mut out: Vec<&str> = text
+        .lines()
+        .filter(|l| !l.contains('=') || !set.contains(&key(l)))
+        .collect();
+    out.extend(entries);
+    out.join("\n") + "\n"
+}
+
 /// The refined tanks with every support rule and pressure gradient (measurements printed;
 /// `cargo test --release --test solver_adaptivity graded -- --ignored --nocapture`), with the
 /// diagnostics of [`after_the_split`] and `TANK_DUMP=file.csv` (every fluid particle's drift,
-/// h and pressure error at the end).
+/// h and pressure error at the end). `TANK_DIMS` picks the tanks (`2`, `3`, `wide`: the 2D tank
+/// with a 1.6 m band; default `2,3`), `TANK_RULES` and `TANK_GRADS` the variants, and
+/// `TANK_EXTRA="key = value;…"` sets further `[adaptivity]` keys.
 #[test]
 #[ignore]
 fn graded_tank_variants() {
-    for (file, h_col, dim) in [
-        ("hydrostatic_tank_2d_refined.toml", 0.5, 2),
-        ("hydrostatic_tank_3d_refined.toml", 0.2, 3),
+    for (file, h_col, dim, label) in [
+        ("hydrostatic_tank_2d_refined.toml", 0.5, 2, "2"),
+        ("hydrostatic_tank_3d_refined.toml", 0.2, 3, "3"),
+        ("hydrostatic_tank_2d_wide_band.toml", 0.5, 2, "wide"),
     ] {
         let path = Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("cases")
@@ -439,18 +461,15 @@ fn graded_tank_variants() {
         let rules = std::env::var("TANK_RULES").unwrap_or("parent,spacing".into());
         let grads = std::env::var("TANK_GRADS").unwrap_or("pair-support,own-support".into());
         let dims = std::env::var("TANK_DIMS").unwrap_or("2,3".into());
-        if !dims.contains(&dim.to_string()) {
+        if !dims.split(',').any(|d| d == label) {
             continue;
         }
-        let extra = std::env::var("TANK_EXTRA")
-            .unwrap_or_default()
-            .replace(';', "\n");
+        let extra = std::env::var("TANK_EXTRA").unwrap_or_default();
         for rule in rules.split(',') {
             for grad in grads.split(',') {
-                let t = format!(
-                    "{text}\nsupport_rule = \"{rule}\"\npressure_gradient = \"{grad}\"\n{extra}\n"
-                );
-                let c = Case::parse(&t, &path).unwrap();
+                let keys =
+                    format!("support_rule = \"{rule}\";pressure_gradient = \"{grad}\";{extra}");
+                let c = Case::parse(&with_adaptivity_keys(&text, &keys), &path).unwrap();
                 let m = if dim == 2 {
                     tank_measures::<2>(&c, h_col)
                 } else {
@@ -467,6 +486,26 @@ fn hydrostatic_tank_with_a_refined_band_stays_hydrostatic_2d() {
     // measured 0.121 dx, at the coarse column next to each interface: the 0.1 dx of the uniform
     // tank is missed (docs/adaptivity.md); this bound still catches any real current
     refined_tank::<2>("hydrostatic_tank_2d_refined.toml", 0.5, 0.15);
+}
+
+#[test]
+fn hydrostatic_tank_with_a_wide_graded_band_keeps_its_pressure_2d() {
+    // h follows the daughters' own spacing, anchored at 0.9 h0 next to base and wall particles
+    // and graded with slope 0.05 (docs/adaptivity.md): measured 0.97 % / 1.11 % pressure error,
+    // |v| 0.0069 sqrt(gH), drift 0.425 dx and smallest h 0.58 h0. Pressure and current meet the
+    // goal of a graded tank; the drift misses its 0.1 dx (two convection cells in the h ramps),
+    // and this bound only catches a real current.
+    let m = tank_measures::<2>(&case("hydrostatic_tank_2d_wide_band.toml", None), 0.5);
+    println!("wide band: {m:?}");
+    assert!(m.coarse < 0.015, "coarse side: {}", m.coarse);
+    assert!(m.fine < 0.015, "refined side: {}", m.fine);
+    assert!(m.v_rel < 0.01, "spurious current {} sqrt(gH)", m.v_rel);
+    assert!(m.drift < 0.6, "a particle drifted {} dx", m.drift);
+    assert!(
+        m.h_min < 0.65,
+        "the band is hardly finer: smallest h {} h0",
+        m.h_min
+    );
 }
 
 #[test]
@@ -541,8 +580,8 @@ fn dam_break_with_a_refinement_region_keeps_p1_within_the_validation_bounds() {
 
 #[test]
 fn adaptive_runs_are_bitwise_identical_on_one_and_two_threads() {
-    // 0: region trigger with shifting; 1: the own-spacing rule, the own-support pressure term
-    // and the wall clearance; 2: the vorticity peer
+    // 0: region trigger with shifting; 1: the own-spacing rule with the interface support, the
+    // own-support pressure term and the wall clearance; 2: the vorticity peer
     let run = |threads: usize, variant: usize| {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -562,6 +601,7 @@ fn adaptive_runs_are_bitwise_identical_on_one_and_two_threads() {
                 }
                 1 => {
                     ap.support_rule = sphmoments::case::SupportRule::Spacing;
+                    ap.interface_support = Some(0.9 * s.params.support_radius);
                     ap.wall_clearance = s.params.support_radius;
                     s.params.pressure_gradient = sphmoments::solver::PressureGradient::OwnSupport;
                 }

@@ -133,3 +133,56 @@ fn no_particle_is_refined_within_the_wall_clearance() {
     assert!(near_wall(&without) > 20, "the band reaches the floor");
     assert_eq!(near_wall(&with), 0);
 }
+
+#[test]
+fn the_interface_support_anchors_the_grading_next_to_base_and_wall_particles() {
+    let slope = 0.2;
+    let s = refined("support_rule = \"spacing\"\ninterface_support = 0.9");
+    let p = &s.particles;
+    let (h0, dx0) = (s.params.support_radius, s.params.spacing);
+    let base = 1000.0 * dx0.powi(2);
+    let fixed = |b: usize| p.is_wall[b] || p.mass[b] >= base * (1.0 - 1e-9);
+    let dist = |a: usize, b: usize| {
+        ((p.position[a][0] - p.position[b][0]).powi(2)
+            + (p.position[a][1] - p.position[b][1]).powi(2))
+        .sqrt()
+    };
+    let refined: Vec<usize> = (0..p.len()).filter(|&a| !fixed(a)).collect();
+    let mut anchored = 0;
+    for &a in &refined {
+        let h = p.support_radius[a];
+        // no refined particle above the anchor, none below its own spacing's support
+        assert!(h <= 0.9 * h0, "h {h} above 0.9 h0");
+        assert!(h >= 3.0 * (p.mass[a] / p.density[a]).sqrt() * (1.0 - 1e-12));
+        let mut nearest_fixed = f64::INFINITY;
+        for b in (0..p.len()).filter(|&b| b != a) {
+            let r = dist(a, b);
+            if r >= 0.5 * (h + p.support_radius[b]) {
+                continue;
+            }
+            // graded (brute force): from the anchor at a base or wall neighbour, else from h_b
+            let limit = if fixed(b) {
+                nearest_fixed = nearest_fixed.min(r);
+                0.9 * h0 - slope * (r - dx0).max(0.0)
+            } else {
+                p.support_radius[b] - slope * r
+            };
+            assert!(h >= limit - 1e-12, "h {h} < {limit}");
+        }
+        // within one base spacing of a base or wall particle: the anchor exactly
+        if nearest_fixed <= dx0 {
+            assert_eq!(h, 0.9 * h0);
+            anchored += 1;
+        }
+    }
+    assert!(
+        anchored > 40,
+        "{anchored} refined particles at the interfaces"
+    );
+    // inside the 1.2 m band the field still falls to the daughters' own h0/2
+    let h_min = p.support_range().0;
+    assert!(
+        (h_min / (0.5 * h0) - 1.0).abs() < 0.01,
+        "smallest h {h_min}"
+    );
+}

@@ -22,6 +22,7 @@
 //! support_rate = 0.0          # … by at most this fraction per adaptation (0: off, h = α h_p)
 //! support_rule = "parent"     # "parent": h = α h_p (relaxed by support_rate); "spacing":
 //!                             # h = κ (m/ρ)^{1/D}, graded by support_slope, at every adaptation
+//! interface_support = 0.9     # optional, spacing rule: h (× h₀) next to base and wall particles
 //! wall_clearance = 0.0        # × h₀: no refinement nearer to a wall surface (0: off)
 //! pressure_gradient = "pair-support" # mixed pairs: W(h_ab) ("pair-support") or each
 //!                             # particle's own h ("own-support", Price 2012)
@@ -180,6 +181,10 @@ pub struct AdaptivitySpec {
     /// How refined particles get their support radius h_a.
     #[serde(default)]
     pub support_rule: SupportRule,
+    /// With the spacing rule: the support radius (× h₀) at which the grading starts from a base
+    /// or wall neighbour, held out to one base spacing from it (none: h₀ at the neighbour).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub interface_support: Option<f64>,
     /// No fluid particle nearer than `wall_clearance` h₀ to a wall surface (tank or obstacle)
     /// is split, and refined particles there merge back (0: off).
     #[serde(default)]
@@ -352,6 +357,13 @@ impl AdaptivitySpec {
             return Err(format!(
                 "`adaptivity.support_slope` must lie in (0, 1], got {}",
                 self.support_slope
+            ));
+        }
+        if let Some(a) = self.interface_support
+            && !(a.is_finite() && a > 0.0 && a <= 1.0)
+        {
+            return Err(format!(
+                "`adaptivity.interface_support` must lie in (0, 1] (× the base support radius), got {a}"
             ));
         }
         if !(self.wall_clearance.is_finite() && self.wall_clearance >= 0.0) {

@@ -68,6 +68,9 @@ pub struct Params<const D: usize> {
     pub relaxation: resolution::Params,
     /// How refined particles get their h.
     pub support_rule: SupportRule,
+    /// With the spacing rule: the support radius (m) of refined particles within one base
+    /// spacing of a base or wall particle, where their grading starts (`None`: h₀ there).
+    pub interface_support: Option<f64>,
     /// No refinement nearer than this to a wall surface (m; 0: off).
     pub wall_clearance: f64,
 }
@@ -105,6 +108,7 @@ impl<const D: usize> Params<D> {
                 rate: spec.support_rate,
             },
             support_rule: spec.support_rule,
+            interface_support: spec.interface_support.map(|a| a * h0),
             wall_clearance: spec.wall_clearance * h0,
         }
     }
@@ -234,7 +238,8 @@ pub fn adapt<const D: usize>(
         && has_refined(&solver.particles, params.base_mass)
     {
         solver.fill_full_pairs();
-        if resolution::from_spacing(solver, params.relaxation.slope, params.base_mass) {
+        let (slope, anchor) = (params.relaxation.slope, params.interface_support);
+        if resolution::from_spacing(solver, slope, anchor, params.base_mass) {
             solver.refresh()?;
         }
     }

@@ -21,7 +21,11 @@
 //! h_a = κ (m_a/ρ_a)^{1/d}), so a level-1 daughter of a 2^D split has half its parent's h
 //! away from the transition. Wall particles (h₀) count as neighbours: next to a wall of the base
 //! spacing the refined fluid's h rises to h₀ (measured on the refined tank: 4.1 % pressure error
-//! with the walls counted, 5.9 % without).
+//! with the walls counted, 5.9 % without). With `interface_support` = α_i the grading starts from
+//! α_i h₀ at base and wall neighbours, held out to one base spacing: α_i = 0.9 keeps the
+//! cancellation of the zeroth-moment error at the lattice interface that the parent rule's
+//! α = 0.9 gives (measured on the wide-band tank: 1.1 % pressure error against 5.0 % with
+//! α_i = 1).
 
 use crate::solver::Solver;
 use crate::solver::pair_loop::Pair;
@@ -69,12 +73,21 @@ pub fn relax<const D: usize>(solver: &mut Solver<D>, rp: &Params, base_mass: f64
 /// Sets the support radii of the refined particles (current order) to the graded spacing rule
 /// of the module docs, from the solver's full pair list ([`Solver::fill_full_pairs`] first);
 /// returns true when one changed. Jacobi sweeps of
-/// h_a ← min(h₀, max(κ (m_a/ρ_a)^{1/d}, max_b (h_b − s |r_ab|))) from the lower bound upwards
-/// (each sweep from the last one's values, in parallel: the result does not depend on the
-/// thread count) until no value changes: the least graded field, at most 100 sweeps.
-pub fn from_spacing<const D: usize>(solver: &mut Solver<D>, slope: f64, base_mass: f64) -> bool {
+/// h_a ← min(h₀, max(κ (m_a/ρ_a)^{1/d}, max_b g_b)) from the lower bound upwards (each sweep
+/// from the last one's values, in parallel: the result does not depend on the thread count)
+/// until no value changes: the least graded field, at most 100 sweeps. g_b = h_b − s |r_ab|
+/// for a refined neighbour; for a base or wall neighbour g_b = h₀ − s |r_ab|, or with
+/// `anchor` = h_i (m) g_b = h_i − s max(0, |r_ab| − dx₀): the refined particles within one base
+/// spacing of it take h_i, and the grading starts there.
+pub fn from_spacing<const D: usize>(
+    solver: &mut Solver<D>,
+    slope: f64,
+    anchor: Option<f64>,
+    base_mass: f64,
+) -> bool {
     let h0 = solver.params.support_radius;
-    let kappa = h0 / solver.params.spacing;
+    let dx0 = solver.params.spacing;
+    let kappa = h0 / dx0;
     let p = &solver.particles;
     let pairs = &solver.pairs;
     let fixed = |a: usize| p.is_wall[a] || p.mass[a] >= base_mass * (1.0 - 1e-9);
@@ -99,7 +112,20 @@ pub fn from_spacing<const D: usize>(solver: &mut Solver<D>, slope: f64, base_mas
                     return h0;
                 }
                 // wall neighbours (h₀) count: next to a wall of the base spacing h rises to h₀
-                graded(floor[a], pairs.row(a), &h, slope).min(h0)
+                // (or to the anchor)
+                match anchor {
+                    None => graded(floor[a], pairs.row(a), &h, slope),
+                    Some(h_i) => pairs.row(a).iter().fold(floor[a], |g, pair| {
+                        let r = pair.r.iter().map(|x| x * x).sum::<f64>().sqrt();
+                        let b = pair.b as usize;
+                        g.max(if fixed(b) {
+                            h_i - slope * (r - dx0).max(0.0)
+                        } else {
+                            h[b] - slope * r
+                        })
+                    }),
+                }
+                .min(h0)
             })
             .collect();
         let done = next == h;
