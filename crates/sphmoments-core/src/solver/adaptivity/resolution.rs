@@ -91,6 +91,9 @@ pub fn from_spacing<const D: usize>(
     let p = &solver.particles;
     let pairs = &solver.pairs;
     let fixed = |a: usize| p.is_wall[a] || p.mass[a] >= base_mass * (1.0 - 1e-9);
+    // a base or wall neighbour's g_b = h_fixed − s max(0, |r_ab| − reach): h₀ − s |r_ab| without
+    // an anchor
+    let (h_fixed, reach) = anchor.map_or((h0, 0.0), |h_i| (h_i, dx0));
     let floor: Vec<f64> = (0..p.len())
         .into_par_iter()
         .with_min_len(256)
@@ -111,21 +114,21 @@ pub fn from_spacing<const D: usize>(
                 if fixed(a) {
                     return h0;
                 }
-                // wall neighbours (h₀) count: next to a wall of the base spacing h rises to h₀
-                // (or to the anchor)
-                match anchor {
-                    None => graded(floor[a], pairs.row(a), &h, slope),
-                    Some(h_i) => pairs.row(a).iter().fold(floor[a], |g, pair| {
+                // wall neighbours count: next to a wall of the base spacing h rises to h₀ (or
+                // to the anchor)
+                pairs
+                    .row(a)
+                    .iter()
+                    .fold(floor[a], |g, pair| {
                         let r = pair.r.iter().map(|x| x * x).sum::<f64>().sqrt();
                         let b = pair.b as usize;
                         g.max(if fixed(b) {
-                            h_i - slope * (r - dx0).max(0.0)
+                            h_fixed - slope * (r - reach).max(0.0)
                         } else {
                             h[b] - slope * r
                         })
-                    }),
-                }
-                .min(h0)
+                    })
+                    .min(h0)
             })
             .collect();
         let done = next == h;
