@@ -32,7 +32,9 @@ fn zeroth_moment(h_c: f64, gamma: f64) -> f64 {
             continue;
         }
         let h_ab = 0.5 * (h_c + (h_c + gamma * xb[0]));
-        z += Kernel::<2>::new(KernelKind::WendlandC2, h_ab).unwrap().gradient(r)[0];
+        z += Kernel::<2>::new(KernelKind::WendlandC2, h_ab)
+            .unwrap()
+            .gradient(r)[0];
     }
     z
 }
@@ -86,5 +88,39 @@ fn the_ramp_error_swings_with_h_over_dx_and_fades_at_large_supports() {
         .iter()
         .map(|&h| zeroth_moment(h, gamma) > 0.0)
         .collect();
-    assert!(signs.iter().any(|&s| s) && signs.iter().any(|&s| !s), "{signs:?}");
+    assert!(
+        signs.iter().any(|&s| s) && signs.iter().any(|&s| !s),
+        "{signs:?}"
+    );
+}
+
+/// The ramp's drive for every kernel (printed; `cargo test --release --test
+/// graded_lattice_moments kernels -- --ignored --nocapture`).
+#[test]
+#[ignore]
+fn ramp_drive_of_every_kernel() {
+    for kind in KernelKind::ALL {
+        let m11 = |h: f64| {
+            let k = Kernel::<2>::new(kind, h).unwrap();
+            lattice(14)
+                .iter()
+                .map(|xb| {
+                    let r = [-xb[0], -xb[1]];
+                    -r[0] * k.gradient(r)[0]
+                })
+                .sum::<f64>()
+        };
+        let row: Vec<String> = [3.0, 3.25, 3.5, 3.75, 4.0, 4.5, 5.0, 5.4, 6.0]
+            .iter()
+            .map(|&h| {
+                let d = 1e-4;
+                format!("{:+.1e}", h * (m11(h + d) - m11(h - d)) / (2.0 * d))
+            })
+            .collect();
+        println!(
+            "{kind:?} eps={:.1e}: h dM11/dh at h/dx 3..6: {}",
+            1.0 - m11(3.5),
+            row.join(" ")
+        );
+    }
 }

@@ -444,8 +444,9 @@ fn with_adaptivity_keys(text: &str, keys: &str) -> String {
 /// `cargo test --release --test solver_adaptivity graded -- --ignored --nocapture`), with the
 /// diagnostics of [`after_the_split`] and `TANK_DUMP=file.csv` (every fluid particle's drift,
 /// h and pressure error at the end). `TANK_DIMS` picks the tanks (`2`, `3`, `wide`: the 2D tank
-/// with a 1.6 m band; default `2,3`), `TANK_RULES` and `TANK_GRADS` the variants, and
-/// `TANK_EXTRA="key = value;…"` sets further `[adaptivity]` keys.
+/// with a 1.6 m band; `graded`: the same tank with Wendland C4 and the gentle grading; default
+/// `2,3`), `TANK_RULES` and `TANK_GRADS` the variants, `TANK_EXTRA="key = value;…"` sets further
+/// `[adaptivity]` keys and `TANK_KERNEL=wendland-c4` (for example) replaces the case's kernel.
 #[test]
 #[ignore]
 fn graded_tank_variants() {
@@ -453,11 +454,20 @@ fn graded_tank_variants() {
         ("hydrostatic_tank_2d_refined.toml", 0.5, 2, "2"),
         ("hydrostatic_tank_3d_refined.toml", 0.2, 3, "3"),
         ("hydrostatic_tank_2d_wide_band.toml", 0.5, 2, "wide"),
+        ("hydrostatic_tank_2d_graded.toml", 0.5, 2, "graded"),
     ] {
         let path = Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("cases")
             .join(file);
-        let text = std::fs::read_to_string(&path).unwrap();
+        let mut text = std::fs::read_to_string(&path).unwrap();
+        if let Ok(kernel) = std::env::var("TANK_KERNEL") {
+            let line = text
+                .lines()
+                .find(|l| l.trim_start().starts_with("kernel ="))
+                .unwrap()
+                .to_string();
+            text = text.replace(&line, &format!("kernel = \"{kernel}\""));
+        }
         let rules = std::env::var("TANK_RULES").unwrap_or("parent,spacing".into());
         let grads = std::env::var("TANK_GRADS").unwrap_or("pair-support,own-support".into());
         let dims = std::env::var("TANK_DIMS").unwrap_or("2,3".into());
@@ -486,6 +496,25 @@ fn hydrostatic_tank_with_a_refined_band_stays_hydrostatic_2d() {
     // measured 0.121 dx, at the coarse column next to each interface: the 0.1 dx of the uniform
     // tank is missed (docs/adaptivity.md); this bound still catches any real current
     refined_tank::<2>("hydrostatic_tank_2d_refined.toml", 0.5, 0.15);
+}
+
+#[test]
+fn hydrostatic_tank_with_a_graded_support_stays_hydrostatic_2d() {
+    // the graded tank's goal: h follows the daughters' own spacing, from 0.85 h0 at the
+    // interfaces with slope 0.0125, Wendland C4 (docs/adaptivity.md, "The graded tank with
+    // Wendland C4"): measured 1.43 % / 0.54 % pressure error, drift 0.0985 dx, |v| 0.0017
+    // sqrt(gH), smallest h 0.77 h0
+    let m = tank_measures::<2>(&case("hydrostatic_tank_2d_graded.toml", None), 0.5);
+    println!("graded: {m:?}");
+    assert!(m.coarse <= 0.015, "coarse side: {}", m.coarse);
+    assert!(m.fine <= 0.015, "refined side: {}", m.fine);
+    assert!(m.drift <= 0.1, "a particle drifted {} dx", m.drift);
+    assert!(m.v_rel <= 0.01, "spurious current {} sqrt(gH)", m.v_rel);
+    assert!(
+        m.h_min < 0.8,
+        "the band is hardly finer: smallest h {} h0",
+        m.h_min
+    );
 }
 
 #[test]
