@@ -95,7 +95,7 @@ fn the_ramp_error_swings_with_h_over_dx_and_fades_at_large_supports() {
 }
 
 /// The ramp's drive for every kernel (printed; `cargo test --release --test
-/// graded_lattice_moments kernels -- --ignored --nocapture`).
+/// graded_lattice_moments ramp_drive -- --ignored --nocapture`).
 #[test]
 #[ignore]
 fn ramp_drive_of_every_kernel() {
