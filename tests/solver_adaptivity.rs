@@ -503,7 +503,8 @@ fn hydrostatic_tank_with_a_graded_support_stays_hydrostatic_2d() {
     // the graded tank's goal: h follows the daughters' own spacing, from 0.85 h0 at the
     // interfaces with slope 0.0125, Wendland C4 (docs/adaptivity.md, "The graded tank with
     // Wendland C4"): measured 1.43 % / 0.54 % pressure error, drift 0.0985 dx, |v| 0.0017
-    // sqrt(gH), smallest h 0.77 h0
+    // sqrt(gH), smallest h 0.77 h0. At this resolution only: the ramp's drive grows as 1/h at a
+    // fixed slope, and H/dx = 30 drifts 0.171 dx.
     let m = tank_measures::<2>(&case("hydrostatic_tank_2d_graded.toml", None), 0.5);
     println!("graded: {m:?}");
     assert!(m.coarse <= 0.015, "coarse side: {}", m.coarse);
