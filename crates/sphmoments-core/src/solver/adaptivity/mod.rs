@@ -233,11 +233,15 @@ pub fn adapt<const D: usize>(
     } else if relaxed {
         solver.refresh()?;
     }
+    // the full pairs of step 1 still hold when the set was not refreshed since
+    let refreshed = outcome_merges > 0 || outcome_splits > 0 || relaxed;
     // 4. h from the particles' own spacing, graded (on the new set's pairs)
     if params.support_rule == SupportRule::Spacing
         && has_refined(&solver.particles, params.base_mass)
     {
-        solver.fill_full_pairs();
+        if refreshed {
+            solver.fill_full_pairs();
+        }
         let (slope, anchor) = (params.relaxation.slope, params.interface_support);
         if resolution::from_spacing(solver, slope, anchor, params.base_mass) {
             solver.refresh()?;

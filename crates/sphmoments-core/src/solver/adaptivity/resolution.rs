@@ -72,10 +72,10 @@ pub fn relax<const D: usize>(solver: &mut Solver<D>, rp: &Params, base_mass: f64
 
 /// Sets the support radii of the refined particles (current order) to the graded spacing rule
 /// of the module docs, from the solver's full pair list ([`Solver::fill_full_pairs`] first);
-/// returns true when one changed. Jacobi sweeps of
-/// h_a ← min(h₀, max(κ (m_a/ρ_a)^{1/d}, max_b g_b)) from the lower bound upwards (each sweep
-/// from the last one's values, in parallel: the result does not depend on the thread count)
-/// until no value changes: the least graded field, at most 100 sweeps. g_b = h_b − s |r_ab|
+/// returns true when one changed: the least field with
+/// h_a = min(h₀, max(κ (m_a/ρ_a)^{1/d}, max_b g_b)) (Gauss–Seidel sweeps from the lower
+/// bound upwards until no value changes, at most 100; one thread, so the result does not
+/// depend on the thread count). g_b = h_b − s |r_ab|
 /// for a refined neighbour; for a base or wall neighbour g_b = h₀ − s |r_ab|, or with
 /// `anchor` = h_i (m) g_b = h_i − s max(0, |r_ab| − dx₀): the refined particles within one base
 /// spacing of it take h_i, and the grading starts there.
@@ -105,41 +105,69 @@ pub fn from_spacing<const D: usize>(
             }
         })
         .collect();
-    let mut h = floor.clone();
-    for _ in 0..100 {
-        let next: Vec<f64> = (0..p.len())
-            .into_par_iter()
-            .with_min_len(256)
-            .map(|a| {
-                if fixed(a) {
-                    return h0;
+    // What does not change between sweeps, once per refined particle: its lower bound with the
+    // base and wall neighbours' g_b folded in, and its refined neighbours b with s |r_ab|. The
+    // maximum is exact, so folding in another grouping gives the same bits.
+    let rows: Vec<(f64, Vec<(u32, f64)>)> = (0..p.len())
+        .into_par_iter()
+        .with_min_len(256)
+        .map(|a| {
+            if fixed(a) {
+                return (h0, Vec::new());
+            }
+            let mut lower = floor[a];
+            let mut refined = Vec::new();
+            for pair in pairs.row(a) {
+                let r = pair.r.iter().map(|x| x * x).sum::<f64>().sqrt();
+                let b = pair.b as usize;
+                if fixed(b) {
+                    // wall neighbours count: next to a wall of the base spacing h rises to h₀
+                    // (or to the anchor)
+                    lower = lower.max(h_fixed - slope * (r - reach).max(0.0));
+                } else {
+                    refined.push((pair.b, slope * r));
                 }
-                // wall neighbours count: next to a wall of the base spacing h rises to h₀ (or
-                // to the anchor)
-                pairs
-                    .row(a)
-                    .iter()
-                    .fold(floor[a], |g, pair| {
-                        let r = pair.r.iter().map(|x| x * x).sum::<f64>().sqrt();
-                        let b = pair.b as usize;
-                        g.max(if fixed(b) {
-                            h_fixed - slope * (r - reach).max(0.0)
-                        } else {
-                            h[b] - slope * r
-                        })
-                    })
-                    .min(h0)
-            })
-            .collect();
-        let done = next == h;
-        h = next;
-        if done {
-            break;
-        }
-    }
+            }
+            (lower, refined)
+        })
+        .collect();
+    let h = least_graded(&rows, floor, h0);
     let changed = h != solver.particles.support_radius;
     solver.particles.support_radius = h;
     changed
+}
+
+/// The least field h ≥ `start` with h_a = min(`cap`, max(l_a, max_b (h_b − d_ab))) for every a,
+/// from each particle's row (l_a, [(b, d_ab)]), d_ab ≥ 0 (m), `start` ≤ min(l, cap): Gauss–Seidel
+/// sweeps from `start`, forwards and backwards in turn, at most 100. The update F is monotone
+/// and every value stays between `start` and F's least fixed point above it, so the sweeps end
+/// on that fixed point: the limit of the Jacobi iteration h ← F(h) from `start`, bit for bit
+/// (it is the same set of floating-point values), in fewer sweeps and on one thread.
+fn least_graded(rows: &[(f64, Vec<(u32, f64)>)], start: Vec<f64>, cap: f64) -> Vec<f64> {
+    let mut h = start;
+    for sweep in 0..100 {
+        let mut changed = false;
+        let mut update = |a: usize| {
+            let (lower, row) = &rows[a];
+            let v = row
+                .iter()
+                .fold(*lower, |g, &(b, d)| g.max(h[b as usize] - d))
+                .min(cap);
+            if v != h[a] {
+                h[a] = v;
+                changed = true;
+            }
+        };
+        if sweep % 2 == 0 {
+            (0..rows.len()).for_each(&mut update);
+        } else {
+            (0..rows.len()).rev().for_each(&mut update);
+        }
+        if !changed {
+            break;
+        }
+    }
+    h
 }
 
 /// max(`goal`, max_b (h_b − s |r_ab|)) over the pairs `row` (support radii `h`, m; slope s).
@@ -148,4 +176,74 @@ fn graded<const D: usize>(goal: f64, row: &[Pair<D>], h: &[f64], slope: f64) -> 
         let r = pair.r.iter().map(|x| x * x).sum::<f64>().sqrt();
         g.max(h[pair.b as usize] - slope * r)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::least_graded;
+    use rand::{RngExt, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    /// The Gauss–Seidel field is the Jacobi iteration's limit bit for bit, a fixed point, and
+    /// below every other fixed point above the start (here: the one reached from the cap).
+    #[test]
+    fn the_sweeps_end_on_the_jacobi_fixed_point() {
+        let mut rng = Pcg64::seed_from_u64(7);
+        for case in 0..20 {
+            let n = 400;
+            let cap = 1.0;
+            // a chain with random extra links, as a graded band's neighbours
+            let rows: Vec<(f64, Vec<(u32, f64)>)> = (0..n)
+                .map(|a| {
+                    let lower = if rng.random_range(0.0..1.0) < 0.05 {
+                        rng.random_range(0.5..1.0)
+                    } else {
+                        0.5
+                    };
+                    let mut row = Vec::new();
+                    for b in 0..n as u32 {
+                        let gap = (b as i64 - a as i64).unsigned_abs();
+                        if gap > 0 && (gap <= 3 || rng.random_range(0.0..1.0) < 0.002) {
+                            // some links of length zero (coincident particles): cycles of them
+                            // hold any value, so fixed points above the least one exist
+                            let d = if rng.random_range(0.0..1.0) < 0.1 {
+                                0.0
+                            } else {
+                                rng.random_range(0.0..0.02)
+                            };
+                            row.push((b, d));
+                        }
+                    }
+                    (lower, row)
+                })
+                .collect();
+            let start: Vec<f64> = rows.iter().map(|r| r.0.min(0.5)).collect();
+            let update = |h: &[f64], a: usize| {
+                let (lower, row) = &rows[a];
+                row.iter()
+                    .fold(*lower, |g: f64, &(b, d)| g.max(h[b as usize] - d))
+                    .min(cap)
+            };
+            let jacobi = |mut h: Vec<f64>| loop {
+                let next: Vec<f64> = (0..n).map(|a| update(&h, a)).collect();
+                if next == h {
+                    return h;
+                }
+                h = next;
+            };
+            let reference = jacobi(start.clone());
+            let swept = least_graded(&rows, start, cap);
+            assert!(
+                swept
+                    .iter()
+                    .zip(&reference)
+                    .all(|(a, b)| a.to_bits() == b.to_bits()),
+                "case {case}"
+            );
+            assert!((0..n).all(|a| update(&swept, a) == swept[a]));
+            let from_above = jacobi(vec![cap; n]);
+            assert!(swept.iter().zip(&from_above).all(|(a, b)| a <= b));
+            assert!(swept.iter().zip(&from_above).any(|(a, b)| a < b));
+        }
+    }
 }
