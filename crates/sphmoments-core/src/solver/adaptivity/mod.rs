@@ -210,6 +210,8 @@ pub fn adapt<const D: usize>(
     let relaxed = params.support_rule == SupportRule::Parent
         && params.relaxation.rate > 0.0
         && resolution::relax(solver, &params.relaxation, params.base_mass);
+    // the full pairs of step 1 still hold unless the set is refreshed here
+    let refreshed = outcome_merges > 0 || outcome_splits > 0 || relaxed;
     if outcome_merges > 0 || outcome_splits > 0 {
         let h0 = solver.params.support_radius;
         let (p, acc) = solver.state_mut();
@@ -229,12 +231,10 @@ pub fn adapt<const D: usize>(
         }
         state.splits += outcome_splits as u64;
         state.merges += outcome_merges as u64;
-        solver.refresh()?;
-    } else if relaxed {
+    }
+    if refreshed {
         solver.refresh()?;
     }
-    // the full pairs of step 1 still hold when the set was not refreshed since
-    let refreshed = outcome_merges > 0 || outcome_splits > 0 || relaxed;
     // 4. h from the particles' own spacing, graded (on the new set's pairs)
     if params.support_rule == SupportRule::Spacing
         && has_refined(&solver.particles, params.base_mass)
