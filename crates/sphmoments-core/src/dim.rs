@@ -94,3 +94,32 @@ pub fn inverse(b: &[f64], d: usize) -> Option<[f64; 9]> {
     }
     Some(out)
 }
+
+/// The first row of X in M X = R for the n×n row-major matrix `m` (n = 3 or 4) and the F
+/// right-hand sides `rhs[i][k]` (row i, field k): by LU with partial pivoting; `None` when M
+/// is singular. The corrected interpolation's solve ([`crate::moments::interpolate`]).
+pub fn solve_first_row<const F: usize>(
+    m: &[f64],
+    n: usize,
+    rhs: &[[f64; F]; 4],
+) -> Option<[f64; F]> {
+    let mut out = [0.0; F];
+    match n {
+        3 => {
+            let lu = Matrix3::from_row_slice(&m[..9]).lu();
+            for k in 0..F {
+                let b = nalgebra::Vector3::new(rhs[0][k], rhs[1][k], rhs[2][k]);
+                out[k] = lu.solve(&b)?[0];
+            }
+        }
+        4 => {
+            let lu = Matrix4::from_row_slice(&m[..16]).lu();
+            for k in 0..F {
+                let b = nalgebra::Vector4::new(rhs[0][k], rhs[1][k], rhs[2][k], rhs[3][k]);
+                out[k] = lu.solve(&b)?[0];
+            }
+        }
+        _ => panic!("matrix size must be 3 or 4"),
+    }
+    Some(out)
+}

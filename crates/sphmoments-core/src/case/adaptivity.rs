@@ -4,6 +4,7 @@
 //! ```toml
 //! [adaptivity]
 //! version = 1                 # format of this section
+//! method = "split-merge"      # or "levels" (resolution levels in fixed boxes: case::levels)
 //! trigger = "region"          # "region", "criterion", "region-or-criterion", "region-and-criterion",
 //!                             # "criterion-or-surface", or the controls "surface-band" and
 //!                             # "random", and the physical peer "vorticity" (with
@@ -32,6 +33,7 @@
 //! max_shift = 0.1             # |δr| ≤ max_shift · Δx_a per iteration
 //! ```
 
+pub use super::levels::{Method, ZoneSpec};
 use serde::{Deserialize, Serialize};
 
 /// What marks a fluid particle for splitting.
@@ -133,7 +135,15 @@ pub enum SupportRule {
 pub struct AdaptivitySpec {
     /// Section format version, must be 1.
     pub version: u32,
-    /// What marks a particle for splitting.
+    /// The refinement method: `split-merge` (default) or `levels`.
+    #[serde(default, skip_serializing_if = "Method::is_split_merge")]
+    pub method: Method,
+    /// The fixed boxes of the resolution levels (`method = "levels"`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub zone: Vec<ZoneSpec>,
+    /// What marks a particle for splitting (default `region`; with `levels`, `region` means the
+    /// fixed boxes of `zone`).
+    #[serde(default = "default_trigger")]
     pub trigger: Trigger,
     /// Adapt every `every` steps (≥ 1).
     #[serde(default = "default_every")]
@@ -206,6 +216,9 @@ pub struct AdaptivitySpec {
     pub max_shift: f64,
 }
 
+fn default_trigger() -> Trigger {
+    Trigger::Region
+}
 fn default_pattern() -> StencilPattern {
     StencilPattern::Lattice
 }
@@ -254,6 +267,14 @@ impl AdaptivitySpec {
         }
         if self.every == 0 {
             return Err("`adaptivity.every` must be at least 1 step".into());
+        }
+        if self.method == Method::Levels {
+            return super::levels::validate(self, d);
+        }
+        if !self.zone.is_empty() {
+            return Err(
+                "`adaptivity.zone` boxes belong to `method = \"levels\"` (split-merge uses `region_min`/`region_max`)".into(),
+            );
         }
         self.validate_selection(d)?;
         self.validate_masses()?;
@@ -394,7 +415,7 @@ impl AdaptivitySpec {
     }
 }
 
-fn trigger_name(t: Trigger) -> &'static str {
+pub(super) fn trigger_name(t: Trigger) -> &'static str {
     match t {
         Trigger::Region => "region",
         Trigger::Criterion => "criterion",

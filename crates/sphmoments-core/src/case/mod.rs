@@ -44,10 +44,12 @@
 
 mod adaptivity;
 mod gauge;
+pub mod levels;
 mod obstacle;
 
 pub use adaptivity::{AdaptivitySpec, PressureGradient, StencilPattern, SupportRule, Trigger};
 pub use gauge::GaugeSpec;
+pub use levels::{Method, ZoneSpec};
 pub use obstacle::ObstacleSpec;
 
 use crate::error::Error;

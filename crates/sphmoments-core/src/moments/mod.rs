@@ -38,6 +38,7 @@
 
 pub mod boundary_where;
 pub mod input;
+pub mod interpolate;
 mod pair_kernel;
 mod search;
 pub mod support;

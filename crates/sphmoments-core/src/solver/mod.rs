@@ -28,6 +28,7 @@ pub mod continuity;
 pub mod eos;
 pub mod gauge;
 pub mod integrator;
+pub mod levels;
 pub mod lost;
 pub mod momentum;
 pub mod output;

@@ -1,0 +1,120 @@
+//! Setting up the levels of a case: the base level as a uniform run would start, then each
+//! finer level from its wall dummies (the tank and the obstacles at the level's own spacing,
+//! kept where the level's particles can reach) and the daughters of the level below in its
+//! spawn region.
+
+use super::family::{self, Daughter};
+use super::zone::{Zone, Zones};
+use super::{Level, Levels};
+use crate::case::Case;
+use crate::case::levels::MAX_LEVEL;
+use crate::error::Error;
+use crate::moments::interpolate::Fallback;
+use crate::solver::particles::Particles;
+use crate::solver::{Solver, setup};
+
+/// The zones of a case's levels (levels 1 … the finest named), for support radius κ dx_ℓ.
+pub fn zones<const D: usize>(case: &Case) -> Zones<D> {
+    let spec = case.file.adaptivity.as_ref();
+    let specs = spec.map_or(&[][..], |a| &a.zone[..]);
+    let finest = specs
+        .iter()
+        .map(|z| z.level)
+        .max()
+        .unwrap_or(0)
+        .min(MAX_LEVEL);
+    let dx0 = case.spacing();
+    let kappa = case.file.discretization.support_over_spacing;
+    Zones {
+        zones: (1..=finest)
+            .map(|l| {
+                let dx = dx0 / f64::from(1u32 << l);
+                Zone::from_specs(specs, l, kappa * dx, 2.0 * dx)
+            })
+            .collect(),
+    }
+}
+
+/// The levels of `case` at t = 0.
+pub fn levels<const D: usize>(case: &Case) -> Result<Levels<D>, Error> {
+    let zones = zones::<D>(case);
+    let every = case.file.adaptivity.as_ref().map_or(10, |a| a.every);
+    let fallback = Fallback::default();
+    let base = setup::solver::<D>(case)?;
+    let next_id = base.particles.id.iter().copied().max().map_or(0, |m| m + 1);
+    let mut levels = vec![Level {
+        spacing: case.spacing(),
+        solver: base,
+        next_id,
+        stats: Default::default(),
+    }];
+    for l in 1..zones.n_levels() {
+        let fine = fine_level(case, &levels[l - 1], &zones.zones[l - 1], l as u8, fallback)?;
+        levels.push(fine);
+    }
+    Levels::from_levels(levels, zones, every, fallback)
+}
+
+/// Level `l`: its walls near the zone and the daughters of `coarse` in the spawn region.
+fn fine_level<const D: usize>(
+    case: &Case,
+    coarse: &Level<D>,
+    zone: &Zone<D>,
+    l: u8,
+    fallback: Fallback,
+) -> Result<Level<D>, Error> {
+    let mut geometry = setup::geometry::<D>(case);
+    let dx = geometry.spacing / f64::from(1u32 << l);
+    // the base tank's rounded size, so every level's walls have the same faces
+    geometry.tank = geometry.tank_size();
+    geometry.spacing = dx;
+    geometry.support_radius = case.file.discretization.support_over_spacing * dx;
+    let h = geometry.support_radius;
+    let mut params = setup::params::<D>(case);
+    params.spacing = dx;
+    params.support_radius = h;
+    params.tank = Some(geometry.walls());
+    let all = setup::build(&geometry, &params.eos, case.file.fluid.gravity)?;
+    let mut particles = Particles::default();
+    let mut next_id = 0u32;
+    for a in 0..all.len() {
+        if all.is_wall[a] && zone.near(&all.position[a], h + dx) {
+            particles.push(all.position[a], all.density[a], all.mass[a], h, true);
+            let last = particles.len() - 1;
+            particles.id[last] = next_id;
+            particles.refinement[last].level = l;
+            next_id += 1;
+        }
+    }
+    let tank = params.tank.clone();
+    let allowed = |x: &[f64; D]| {
+        tank.as_ref()
+            .is_none_or(|t| t.is_inside_tank(x) && !t.is_in_obstacle(x))
+    };
+    let empty = Default::default();
+    let daughters: Vec<Daughter<D>> = family::plan_spawns(coarse, zone, &empty, allowed);
+    let new = family::daughters_as_particles(
+        &daughters,
+        coarse,
+        h,
+        params.eos,
+        l,
+        &mut next_id,
+        0,
+        fallback,
+    )?;
+    family::append(&mut particles, &mut Vec::new(), new);
+    if particles.n_fluid() == 0 {
+        return Err(Error::InvalidInput(format!(
+            "the level-{l} zone holds no fluid at the start (its boxes, grown by {:.4} m, meet no fluid particle of level {})",
+            zone.spawn_width,
+            l - 1
+        )));
+    }
+    Ok(Level {
+        spacing: dx,
+        solver: Solver::new(params, particles)?,
+        next_id,
+        stats: Default::default(),
+    })
+}

@@ -1,0 +1,129 @@
+//! The coupling of the levels: every passive particle takes ρ and v from the level its
+//! position belongs to, by the first-order corrected interpolation of
+//! [`crate::moments::interpolate`] (the moments matrix M_a of the source level at the particle's
+//! position), with the Shepard fallback where M_a is ill-conditioned; p follows from the
+//! equation of state. Passive particles keep no acceleration of their own (a = 0), so over the
+//! next step they drift with the interpolated velocity.
+//!
+//! The values come from the states all levels reached at the end of the step, before any is
+//! changed, so the order of the levels does not matter. A passive daughter with no support in
+//! its source level (Shepard sum below the threshold) is removed; a passive particle of a
+//! coarser level without support keeps its own fields.
+
+use super::Level;
+use super::zone::Zones;
+use crate::error::Error;
+use crate::moments::interpolate::{Fallback, Interpolated, Method, interpolate};
+
+/// Fields carried across: ρ and the D ≤ 3 velocity components (zero-padded).
+pub const FIELDS: usize = 4;
+
+/// What one coupling pass did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CouplingCounts {
+    /// Passive particles given corrected values.
+    pub corrected: u64,
+    /// Passive particles given Shepard values.
+    pub shepard: u64,
+    /// Passive particles without support (removed daughters, or coarse particles kept as
+    /// they were).
+    pub no_support: u64,
+}
+
+/// ρ and v of the fluid particles of `level` as interpolation sources: positions, volumes
+/// m/ρ, values.
+fn sources<const D: usize>(level: &Level<D>) -> (Vec<[f64; D]>, Vec<f64>, Vec<[f64; FIELDS]>) {
+    let p = &level.solver.particles;
+    let fluid = (0..p.len()).filter(|&a| !p.is_wall[a]);
+    let mut pos = Vec::new();
+    let mut vol = Vec::new();
+    let mut val = Vec::new();
+    for a in fluid {
+        pos.push(p.position[a]);
+        vol.push(p.mass[a] / p.density[a]);
+        let mut f = [0.0; FIELDS];
+        f[0] = p.density[a];
+        f[1..=D].copy_from_slice(&p.velocity[a]);
+        val.push(f);
+    }
+    (pos, vol, val)
+}
+
+/// Interpolate the fields of level `source` to `targets` (m).
+pub fn from_level<const D: usize>(
+    level: &Level<D>,
+    targets: &[[f64; D]],
+    fallback: Fallback,
+) -> Result<Vec<Interpolated<FIELDS>>, Error> {
+    let (pos, vol, val) = sources(level);
+    interpolate(&pos, &vol, &val, targets, level.solver.kernel(), fallback)
+}
+
+/// One coupling pass over all levels; returns per level the particles (indices) to remove.
+pub fn couple<const D: usize>(
+    levels: &mut [Level<D>],
+    zones: &Zones<D>,
+    fallback: Fallback,
+    counts: &mut CouplingCounts,
+) -> Result<Vec<Vec<usize>>, Error> {
+    let n = levels.len();
+    // (particle index, source level) of every passive fluid particle, per level
+    let passive: Vec<Vec<(usize, usize)>> = levels
+        .iter()
+        .enumerate()
+        .map(|(l, lv)| {
+            let p = &lv.solver.particles;
+            (0..p.len())
+                .filter(|&a| !p.is_wall[a])
+                .filter_map(|a| zones.source_of(l, &p.position[a]).map(|s| (a, s)))
+                .collect()
+        })
+        .collect();
+    let mut values: Vec<Vec<Option<Interpolated<FIELDS>>>> =
+        passive.iter().map(|v| vec![None; v.len()]).collect();
+    for s in 0..n {
+        let mut slots = Vec::new();
+        let mut targets = Vec::new();
+        for (l, list) in passive.iter().enumerate() {
+            for (k, &(a, src)) in list.iter().enumerate() {
+                if src == s {
+                    slots.push((l, k));
+                    targets.push(levels[l].solver.particles.position[a]);
+                }
+            }
+        }
+        if targets.is_empty() {
+            continue;
+        }
+        let got = from_level(&levels[s], &targets, fallback)?;
+        for ((l, k), v) in slots.into_iter().zip(got) {
+            values[l][k] = Some(v);
+        }
+    }
+    let mut remove = vec![Vec::new(); n];
+    for (l, level) in levels.iter_mut().enumerate() {
+        let eos = level.solver.params.eos;
+        let (p, acc) = level.solver.state_mut();
+        for (k, &(a, src)) in passive[l].iter().enumerate() {
+            let Some(v) = values[l][k] else { continue };
+            match v.method {
+                Method::NoSupport => {
+                    counts.no_support += 1;
+                    if src < l {
+                        remove[l].push(a);
+                    }
+                    continue;
+                }
+                Method::Corrected => counts.corrected += 1,
+                Method::Shepard => counts.shepard += 1,
+            }
+            p.density[a] = v.values[0];
+            p.pressure[a] = eos.pressure(v.values[0]);
+            p.velocity[a].copy_from_slice(&v.values[1..=D]);
+            if let Some(x) = acc.get_mut(a) {
+                *x = [0.0; D];
+            }
+        }
+    }
+    Ok(remove)
+}

@@ -1,0 +1,297 @@
+//! Resolution levels: uniform SPH problems of one h each, coupled through overlapping buffers
+//! (`[adaptivity] method = "levels"`; the adaptive particle refinement of Barcarolo et al. 2014
+//! and Chiron et al. 2018, J. Comput. Phys. 354:552, with the corrected interpolation of
+//! DualSPHysics' variable resolution).
+//!
+//! Level ℓ (0 = base, at most [`crate::case::levels::MAX_LEVEL`]) has spacing dx₀/2^ℓ, support radius
+//! h_ℓ = κ dx_ℓ, daughters of mass m/2^D of their mother's, wall dummies at its own spacing
+//! and a [`Solver`] of its own: a fluid particle of level ℓ interacts only with particles of
+//! level ℓ, so no pair mixes two h and every level runs the uniform pair loops unchanged.
+//!
+//! The levels overlap: level 0 covers the whole fluid, level ℓ its zone (fixed boxes) and a
+//! buffer around it ([`zone`]). A particle is *active* on the finest level whose zone contains
+//! it and *passive* elsewhere: a passive particle takes ρ and v from the level its position
+//! belongs to ([`coupling`]) and only completes the supports of the active ones. Mothers in a
+//! zone's spawn region have daughters on the next level, and families are removed once they
+//! left it ([`family`]); the active mass is booked term by term ([`books`]).
+//!
+//! One step ([`Levels::step`]), with one dt for all levels (the finest level's limit):
+//! 1. every level takes its kick–drift–kick step ([`Solver::step`]);
+//! 2. the particles that left the tank or ended in a wall are excluded, level by level;
+//! 3. the passive particles take their fields from the other levels ([`coupling::couple`]);
+//! 4. every `every` steps, families are spawned and removed ([`Levels::adapt`]);
+//! 5. the mass books record the particles that changed between active and passive.
+
+pub mod books;
+pub mod build;
+pub mod coupling;
+pub mod family;
+pub mod zone;
+
+use super::{LostParticle, Solver};
+use crate::error::Error;
+use crate::moments::interpolate::Fallback;
+use books::{MassBooks, Status};
+use coupling::CouplingCounts;
+use std::collections::BTreeMap;
+use zone::Zones;
+
+/// Counters of one level.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct LevelStats {
+    /// Σ over steps of the level's particles (fluid and wall).
+    pub particle_steps: u64,
+    /// Σ over steps of the level's fluid particles.
+    pub fluid_particle_steps: u64,
+    /// Σ over steps of the level's active fluid particles.
+    pub active_particle_steps: u64,
+    /// Daughters created since t = 0 (the set-up's included).
+    pub created: u64,
+    /// Particles removed (families and passive particles without support).
+    pub removed: u64,
+    /// Particles excluded (left the tank or ended in a wall).
+    pub excluded: u64,
+}
+
+/// One level: a uniform solver with its spacing and counters.
+pub struct Level<const D: usize> {
+    /// The level's uniform SPH problem.
+    pub solver: Solver<D>,
+    /// Particle spacing dx_ℓ (m).
+    pub spacing: f64,
+    /// The next fresh particle id of this level.
+    pub next_id: u32,
+    /// Counters.
+    pub stats: LevelStats,
+}
+
+/// All levels of a run, their zones and books.
+pub struct Levels<const D: usize> {
+    /// Level 0 (base) first.
+    pub levels: Vec<Level<D>>,
+    /// The zones of levels 1, 2, ….
+    pub zones: Zones<D>,
+    /// Families are spawned and removed every `every` steps.
+    pub every: u64,
+    /// Interpolation fallback thresholds.
+    pub fallback: Fallback,
+    /// The active mass books.
+    pub books: MassBooks,
+    /// What the coupling passes did since t = 0.
+    pub coupling: CouplingCounts,
+    status: Status,
+}
+
+impl<const D: usize> Levels<D> {
+    /// Levels at t = 0 (from [`build::levels`]): the first coupling pass, the books opened.
+    pub fn from_levels(
+        levels: Vec<Level<D>>,
+        zones: Zones<D>,
+        every: u64,
+        fallback: Fallback,
+    ) -> Result<Self, Error> {
+        let mut s = Self {
+            levels,
+            zones,
+            every: every.max(1),
+            fallback,
+            books: MassBooks::default(),
+            coupling: CouplingCounts::default(),
+            status: Status::default(),
+        };
+        for (l, lv) in s.levels.iter_mut().enumerate() {
+            let p = &lv.solver.particles;
+            lv.stats.created = if l == 0 { 0 } else { p.n_fluid() as u64 };
+            for a in 0..p.len() {
+                if !p.is_wall[a] {
+                    s.status
+                        .set(l, p.id[a], s.zones.is_active(l, &p.position[a]));
+                }
+            }
+        }
+        s.couple()?;
+        s.books.initial = books::active_mass(&s.levels, &s.zones);
+        Ok(s)
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.levels[0].solver.time
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.levels[0].solver.steps
+    }
+
+    /// Set the simulated time of every level (landing on an output time).
+    pub fn set_time(&mut self, t: f64) {
+        for lv in &mut self.levels {
+            lv.solver.time = t;
+        }
+    }
+
+    /// The stable time step (s): the smallest of the levels' (the finest level's).
+    pub fn stable_dt(&self) -> f64 {
+        self.levels
+            .iter()
+            .map(|l| l.solver.stable_dt())
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The actual active fluid mass (kg per m^{3−D}).
+    pub fn active_mass(&self) -> f64 {
+        books::active_mass(&self.levels, &self.zones)
+    }
+
+    /// Active fluid particles of `level`.
+    pub fn n_active(&self, level: usize) -> usize {
+        let p = &self.levels[level].solver.particles;
+        (0..p.len())
+            .filter(|&a| !p.is_wall[a] && self.zones.is_active(level, &p.position[a]))
+            .count()
+    }
+
+    /// True for particle `a` of `level` when it is active.
+    pub fn is_active(&self, level: usize, a: usize) -> bool {
+        let p = &self.levels[level].solver.particles;
+        !p.is_wall[a] && self.zones.is_active(level, &p.position[a])
+    }
+
+    /// One step of length `dt` (s) for all levels (module docs); returns the excluded
+    /// particles with their levels.
+    pub fn step(&mut self, dt: f64) -> Result<Vec<(usize, LostParticle<D>)>, Error> {
+        for l in 0..self.levels.len() {
+            let n_active = self.n_active(l) as u64;
+            let lv = &mut self.levels[l];
+            lv.stats.particle_steps += lv.solver.particles.len() as u64;
+            lv.stats.fluid_particle_steps += lv.solver.particles.n_fluid() as u64;
+            lv.stats.active_particle_steps += n_active;
+            lv.solver.step(dt)?;
+        }
+        let lost = self.exclude_lost()?;
+        self.couple()?;
+        if self.steps().is_multiple_of(self.every) {
+            self.adapt()?;
+        }
+        books::book_transfers(&self.levels, &self.zones, &mut self.status, &mut self.books);
+        Ok(lost)
+    }
+
+    /// Exclude each level's lost particles, booking the active ones.
+    fn exclude_lost(&mut self) -> Result<Vec<(usize, LostParticle<D>)>, Error> {
+        let mut out = Vec::new();
+        for l in 0..self.levels.len() {
+            for lost in self.levels[l].solver.exclude_lost()? {
+                if self.status.get(l, lost.id) {
+                    self.books.excluded += lost.mass;
+                } else {
+                    self.books.excluded_passive += lost.mass;
+                }
+                self.status.set(l, lost.id, false);
+                self.levels[l].stats.excluded += 1;
+                out.push((l, lost));
+            }
+        }
+        Ok(out)
+    }
+
+    /// The coupling pass, then the removal of passive daughters without support.
+    fn couple(&mut self) -> Result<(), Error> {
+        let remove = coupling::couple(
+            &mut self.levels,
+            &self.zones,
+            self.fallback,
+            &mut self.coupling,
+        )?;
+        for (l, list) in remove.into_iter().enumerate() {
+            self.remove(l, &list)?;
+        }
+        Ok(())
+    }
+
+    /// Remove the particles `list` (indices) of level `l`, booking their mass.
+    fn remove(&mut self, l: usize, list: &[usize]) -> Result<(), Error> {
+        if list.is_empty() {
+            return Ok(());
+        }
+        let lv = &mut self.levels[l];
+        let p = &lv.solver.particles;
+        let mut keep = vec![true; p.len()];
+        let mut gone: Vec<(u32, f64)> = list.iter().map(|&a| (p.id[a], p.mass[a])).collect();
+        gone.sort_unstable_by_key(|e| e.0);
+        for &a in list {
+            keep[a] = false;
+        }
+        for (id, m) in gone {
+            if self.status.get(l, id) {
+                self.books.removed += m;
+            } else {
+                self.books.removed_passive += m;
+            }
+            self.status.set(l, id, false);
+        }
+        lv.stats.removed += list.len() as u64;
+        lv.solver.retain(&keep);
+        lv.solver.refresh()
+    }
+
+    /// Spawn and remove the families of every level above the base ([`family`]), finest
+    /// level last so that a level's new mothers have their daughters at once.
+    pub fn adapt(&mut self) -> Result<(), Error> {
+        for l in 1..self.levels.len() {
+            let zone = self.zones.zones[l - 1].clone();
+            let fams = family::families(&self.levels[l], &zone);
+            let coarse = &self.levels[l - 1].solver.particles;
+            let mother_in_removal: BTreeMap<u32, bool> = (0..coarse.len())
+                .filter(|&a| !coarse.is_wall[a] && fams.contains_key(&coarse.id[a]))
+                .map(|a| (coarse.id[a], zone.in_removal_region(&coarse.position[a])))
+                .collect();
+            let removals = family::plan_removals(&self.levels[l], &fams, &mother_in_removal);
+            self.remove(l, &removals)?;
+            let fams = family::families(&self.levels[l], &zone);
+            let tank = self.levels[l].solver.params.tank.clone();
+            let allowed = |x: &[f64; D]| {
+                tank.as_ref()
+                    .is_none_or(|t| t.is_inside_tank(x) && !t.is_in_obstacle(x))
+            };
+            let daughters = family::plan_spawns(&self.levels[l - 1], &zone, &fams, allowed);
+            if daughters.is_empty() {
+                continue;
+            }
+            let step = self.steps();
+            let (lo, hi) = self.levels.split_at_mut(l);
+            let (coarse, fine) = (&lo[l - 1], &mut hi[0]);
+            let prm = &fine.solver.params;
+            let new = family::daughters_as_particles(
+                &daughters,
+                coarse,
+                prm.support_radius,
+                prm.eos,
+                l as u8,
+                &mut fine.next_id,
+                step,
+                self.fallback,
+            )?;
+            let mut born = Vec::new();
+            for a in 0..new.len() {
+                born.push((
+                    new.id[a],
+                    self.zones.is_active(l, &new.position[a]),
+                    new.mass[a],
+                ));
+            }
+            fine.stats.created += new.len() as u64;
+            let (p, acc) = fine.solver.state_mut();
+            family::append(p, acc, new);
+            fine.solver.refresh()?;
+            for (id, active, m) in born {
+                if active {
+                    self.books.created += m;
+                }
+                self.status.set(l, id, active);
+            }
+        }
+        Ok(())
+    }
+}
