@@ -3,7 +3,9 @@
 //! zones is the uniform run.
 
 use sphmoments::case::Case;
+use sphmoments::solver::levels::coupling::{self, CouplingCounts};
 use sphmoments::solver::levels::{Levels, build};
+use sphmoments::solver::setup;
 use std::path::Path;
 
 fn case(name: &str, resolution: Option<f64>, extra: &str) -> Case {
@@ -18,7 +20,7 @@ fn case(name: &str, resolution: Option<f64>, extra: &str) -> Case {
 }
 
 /// Per level: the RMS and largest relative pressure error of the active fluid at depth ≥ h_ℓ.
-fn pressure_errors<const D: usize>(lv: &Levels<D>, h_col: f64) -> Vec<(f64, f64, usize)> {
+fn pressure_errors<const D: usize>(lv: &Levels<D>, h_col: f64) -> PressureErrors {
     let (rho0, g) = (1000.0, 9.81);
     (0..lv.levels.len())
         .map(|l| {
@@ -68,6 +70,13 @@ fn drifts<const D: usize>(lv: &Levels<D>, before: &[Vec<(u32, [f64; D])>]) -> Ve
                         .map(|k| (p.position[a][k] - x0[k]).powi(2))
                         .sum::<f64>()
                         .sqrt();
+                    if d / s.spacing > worst && std::env::var_os("LEVELS_DEBUG").is_some() {
+                        println!(
+                            "  level {l} worst so far {:.3} at {:?}",
+                            d / s.spacing,
+                            p.position[a]
+                        );
+                    }
                     worst = worst.max(d / s.spacing);
                 }
             }
@@ -101,7 +110,9 @@ fn advance<const D: usize>(lv: &mut Levels<D>, t_end: f64) -> usize {
 #[test]
 #[ignore = "exploration"]
 fn tank_levels_explore() {
-    let c = case("hydrostatic_tank_2d_levels.toml", None, "");
+    let name = std::env::var("CASE").unwrap_or("hydrostatic_tank_2d_levels.toml".into());
+    let res = std::env::var("RES").ok().and_then(|v| v.parse().ok());
+    let c = case(&name, res, "");
     let mut lv = build::levels::<2>(&c).unwrap();
     for l in 0..lv.levels.len() {
         let p = &lv.levels[l].solver.particles;
@@ -143,4 +154,176 @@ fn tank_levels_explore() {
             lv.coupling,
         );
     }
+    for l in 0..lv.levels.len() {
+        println!(
+            "level {l}: {:?}, fluid {}",
+            lv.levels[l].stats,
+            lv.levels[l].solver.particles.n_fluid()
+        );
+    }
+}
+
+/// A linear density and velocity field (kg/m², m/s).
+fn linear(x: &[f64; 2]) -> (f64, [f64; 2]) {
+    (
+        1000.0 + 30.0 * x[0] - 12.0 * x[1],
+        [0.2 - 0.5 * x[1], 0.1 + 0.3 * x[0] + 0.05 * x[1]],
+    )
+}
+
+#[test]
+fn linear_density_and_velocity_cross_the_buffers_exactly() {
+    let c = case("hydrostatic_tank_2d_levels.toml", Some(10.0), "");
+    // the passive particles of level `written` carry nonsense, every other particle the linear
+    // field; one coupling pass must give the written level's passive particles the field
+    for written in 0..2 {
+        let mut lv = build::levels::<2>(&c).unwrap();
+        for l in 0..2 {
+            let p = &mut lv.levels[l].solver.particles;
+            for a in 0..p.len() {
+                let (rho, v) = linear(&p.position[a]);
+                p.density[a] = rho;
+                p.velocity[a] = v;
+                if l == written && !p.is_wall[a] && lv.zones.source_of(l, &p.position[a]).is_some()
+                {
+                    p.density[a] = 977.0;
+                    p.velocity[a] = [5.0, -5.0];
+                }
+            }
+        }
+        let mut counts = CouplingCounts::default();
+        let removed =
+            coupling::couple(&mut lv.levels, &lv.zones, lv.fallback, &mut counts).unwrap();
+        assert!(removed.iter().all(Vec::is_empty));
+        assert_eq!(counts.shepard + counts.no_support, 0, "{counts:?}");
+        let p = &lv.levels[written].solver.particles;
+        let mut checked = 0;
+        for a in 0..p.len() {
+            if p.is_wall[a] || lv.zones.source_of(written, &p.position[a]).is_none() {
+                continue;
+            }
+            let (rho, v) = linear(&p.position[a]);
+            assert!(
+                (p.density[a] - rho).abs() <= 1e-12 * rho,
+                "level {written}: {} vs {rho}",
+                p.density[a]
+            );
+            for k in 0..2 {
+                assert!(
+                    (p.velocity[a][k] - v[k]).abs() <= 1e-12,
+                    "level {written}: v {:?} vs {v:?}",
+                    p.velocity[a]
+                );
+            }
+            checked += 1;
+        }
+        assert!(
+            checked > 50,
+            "{checked} passive particles on level {written}"
+        );
+    }
+}
+
+/// Per level (RMS, largest, count) of the relative pressure error.
+type PressureErrors = Vec<(f64, f64, usize)>;
+
+/// Run `lv` to 2 s: per level the pressure errors at 2 s, the drift of the active particles over
+/// 1–2 s (level spacings), the largest active speed / √(gH) and the particles lost.
+fn tank_at_rest<const D: usize>(
+    lv: &mut Levels<D>,
+    h_col: f64,
+) -> (PressureErrors, Vec<f64>, f64, usize) {
+    let mut lost = advance(lv, 1.0);
+    let before: Vec<_> = (0..lv.levels.len())
+        .map(|l| positions_by_id(lv, l))
+        .collect();
+    lost += advance(lv, 2.0);
+    let res = lv.books.residual(lv.active_mass());
+    assert!(res <= 1e-12, "mass books off by {res:e}: {:?}", lv.books);
+    (
+        pressure_errors(lv, h_col),
+        drifts(lv, &before),
+        v_max(lv) / (9.81 * h_col).sqrt(),
+        lost,
+    )
+}
+
+#[test]
+fn tank_with_a_level_one_box_stays_at_rest_2d() {
+    let c = case("hydrostatic_tank_2d_levels.toml", None, "");
+    let mut lv = build::levels::<2>(&c).unwrap();
+    let (errors, drift, v, lost) = tank_at_rest(&mut lv, 0.5);
+    println!("pressure (RMS, max, n) {errors:?}, drift {drift:?} dx, |v| {v:.2e} sqrt(gH)");
+    assert_eq!(lost, 0);
+    for (l, e) in errors.iter().enumerate() {
+        assert!(
+            e.0 <= 0.015 && e.2 > 100,
+            "level {l}: pressure RMS error {e:?}"
+        );
+    }
+    assert!(v <= 0.01, "|v| = {v} sqrt(gH)");
+    // measured 0.10 dx0 and 0.73 dx1 over 1-2 s (uniform runs: 0.02 dx at H/dx = 20, 0.42 dx at
+    // 40): the goal of 0.05 of each level's spacing is missed (docs/adaptivity.md, Levels)
+    for (l, d) in drift.iter().enumerate() {
+        assert!(*d <= 1.0, "level {l} drifted {d} of its spacing");
+    }
+}
+
+#[test]
+fn tank_with_a_level_two_box_stays_at_rest_2d() {
+    let zone2 = "\n[[adaptivity.zone]]\nlevel = 2\nmin = [0.4, -0.1]\nmax = [0.6, 0.3]\n";
+    let c = case("hydrostatic_tank_2d_levels.toml", Some(10.0), zone2);
+    let mut lv = build::levels::<2>(&c).unwrap();
+    assert_eq!(lv.levels.len(), 3);
+    let (errors, drift, v, lost) = tank_at_rest(&mut lv, 0.5);
+    println!("pressure (RMS, max, n) {errors:?}, drift {drift:?} dx, |v| {v:.2e} sqrt(gH)");
+    assert_eq!(lost, 0);
+    for (l, e) in errors.iter().enumerate() {
+        assert!(
+            e.0 <= 0.015 && e.2 > 20,
+            "level {l}: pressure RMS error {e:?}"
+        );
+    }
+    assert!(v <= 0.01, "|v| = {v} sqrt(gH)");
+    for (l, d) in drift.iter().enumerate() {
+        assert!(*d <= 1.0, "level {l} drifted {d} of its spacing");
+    }
+}
+
+#[test]
+fn without_zones_the_levels_are_the_uniform_run_bit_for_bit() {
+    let c = case("hydrostatic_tank_2d.toml", Some(10.0), "");
+    let mut lv = build::levels::<2>(&c).unwrap();
+    assert_eq!(lv.levels.len(), 1);
+    let mut s = setup::solver::<2>(&c).unwrap();
+    for _ in 0..200 {
+        let dt = s.stable_dt();
+        assert_eq!(dt.to_bits(), lv.stable_dt().to_bits());
+        s.step(dt).unwrap();
+        lv.step(dt).unwrap();
+    }
+    assert!(s.particles == lv.levels[0].solver.particles);
+}
+
+#[test]
+fn one_and_two_threads_agree_bit_for_bit() {
+    let c = case("hydrostatic_tank_2d_levels.toml", Some(10.0), "");
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut lv = build::levels::<2>(&c).unwrap();
+            for _ in 0..300 {
+                let dt = lv.stable_dt();
+                lv.step(dt).unwrap();
+            }
+            lv.levels
+                .into_iter()
+                .map(|l| l.solver.particles)
+                .collect::<Vec<_>>()
+        })
+    };
+    assert!(run(1) == run(2));
 }

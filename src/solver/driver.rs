@@ -36,9 +36,16 @@ pub struct RunOptions {
 
 /// Run a case (dimension chosen by the case file).
 pub fn run_case(case: &Case, options: &RunOptions) -> Result<RunSummary, Error> {
-    super::in_pool(|| match case.file.dimension {
-        2 => run_dim::<2>(case, options),
-        _ => run_dim::<3>(case, options),
+    let levels = case
+        .file
+        .adaptivity
+        .as_ref()
+        .is_some_and(|a| a.method == crate::case::Method::Levels);
+    super::in_pool(|| match (case.file.dimension, levels) {
+        (2, false) => run_dim::<2>(case, options),
+        (_, false) => run_dim::<3>(case, options),
+        (2, true) => super::levels_run::run_dim::<2>(case, options),
+        (_, true) => super::levels_run::run_dim::<3>(case, options),
     })
 }
 
@@ -104,14 +111,7 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
         super::validation::Validation::default()
     };
     let summary = summarize(case, &solver, &run, &before, loop_time, &ending, validation);
-    let json = serde_json::to_string_pretty(&summary).map_err(|e| Error::Encode {
-        what: "summary.json".into(),
-        message: e.to_string(),
-    })?;
-    crate::io::atomic_write(&out.join("summary.json"), |w| {
-        use std::io::Write;
-        w.write_all(json.as_bytes())
-    })?;
+    super::summary::write(&summary, out)?;
     match ending.failure {
         Some((message, _)) => Err(Error::Simulation(message)),
         None => Ok(summary),
@@ -189,7 +189,7 @@ fn time_loop<const D: usize>(
     let adapt = setup::adaptivity_params::<D>(case);
     let o = &case.file.output;
     let end = o.end_time;
-    let bar = progress_bar(options.progress, end, solver.time);
+    let bar = super::progress::bar(options.progress, end, solver.time);
     let mut last_good = solver.particles.clone();
     let loop_start = Instant::now();
     let steps0 = solver.steps;
@@ -357,20 +357,8 @@ fn summarize<const D: usize>(
         excluded_particles: run.totals.excluded.clone(),
         failure: ending.failure.as_ref().map(|f| f.0.clone()),
         validation,
+        levels: None,
     }
-}
-
-fn progress_bar(show: bool, end: f64, t: f64) -> indicatif::ProgressBar {
-    use std::io::IsTerminal;
-    if !show || !std::io::stderr().is_terminal() {
-        return indicatif::ProgressBar::hidden();
-    }
-    let bar = indicatif::ProgressBar::new(1000);
-    if let Ok(style) = indicatif::ProgressStyle::with_template("{bar:40} {msg} ETA {eta}") {
-        bar.set_style(style);
-    }
-    bar.set_position((t / end * 1000.0) as u64);
-    bar
 }
 
 fn write_output<const D: usize>(

@@ -5,6 +5,7 @@
 //! * [`driver`] — a case from its file to its outputs: time loop, adaptivity, exclusions,
 //!   outputs, interruption and resume ([`run_case`]);
 //! * [`checkpoint`] — the state for a bitwise resume;
+//! * `levels_run` — the same for a case with resolution levels;
 //! * [`exclusion`] — the run's record of excluded (lost) particles;
 //! * [`probes`] — front, height and pressure probes;
 //! * [`summary`] — `summary.json`;
@@ -19,7 +20,9 @@ pub mod checkpoint;
 pub mod driver;
 pub mod exclusion;
 pub mod figures;
+mod levels_run;
 pub mod probes;
+mod progress;
 pub mod summary;
 pub mod validation;
 

@@ -109,11 +109,23 @@ pub fn header(case: &crate::case::Case) -> Vec<String> {
 /// water height per gauge (NaN where a gauge's position does not fit the dimension, which
 /// case validation rules out).
 pub fn row<const D: usize>(case: &Case, solver: &Solver<D>) -> Vec<f64> {
+    let set = (&solver.particles, solver.kernel());
+    row_from(case, solver.time, set, |_| set)
+}
+
+/// [`row`] from particle sets: the front, the height and the gauges read `base`, each pressure
+/// probe reads the set `at(x)` gives for its point x (the resolution levels: the finest level
+/// whose zone holds x).
+pub fn row_from<'a, const D: usize>(
+    case: &Case,
+    t: f64,
+    base: (&Particles<D>, &Kernel<D>),
+    at: impl Fn(&[f64; D]) -> (&'a Particles<D>, &'a Kernel<D>),
+) -> Vec<f64> {
     let f = &case.file;
     let (g, l, rho0) = (f.fluid.gravity, f.scaling.length, f.fluid.rest_density);
     let dx = case.spacing();
-    let p = &solver.particles;
-    let t = solver.time;
+    let (p, kernel) = base;
     let front = front(p, dx);
     let height = height_at_left_wall(p, dx);
     let mut row = vec![
@@ -127,7 +139,8 @@ pub fn row<const D: usize>(case: &Case, solver: &Solver<D>) -> Vec<f64> {
     let tank = super::setup::geometry::<D>(case).tank_size();
     for probe in &f.probe {
         let x: [f64; D] = std::array::from_fn(|k| probe.position[k].clamp(0.0, tank[k]));
-        let pr = pressure_at(p, solver.kernel(), x);
+        let (set, k) = at(&x);
+        let pr = pressure_at(set, k, x);
         row.push(pr);
         row.push(pr / (rho0 * g * l));
     }
@@ -135,7 +148,7 @@ pub fn row<const D: usize>(case: &Case, solver: &Solver<D>) -> Vec<f64> {
         let at: Vec<f64> = (gauge.position.iter().zip(tank))
             .map(|(&x, t)| x.clamp(0.0, t))
             .collect();
-        row.push(super::gauge::water_height(p, solver.kernel(), &at, dx).unwrap_or(f64::NAN));
+        row.push(super::gauge::water_height(p, kernel, &at, dx).unwrap_or(f64::NAN));
     }
     row
 }

@@ -73,6 +73,18 @@ impl Outcome {
     }
 }
 
+/// Write `out/summary.json` atomically.
+pub fn write(summary: &RunSummary, out: &Path) -> Result<(), Error> {
+    let json = serde_json::to_string_pretty(summary).map_err(|e| Error::Encode {
+        what: "summary.json".into(),
+        message: e.to_string(),
+    })?;
+    crate::io::atomic_write(&out.join("summary.json"), |w| {
+        use std::io::Write;
+        w.write_all(json.as_bytes())
+    })
+}
+
 /// Wall time per phase (s).
 #[derive(Clone, Copy, Debug, Default, Serialize)]
 pub struct PhaseTimes {
@@ -157,6 +169,49 @@ pub struct RunSummary {
     pub failure: Option<String>,
     /// Comparison with experiments, when the case has reference data.
     pub validation: super::validation::Validation,
+    /// The resolution levels (`method = "levels"`): per level, and the active mass books.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub levels: Option<LevelsSummary>,
+}
+
+/// The resolution levels of a run (`summary.json`'s `levels`).
+#[derive(Clone, Debug, Serialize)]
+pub struct LevelsSummary {
+    /// Each level, base first.
+    pub levels: Vec<LevelSummary>,
+    /// The active fluid mass at the end (kg per m^{3−D}).
+    pub active_mass: f64,
+    /// The books of the active mass: initial + created + activated − deactivated − removed −
+    /// excluded = active (kg per m^{3−D}).
+    pub books: sphmoments_core::solver::levels::books::MassBooks,
+    /// |books − active| / initial.
+    pub books_residual: f64,
+    /// Passive particle updates by the corrected interpolation since t = 0.
+    pub corrected: u64,
+    /// … by the Shepard fallback.
+    pub shepard: u64,
+    /// … without support.
+    pub no_support: u64,
+}
+
+/// One level of a run.
+#[derive(Clone, Debug, Serialize)]
+pub struct LevelSummary {
+    /// Level (0 = base).
+    pub level: usize,
+    /// Particle spacing (m).
+    pub spacing: f64,
+    /// Support radius (m).
+    pub support_radius: f64,
+    /// Fluid particles at the end, active and passive.
+    pub fluid: usize,
+    /// Active fluid particles at the end.
+    pub active: usize,
+    /// Wall dummies.
+    pub walls: usize,
+    /// Particle-steps, creations, removals and exclusions since t = 0.
+    #[serde(flatten)]
+    pub stats: sphmoments_core::solver::levels::LevelStats,
 }
 
 /// Fluid particle counts of a run.

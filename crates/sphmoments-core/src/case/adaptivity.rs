@@ -269,7 +269,7 @@ impl AdaptivitySpec {
             return Err("`adaptivity.every` must be at least 1 step".into());
         }
         if self.method == Method::Levels {
-            return super::levels::validate(self, d);
+            return self.validate_levels(d);
         }
         if !self.zone.is_empty() {
             return Err(
@@ -288,6 +288,20 @@ impl AdaptivitySpec {
             _ => {}
         }
         self.validate_support_and_shifting()
+    }
+
+    /// The levels' section: fixed boxes (trigger `region`), no split-merge region, valid zones.
+    fn validate_levels(&self, d: usize) -> Result<(), String> {
+        if self.trigger != Trigger::Region {
+            return Err(format!(
+                "`adaptivity.trigger` = \"{}\" is not available with `method = \"levels\"` (its zones are the fixed `[[adaptivity.zone]]` boxes: leave `trigger` out or set \"region\")",
+                trigger_name(self.trigger)
+            ));
+        }
+        if self.region_min.is_some() || self.region_max.is_some() {
+            return Err("`adaptivity.region_min`/`region_max` belong to split-merge; with `method = \"levels\"` give `[[adaptivity.zone]]` boxes".into());
+        }
+        super::levels::validate_zones(&self.zone, d)
     }
 
     /// The region (both corners or neither, as the trigger needs) and the controls' fraction.
@@ -415,7 +429,7 @@ impl AdaptivitySpec {
     }
 }
 
-pub(super) fn trigger_name(t: Trigger) -> &'static str {
+fn trigger_name(t: Trigger) -> &'static str {
     match t {
         Trigger::Region => "region",
         Trigger::Criterion => "criterion",

@@ -14,7 +14,6 @@
 //! max = [3.3, 1.0, 0.4]       # m: upper corner; may cross walls and the free surface
 //! ```
 
-use super::adaptivity::{AdaptivitySpec, Trigger, trigger_name};
 use serde::{Deserialize, Serialize};
 
 /// The finest level a zone may name (the base is level 0, so three levels in all).
@@ -58,25 +57,16 @@ impl ZoneSpec {
     }
 }
 
-/// Check the levels' `[adaptivity]` for dimension `d`: fixed boxes (trigger `region`), one to
-/// [`MAX_LEVEL`], each box of level 2 inside a box of level 1.
-pub(super) fn validate(spec: &AdaptivitySpec, d: usize) -> Result<(), String> {
-    if spec.trigger != Trigger::Region {
-        return Err(format!(
-            "`adaptivity.trigger` = \"{}\" is not available with `method = \"levels\"` (its zones are the fixed `[[adaptivity.zone]]` boxes: leave `trigger` out or set \"region\")",
-            trigger_name(spec.trigger)
-        ));
-    }
-    if spec.region_min.is_some() || spec.region_max.is_some() {
-        return Err("`adaptivity.region_min`/`region_max` belong to split-merge; with `method = \"levels\"` give `[[adaptivity.zone]]` boxes".into());
-    }
-    if spec.zone.is_empty() {
+/// Check the boxes of the levels for dimension `d`: at least one, levels 1 to [`MAX_LEVEL`],
+/// each box of level 2 inside a box of level 1.
+pub(super) fn validate_zones(zones: &[ZoneSpec], d: usize) -> Result<(), String> {
+    if zones.is_empty() {
         return Err(
             "`method = \"levels\"` needs at least one `[[adaptivity.zone]]` box (level, min, max)"
                 .into(),
         );
     }
-    for (i, z) in spec.zone.iter().enumerate() {
+    for (i, z) in zones.iter().enumerate() {
         let at = format!("`adaptivity.zone` {}", i + 1);
         if !(1..=MAX_LEVEL).contains(&z.level) {
             return Err(format!(
@@ -95,7 +85,7 @@ pub(super) fn validate(spec: &AdaptivitySpec, d: usize) -> Result<(), String> {
         if z.min.iter().zip(&z.max).any(|(a, b)| a >= b) {
             return Err(format!("{at}: `min` must be below `max` on every axis"));
         }
-        if z.level == 2 && !spec.zone.iter().any(|o| o.level == 1 && z.inside(o)) {
+        if z.level == 2 && !zones.iter().any(|o| o.level == 1 && z.inside(o)) {
             return Err(format!(
                 "{at}: a level-2 box must lie inside a level-1 box (boxes nest)"
             ));

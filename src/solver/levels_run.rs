@@ -1,0 +1,333 @@
+//! Running a case with resolution levels (`[adaptivity] method = "levels"`, the core's
+//! [`crate::solver::levels`]): the time loop with probes and snapshots, Ctrl-C, the exclusions
+//! and the summary, as [`super::driver`] does for one solver.
+//!
+//! * Snapshots hold every level's particles, fluid and walls, with the columns `level` and
+//!   `active` (1 for the particles that carry the solution; passive particles only complete
+//!   their level's supports), the moments diagnostics of each level over its own particles.
+//! * Pressure probes read the finest level whose zone holds their point; the front, the
+//!   height at the left wall and the gauges read the base level, which covers all the fluid.
+//! * `summary.json` counts the physical fluid: the active particles. Its `levels` part gives
+//!   per level the particles and particle-steps, and the active mass books.
+//! * Checkpoints are not written yet: an interrupted run ends with its summary and cannot be
+//!   resumed.
+
+use super::checkpoint::Excluded;
+use super::summary::{FluidCount, LevelSummary, LevelsSummary, PhaseTimes, RunStatus, RunSummary};
+use super::{RunOptions, output, probes};
+use crate::case::Case;
+use crate::error::Error;
+use crate::io::{Column, Table};
+use crate::solver::levels::{Levels, build};
+use std::path::Path;
+use std::sync::atomic::Ordering;
+use std::time::Instant;
+
+/// Run a levels case in dimension D.
+pub(super) fn run_dim<const D: usize>(
+    case: &Case,
+    options: &RunOptions,
+) -> Result<RunSummary, Error> {
+    if options.resume {
+        return Err(Error::InvalidInput(
+            "`--resume` is not available for `method = \"levels\"` yet (its runs write no checkpoint); start the run again".into(),
+        ));
+    }
+    let start = Instant::now();
+    let out = &options.out;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let mut lv = build::levels::<D>(case)?;
+    let mut run = Run {
+        mass_start: lv.active_mass(),
+        momentum_start: active_momentum(&lv),
+        fluid_start: active_count(&lv),
+        ..Default::default()
+    };
+    let loop_start = Instant::now();
+    let ending = time_loop(case, options, &mut lv, &mut run)?;
+    let loop_time = loop_start.elapsed().as_secs_f64();
+    probes::write(case, &run.probe_rows, out)?;
+    let kernel = *lv.levels[0].solver.kernel();
+    let validation = if options.figures && ending.0 == RunStatus::Completed {
+        super::figures::write_all::<D>(case, &run.probe_rows, &run.snapshots, out, &kernel)?
+    } else {
+        super::validation::Validation::default()
+    };
+    let summary = summarize(case, &lv, &run, start, loop_time, &ending, validation);
+    super::summary::write(&summary, out)?;
+    match ending.1 {
+        Some(message) => Err(Error::Simulation(message)),
+        None => Ok(summary),
+    }
+}
+
+/// The run's bookkeeping besides the levels.
+#[derive(Default)]
+struct Run {
+    next_output: u64,
+    next_probe: u64,
+    probe_rows: Vec<Vec<f64>>,
+    snapshots: Vec<(f64, String)>,
+    phases: PhaseTimes,
+    excluded: Vec<Excluded>,
+    mass_start: f64,
+    momentum_start: Vec<f64>,
+    fluid_start: u64,
+    fluid_max: u64,
+}
+
+fn active_count<const D: usize>(lv: &Levels<D>) -> u64 {
+    (0..lv.levels.len()).map(|l| lv.n_active(l) as u64).sum()
+}
+
+/// Σ m v over the active fluid, per level in id order.
+fn active_momentum<const D: usize>(lv: &Levels<D>) -> Vec<f64> {
+    let mut total = vec![0.0; D];
+    for l in 0..lv.levels.len() {
+        let p = &lv.levels[l].solver.particles;
+        let mut rows: Vec<(u32, usize)> = (0..p.len())
+            .filter(|&a| lv.is_active(l, a))
+            .map(|a| (p.id[a], a))
+            .collect();
+        rows.sort_unstable_by_key(|e| e.0);
+        for (_, a) in rows {
+            for d in 0..D {
+                total[d] += p.mass[a] * p.velocity[a][d];
+            }
+        }
+    }
+    total
+}
+
+/// Step to the end time with probes and outputs when due; (status, failure message).
+fn time_loop<const D: usize>(
+    case: &Case,
+    options: &RunOptions,
+    lv: &mut Levels<D>,
+    run: &mut Run,
+) -> Result<(RunStatus, Option<String>), Error> {
+    let o = &case.file.output;
+    let end = o.end_time;
+    let bar = super::progress::bar(options.progress, end, lv.time());
+    loop {
+        let t = lv.time();
+        if t >= run.next_probe as f64 * o.probe_interval - 1e-9 * o.probe_interval {
+            run.probe_rows.push(probe_row(case, lv));
+            run.next_probe = (t / o.probe_interval + 1e-9).floor() as u64 + 1;
+        }
+        if t >= run.next_output as f64 * o.output_interval - 1e-9 * o.output_interval {
+            write_output(case, lv, run, &options.out)?;
+        }
+        if t >= end * (1.0 - 1e-12) {
+            break;
+        }
+        if options
+            .stop
+            .as_ref()
+            .is_some_and(|s| s.load(Ordering::SeqCst))
+        {
+            bar.finish_and_clear();
+            return Ok((RunStatus::Interrupted, None));
+        }
+        let target = (run.next_output as f64 * o.output_interval).min(end);
+        let mut dt = lv.stable_dt();
+        let land = t + dt >= target - 1e-9 * dt;
+        if land {
+            dt = target - t;
+        }
+        let lost = match lv.step(dt) {
+            Ok(lost) => lost,
+            Err(e) => {
+                bar.finish_and_clear();
+                return Ok((RunStatus::Failed, Some(e.to_string())));
+            }
+        };
+        if land {
+            lv.set_time(target);
+        }
+        run.fluid_max = run.fluid_max.max(active_count(lv));
+        for (level, l) in &lost {
+            eprintln!(
+                "excluded particle {} of level {level} at t = {:.6} s: position {:?} m, velocity {:?} m/s (left the tank or inside a wall)",
+                l.id, l.time, l.position, l.velocity
+            );
+            run.excluded.push(l.into());
+        }
+        let fraction = lv.books.excluded / run.mass_start;
+        if fraction > case.file.numerics.max_excluded_fraction {
+            bar.finish_and_clear();
+            let message = format!(
+                "step {}, t = {:.6e} s: {:.4} % of the active fluid mass excluded, above `numerics.max_excluded_fraction` = {} %",
+                lv.steps(),
+                lv.time(),
+                100.0 * fraction,
+                100.0 * case.file.numerics.max_excluded_fraction
+            );
+            return Ok((RunStatus::Failed, Some(message)));
+        }
+        if lv.steps().is_multiple_of(50) {
+            bar.set_position((lv.time() / end * 1000.0) as u64);
+            bar.set_message(format!("t = {:.4} s", lv.time()));
+        }
+    }
+    bar.finish_and_clear();
+    Ok((RunStatus::Completed, None))
+}
+
+/// probes.csv's row: pressure probes on the finest level at their point, the rest on level 0.
+fn probe_row<const D: usize>(case: &Case, lv: &Levels<D>) -> Vec<f64> {
+    let base = &lv.levels[0].solver;
+    probes::row_from(case, lv.time(), (&base.particles, base.kernel()), |x| {
+        let s = &lv.levels[lv.zones.finest_at(x)].solver;
+        (&s.particles, s.kernel())
+    })
+}
+
+/// One snapshot of every level (with `level` and `active`), the series file and the probes.
+fn write_output<const D: usize>(
+    case: &Case,
+    lv: &Levels<D>,
+    run: &mut Run,
+    out: &Path,
+) -> Result<(), Error> {
+    let t0 = Instant::now();
+    let mut positions = Vec::new();
+    let mut table: Option<Table> = None;
+    for (l, level) in lv.levels.iter().enumerate() {
+        let p = &level.solver.particles;
+        let moments = if case.file.output.moments {
+            let diag = output::diagnostics(p, level.solver.kernel())?;
+            let flags = output::criterion_flags(p, &diag, level.solver.kernel().support_radius())?;
+            Some((diag, flags))
+        } else {
+            None
+        };
+        let mut t = output::snapshot_table(p, moments.as_ref().map(|(d, f)| (d, f)));
+        let active = (0..p.len())
+            .map(|a| u32::from(lv.is_active(l, a)))
+            .collect();
+        t.push("active", Column::U32(active));
+        positions.extend_from_slice(&p.position);
+        table = Some(match table {
+            None => t,
+            Some(acc) => append_rows(acc, t),
+        });
+    }
+    let t1 = Instant::now();
+    let stem = out.join(format!("snapshot_{:04}", run.next_output));
+    let path = output::write_snapshot(&stem, &positions, &table.unwrap_or_default())?;
+    let name = path
+        .file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    run.snapshots.push((lv.time(), name));
+    run.next_output += 1;
+    let series: Vec<(f64, std::path::PathBuf)> = run
+        .snapshots
+        .iter()
+        .map(|(t, f)| (*t, out.join(f)))
+        .collect();
+    crate::io::vtk_xml::write_pvd(&out.join("snapshots.pvd"), &series)?;
+    probes::write(case, &run.probe_rows, out)?;
+    run.phases.criterion += (t1 - t0).as_secs_f64();
+    run.phases.output += t1.elapsed().as_secs_f64();
+    Ok(())
+}
+
+/// The rows of `b` below those of `a` (same column names and kinds, which every level's
+/// snapshot table has).
+fn append_rows(mut a: Table, b: Table) -> Table {
+    for (col, other) in a.columns.iter_mut().zip(b.columns) {
+        match (col, other) {
+            (Column::F64(x), Column::F64(y)) => x.extend(y),
+            (Column::U32(x), Column::U32(y)) => x.extend(y),
+            (Column::Text(x), Column::Text(y)) => x.extend(y),
+            _ => unreachable!("every level's snapshot has the same columns"),
+        }
+    }
+    a
+}
+
+fn summarize<const D: usize>(
+    case: &Case,
+    lv: &Levels<D>,
+    run: &Run,
+    start: Instant,
+    loop_time: f64,
+    ending: &(RunStatus, Option<String>),
+    validation: super::validation::Validation,
+) -> RunSummary {
+    let base = &lv.levels[0].solver;
+    let n_fluid = active_count(lv);
+    let n_wall: usize = lv
+        .levels
+        .iter()
+        .map(|l| l.solver.particles.len() - l.solver.particles.n_fluid())
+        .sum();
+    let particle_steps: u64 = lv.levels.iter().map(|l| l.stats.particle_steps).sum();
+    let active_steps: u64 = lv
+        .levels
+        .iter()
+        .map(|l| l.stats.active_particle_steps)
+        .sum();
+    let active_mass = lv.active_mass();
+    let levels = LevelsSummary {
+        levels: lv
+            .levels
+            .iter()
+            .enumerate()
+            .map(|(l, level)| LevelSummary {
+                level: l,
+                spacing: level.spacing,
+                support_radius: level.solver.params.support_radius,
+                fluid: level.solver.particles.n_fluid(),
+                active: lv.n_active(l),
+                walls: level.solver.particles.len() - level.solver.particles.n_fluid(),
+                stats: level.stats,
+            })
+            .collect(),
+        active_mass,
+        books: lv.books.clone(),
+        books_residual: lv.books.residual(active_mass),
+        corrected: lv.coupling.corrected,
+        shepard: lv.coupling.shepard,
+        no_support: lv.coupling.no_support,
+    };
+    let excluded_mass = run.excluded.iter().fold(0.0, |s, e| s + e.mass);
+    RunSummary {
+        case: case.file.name.clone(),
+        status: ending.0,
+        dimension: D,
+        spacing: base.params.spacing,
+        support_radius: base.params.support_radius,
+        kernel: base.params.kernel.name().into(),
+        n_fluid: n_fluid as usize,
+        n_wall,
+        steps: lv.steps(),
+        steps_this_run: lv.steps(),
+        neighbor_rebuilds: lv.levels.iter().map(|l| l.solver.rebuilds).sum(),
+        time: lv.time(),
+        wall_time: start.elapsed().as_secs_f64(),
+        particle_steps_per_second: particle_steps as f64 / loop_time.max(1e-12),
+        phases: run.phases,
+        fluid_mass: [run.mass_start, active_mass],
+        splits: lv.levels.iter().map(|l| l.stats.created).sum(),
+        merges: 0,
+        fluid_count: FluidCount {
+            start: run.fluid_start,
+            end: n_fluid,
+            max: run.fluid_max.max(n_fluid),
+        },
+        particle_steps,
+        fluid_particle_steps: active_steps,
+        mass: [run.mass_start, active_mass],
+        momentum: [run.momentum_start.clone(), active_momentum(lv)],
+        particles_outside: 0,
+        excluded: run.excluded.len(),
+        excluded_mass,
+        excluded_particles: run.excluded.clone(),
+        failure: ending.1.clone(),
+        validation,
+        levels: Some(levels),
+    }
+}
