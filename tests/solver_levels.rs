@@ -227,17 +227,19 @@ fn linear_density_and_velocity_cross_the_buffers_exactly() {
 /// Per level (RMS, largest, count) of the relative pressure error.
 type PressureErrors = Vec<(f64, f64, usize)>;
 
-/// Run `lv` to 2 s: per level the pressure errors at 2 s, the drift of the active particles over
-/// 1–2 s (level spacings), the largest active speed / √(gH) and the particles lost.
+/// Run `lv` to `t_end` (s): per level the pressure errors at the end, the drift of the active
+/// particles over the second half (level spacings), the largest active speed / √(gH) and the
+/// particles lost.
 fn tank_at_rest<const D: usize>(
     lv: &mut Levels<D>,
     h_col: f64,
+    t_end: f64,
 ) -> (PressureErrors, Vec<f64>, f64, usize) {
-    let mut lost = advance(lv, 1.0);
+    let mut lost = advance(lv, 0.5 * t_end);
     let before: Vec<_> = (0..lv.levels.len())
         .map(|l| positions_by_id(lv, l))
         .collect();
-    lost += advance(lv, 2.0);
+    lost += advance(lv, t_end);
     let res = lv.books.residual(lv.active_mass());
     assert!(res <= 1e-12, "mass books off by {res:e}: {:?}", lv.books);
     (
@@ -250,20 +252,22 @@ fn tank_at_rest<const D: usize>(
 
 #[test]
 fn tank_with_a_level_one_box_stays_at_rest_2d() {
-    let c = case("hydrostatic_tank_2d_levels.toml", None, "");
+    // to 1 s at H/dx = 10 to keep the suite short; to 2 s at the case's H/dx = 20 (docs/adaptivity.md): 0.42 % / 0.89 % pressure RMS, drift over 1-2 s
+    // 0.10 dx0 / 0.73 dx1, |v| 6.5e-3 sqrt(gH); here at 10 to keep the suite short
+    let c = case("hydrostatic_tank_2d_levels.toml", Some(10.0), "");
     let mut lv = build::levels::<2>(&c).unwrap();
-    let (errors, drift, v, lost) = tank_at_rest(&mut lv, 0.5);
+    let (errors, drift, v, lost) = tank_at_rest(&mut lv, 0.5, 1.0);
     println!("pressure (RMS, max, n) {errors:?}, drift {drift:?} dx, |v| {v:.2e} sqrt(gH)");
     assert_eq!(lost, 0);
     for (l, e) in errors.iter().enumerate() {
         assert!(
-            e.0 <= 0.015 && e.2 > 100,
+            e.0 <= 0.015 && e.2 > 50,
             "level {l}: pressure RMS error {e:?}"
         );
     }
     assert!(v <= 0.01, "|v| = {v} sqrt(gH)");
-    // measured 0.10 dx0 and 0.73 dx1 over 1-2 s (uniform runs: 0.02 dx at H/dx = 20, 0.42 dx at
-    // 40): the goal of 0.05 of each level's spacing is missed (docs/adaptivity.md, Levels)
+    // the goal of 0.05 of each level's spacing is missed (uniform runs drift 0.02 dx at H/dx = 20
+    // and 0.42 dx at 40 over 1-2 s; docs/adaptivity.md, Resolution levels)
     for (l, d) in drift.iter().enumerate() {
         assert!(*d <= 1.0, "level {l} drifted {d} of its spacing");
     }
@@ -275,7 +279,9 @@ fn tank_with_a_level_two_box_stays_at_rest_2d() {
     let c = case("hydrostatic_tank_2d_levels.toml", Some(10.0), zone2);
     let mut lv = build::levels::<2>(&c).unwrap();
     assert_eq!(lv.levels.len(), 3);
-    let (errors, drift, v, lost) = tank_at_rest(&mut lv, 0.5);
+    // to 0.6 s to keep the suite short; to 2 s (docs/adaptivity.md): RMS 0.40 / 1.14 / 0.97 %,
+    // drift over 1-2 s 0.027 / 0.044 / 0.39 of the levels' spacings, |v| 1.3e-3 sqrt(gH)
+    let (errors, drift, v, lost) = tank_at_rest(&mut lv, 0.5, 0.6);
     println!("pressure (RMS, max, n) {errors:?}, drift {drift:?} dx, |v| {v:.2e} sqrt(gH)");
     assert_eq!(lost, 0);
     for (l, e) in errors.iter().enumerate() {
@@ -326,4 +332,19 @@ fn one_and_two_threads_agree_bit_for_bit() {
         })
     };
     assert!(run(1) == run(2));
+}
+
+#[test]
+#[ignore = "measurement: 3D tank with a level-1 slab to 2 s (about 2 min)"]
+fn tank_with_a_level_one_slab_3d() {
+    let res = std::env::var("RES").ok().and_then(|v| v.parse().ok());
+    let c = case("hydrostatic_tank_3d_levels.toml", res, "");
+    let mut lv = build::levels::<3>(&c).unwrap();
+    let (errors, drift, v, lost) = tank_at_rest(&mut lv, 0.2, 2.0);
+    println!(
+        "3D: pressure (RMS, max, n) {errors:?}, drift {drift:?} dx, |v| {v:.2e} sqrt(gH), lost {lost}"
+    );
+    for l in 0..lv.levels.len() {
+        println!("level {l}: {:?}", lv.levels[l].stats);
+    }
 }

@@ -14,4 +14,3 @@ pub(super) fn bar(show: bool, end: f64, t: f64) -> indicatif::ProgressBar {
     bar.set_position((t / end * 1000.0) as u64);
     bar
 }
-
