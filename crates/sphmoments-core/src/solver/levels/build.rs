@@ -104,13 +104,6 @@ fn fine_level<const D: usize>(
         fallback,
     )?;
     family::append(&mut particles, &mut Vec::new(), new);
-    if particles.n_fluid() == 0 {
-        return Err(Error::InvalidInput(format!(
-            "the level-{l} zone holds no fluid at the start (its boxes, grown by {:.4} m, meet no fluid particle of level {})",
-            zone.spawn_width,
-            l - 1
-        )));
-    }
     Ok(Level {
         spacing: dx,
         solver: Solver::new(params, particles)?,
