@@ -348,3 +348,88 @@ fn tank_with_a_level_one_slab_3d() {
         println!("level {l}: {:?}", lv.levels[l].stats);
     }
 }
+
+/// A free block of fluid (no gravity, no walls) translating at U through a level-1 box: an exact
+/// solution of uniform SPH (p = 0, v = U everywhere), so every pressure and velocity change comes
+/// from the levels' coupling, spawns and removals.
+#[test]
+fn a_uniform_flow_crosses_a_zone_without_a_pressure_jump() {
+    use sphmoments::moments::interpolate::Fallback;
+    use sphmoments::solver::levels::zone::{Zone, Zones};
+    use sphmoments::solver::levels::{Level, LevelStats};
+    use sphmoments::solver::{Particles, Solver};
+    let c = case("hydrostatic_tank_2d.toml", None, "");
+    let (dx, u, rho0) = (0.025, 1.5, 1000.0);
+    let mut params = setup::params::<2>(&c);
+    params.gravity = [0.0, 0.0];
+    params.tank = None;
+    params.spacing = dx;
+    params.support_radius = 3.0 * dx;
+    let mut block = Particles::default();
+    for j in 0..8 {
+        for i in 0..16 {
+            let x = [(i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx];
+            block.push(x, rho0, rho0 * dx * dx, 3.0 * dx, false);
+            let last = block.len() - 1;
+            block.velocity[last] = [u, 0.0];
+        }
+    }
+    let coarse = Level {
+        solver: Solver::new(params.clone(), block).unwrap(),
+        spacing: dx,
+        next_id: 128,
+        stats: LevelStats::default(),
+    };
+    let spec = sphmoments::case::ZoneSpec {
+        level: 1,
+        min: vec![0.5, -1.0],
+        max: vec![0.65, 1.0],
+    };
+    let zone = Zone::from_specs(&[spec], 1, 1.5 * dx, dx);
+    let mut fine_params = params;
+    fine_params.spacing = 0.5 * dx;
+    fine_params.support_radius = 1.5 * dx;
+    let fallback = Fallback::default();
+    let fine = build::level_from(
+        &coarse,
+        &zone,
+        1,
+        0.5 * dx,
+        fine_params,
+        Particles::default(),
+        fallback,
+    )
+    .unwrap();
+    let zones = Zones { zones: vec![zone] };
+    let mut lv = Levels::from_levels(vec![coarse, fine], zones, 10, fallback).unwrap();
+    let mass0 = lv.levels[0].solver.particles.fluid_mass();
+    let (mut p_max, mut dv_max, mut steps) = (0.0f64, 0.0f64, 0);
+    // the block (x in [0, 0.4] m) moves 0.75 m: it enters the box (x in [0.5, 0.65] m), crosses it
+    // and leaves it
+    while lv.time() < 0.5 {
+        let dt = lv.stable_dt();
+        assert!(lv.step(dt).unwrap().is_empty());
+        steps += 1;
+        for l in 0..2 {
+            let p = &lv.levels[l].solver.particles;
+            for a in 0..p.len() {
+                if lv.is_active(l, a) {
+                    p_max = p_max.max(p.pressure[a].abs());
+                    dv_max = dv_max.max((p.velocity[a][0] - u).abs().max(p.velocity[a][1].abs()));
+                }
+            }
+        }
+    }
+    let s1 = lv.levels[1].stats;
+    println!(
+        "{steps} steps, |p| <= {p_max:.3e} Pa, |v - U| <= {dv_max:.3e} m/s, level 1 {s1:?}, books {:?}",
+        lv.books
+    );
+    assert!(s1.created >= 512 && s1.removed >= 256, "{s1:?}");
+    assert!(p_max <= 0.01 * rho0 * u * u, "pressure jump {p_max} Pa");
+    assert!(dv_max <= 0.01 * u, "velocity change {dv_max} m/s");
+    let mass = lv.levels[0].solver.particles.fluid_mass();
+    assert_eq!(mass.to_bits(), mass0.to_bits());
+    let res = lv.books.residual(lv.active_mass());
+    assert!(res <= 1e-12, "books {:?}", lv.books);
+}

@@ -11,7 +11,7 @@ use crate::case::levels::MAX_LEVEL;
 use crate::error::Error;
 use crate::moments::interpolate::Fallback;
 use crate::solver::particles::Particles;
-use crate::solver::{Solver, setup};
+use crate::solver::{Params, Solver, setup};
 
 /// The zones of a case's levels (levels 1 … the finest named), for support radius κ dx_ℓ.
 pub fn zones<const D: usize>(case: &Case) -> Zones<D> {
@@ -75,16 +75,33 @@ fn fine_level<const D: usize>(
     params.support_radius = h;
     params.tank = Some(geometry.walls());
     let all = setup::build(&geometry, &params.eos, case.file.fluid.gravity)?;
-    let mut particles = Particles::default();
-    let mut next_id = 0u32;
+    let mut walls = Particles::default();
     for a in 0..all.len() {
         if all.is_wall[a] && zone.near(&all.position[a], h + dx) {
-            particles.push(all.position[a], all.density[a], all.mass[a], h, true);
-            let last = particles.len() - 1;
-            particles.id[last] = next_id;
-            particles.refinement[last].level = l;
-            next_id += 1;
+            walls.push(all.position[a], all.density[a], all.mass[a], h, true);
         }
+    }
+    level_from(coarse, zone, l, dx, params, walls, fallback)
+}
+
+/// Level `l` of spacing `dx` (m) with the parameters `params`: the wall dummies `walls`
+/// (renumbered, marked as level `l`) and the daughters of `coarse` in the zone's spawn region.
+pub fn level_from<const D: usize>(
+    coarse: &Level<D>,
+    zone: &Zone<D>,
+    l: u8,
+    dx: f64,
+    params: Params<D>,
+    walls: Particles<D>,
+    fallback: Fallback,
+) -> Result<Level<D>, Error> {
+    let h = params.support_radius;
+    let mut particles = walls;
+    let mut next_id = 0u32;
+    for a in 0..particles.len() {
+        particles.id[a] = next_id;
+        particles.refinement[a].level = l;
+        next_id += 1;
     }
     let tank = params.tank.clone();
     let allowed = |x: &[f64; D]| {
