@@ -11,7 +11,9 @@
 //!
 //! The layout is described once, by `walk` over the fields, with the primitive records of a
 //! `Codec` (u64, a counted list of f64 or bytes, raw bytes); saving walks it with a writer and
-//! loading with a reader, so the two directions cannot drift apart.
+//! loading with a reader, so the two directions cannot drift apart. The checkpoints of a run with
+//! resolution levels (`super::levels_checkpoint`, magic `SPHMLVL1`) are made of the same records;
+//! this loader refuses them by their magic.
 
 use super::particles::{Particles, Refinement};
 use crate::error::Error;
@@ -19,6 +21,13 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 const MAGIC: &[u8; 8] = b"SPHMCKP2";
+
+/// The magic of a checkpoint of a run with resolution levels (`super::levels_checkpoint`),
+/// named here so that this loader refuses such a file by what it is.
+pub(super) const LEVELS_MAGIC: &[u8; 8] = b"SPHMLVL1";
+
+/// The message for a levels checkpoint given to the uniform loader.
+const LEVELS_FILE: &str = "a checkpoint of a run with resolution levels (`method = \"levels\"`), which the uniform solver cannot continue; resume it with its own case";
 
 /// Everything needed to continue a run.
 #[derive(Clone, Debug, PartialEq)]
@@ -117,6 +126,9 @@ impl<const D: usize> Checkpoint<D> {
                 "written by an earlier version without variable resolution; rerun the case",
             ));
         }
+        if magic == LEVELS_MAGIC {
+            return Err(bad(LEVELS_FILE));
+        }
         if magic != MAGIC {
             return Err(bad("magic"));
         }
@@ -178,7 +190,7 @@ fn walk<C: Codec, const D: usize>(c: &mut C, ck: &mut Checkpoint<D>) -> Result<(
 
 /// The particle arrays in their stored order (the refinement columns come later, after the
 /// snapshot list, where version 2 added them) and the accelerations.
-fn particles<C: Codec, const D: usize>(
+pub(super) fn particles<C: Codec, const D: usize>(
     c: &mut C,
     p: &mut Particles<D>,
     acceleration: &mut Vec<[f64; D]>,
@@ -212,7 +224,7 @@ fn particles<C: Codec, const D: usize>(
 }
 
 /// The refinement bookkeeping: 17 bytes a particle (level, family, born, calm).
-fn refinements<C: Codec>(c: &mut C, r: &mut Vec<Refinement>) -> Result<(), Fault> {
+pub(super) fn refinements<C: Codec>(c: &mut C, r: &mut Vec<Refinement>) -> Result<(), Fault> {
     let mut tags = Vec::with_capacity(r.len() * 17);
     for x in r.iter() {
         tags.push(x.level);
@@ -269,30 +281,33 @@ fn totals<C: Codec, const D: usize>(c: &mut C, t: &mut Totals) -> Result<(), Fau
     if c.at_end() {
         return Ok(());
     }
-    seq(c, &mut t.excluded, "excluded", |c, e| {
-        let mut id = u64::from(e.id);
-        c.u64(&mut id, "excluded")?;
-        e.id = u32::try_from(id).map_err(|_| Fault::Bad("excluded"))?;
-        let mut time_mass = vec![e.time, e.mass];
-        c.f64s(&mut time_mass, "excluded")?;
-        c.check(time_mass.len() == 2, "excluded")?;
-        (e.time, e.mass) = (time_mass[0], time_mass[1]);
-        c.f64s(&mut e.position, "excluded")?;
-        c.f64s(&mut e.velocity, "excluded")?;
-        c.check(e.position.len() == D && e.velocity.len() == D, "excluded")
-    })
+    seq(c, &mut t.excluded, "excluded", excluded::<C, D>)
+}
+
+/// One excluded particle: its id (as u64), [time, mass], position and velocity.
+pub(super) fn excluded<C: Codec, const D: usize>(c: &mut C, e: &mut Excluded) -> Result<(), Fault> {
+    let mut id = u64::from(e.id);
+    c.u64(&mut id, "excluded")?;
+    e.id = u32::try_from(id).map_err(|_| Fault::Bad("excluded"))?;
+    let mut time_mass = vec![e.time, e.mass];
+    c.f64s(&mut time_mass, "excluded")?;
+    c.check(time_mass.len() == 2, "excluded")?;
+    (e.time, e.mass) = (time_mass[0], time_mass[1]);
+    c.f64s(&mut e.position, "excluded")?;
+    c.f64s(&mut e.velocity, "excluded")?;
+    c.check(e.position.len() == D && e.velocity.len() == D, "excluded")
 }
 
 /// Why a walk over a checkpoint stopped: a failed write, or the named part of a file is
 /// missing or malformed.
-enum Fault {
+pub(super) enum Fault {
     Io(std::io::Error),
     Bad(&'static str),
 }
 
 /// One direction of the checkpoint format: the primitive records. Each takes the value in
 /// memory; a writer stores it, a reader replaces it with the stored one.
-trait Codec {
+pub(super) trait Codec {
     /// True when reading.
     fn reading(&self) -> bool;
     /// A reader at the end of the file (a writer never is).
@@ -316,7 +331,7 @@ trait Codec {
 }
 
 /// One f64, stored as a list of one.
-fn scalar<C: Codec>(c: &mut C, x: &mut f64, what: &'static str) -> Result<(), Fault> {
+pub(super) fn scalar<C: Codec>(c: &mut C, x: &mut f64, what: &'static str) -> Result<(), Fault> {
     let mut v = vec![*x];
     c.f64s(&mut v, what)?;
     *x = *v.first().ok_or(Fault::Bad(what))?;
@@ -324,7 +339,7 @@ fn scalar<C: Codec>(c: &mut C, x: &mut f64, what: &'static str) -> Result<(), Fa
 }
 
 /// UTF-8 text, stored as bytes.
-fn text<C: Codec>(c: &mut C, s: &mut String, what: &'static str) -> Result<(), Fault> {
+pub(super) fn text<C: Codec>(c: &mut C, s: &mut String, what: &'static str) -> Result<(), Fault> {
     let mut b = std::mem::take(s).into_bytes();
     c.bytes(&mut b, what)?;
     *s = String::from_utf8(b).map_err(|_| Fault::Bad(what))?;
@@ -348,7 +363,7 @@ fn points<C: Codec, const D: usize>(
 
 /// A u64 count, then each element. A reader grows the list one element at a time, so a
 /// corrupt count fails at the end of the file instead of allocating.
-fn seq<C: Codec, T: Default>(
+pub(super) fn seq<C: Codec, T: Default>(
     c: &mut C,
     v: &mut Vec<T>,
     what: &'static str,
@@ -372,8 +387,8 @@ fn seq<C: Codec, T: Default>(
 }
 
 /// Saving: each record in the little-endian layout.
-struct Writer<'w, W: Write> {
-    w: &'w mut W,
+pub(super) struct Writer<'w, W: Write> {
+    pub(super) w: &'w mut W,
 }
 
 impl<W: Write> Codec for Writer<'_, W> {
@@ -437,7 +452,8 @@ pub fn path_in(dir: &Path) -> PathBuf {
 pub fn dimension(path: &Path) -> Result<usize, Error> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     let mut r = Reader { b: &bytes, at: 0 };
-    let ok = matches!(r.take(8), Some(m) if m == MAGIC.as_slice() || m == b"SPHMCKP1".as_slice());
+    let magic = r.take(8);
+    let ok = matches!(magic, Some(m) if m == MAGIC.as_slice() || m == b"SPHMCKP1".as_slice());
     let dim = if ok {
         r.bytes();
         r.f64s();
@@ -445,24 +461,30 @@ pub fn dimension(path: &Path) -> Result<usize, Error> {
     } else {
         None
     };
+    let message = if magic == Some(LEVELS_MAGIC.as_slice()) {
+        format!("not a valid checkpoint ({LEVELS_FILE})")
+    } else {
+        "not a valid checkpoint".into()
+    };
     match dim {
         Some(d @ (2 | 3)) => Ok(d as usize),
         _ => Err(Error::Parse {
             path: path.to_path_buf(),
             line: 0,
             column: String::new(),
-            message: "not a valid checkpoint".into(),
+            message,
         }),
     }
 }
 
-struct Reader<'a> {
-    b: &'a [u8],
-    at: usize,
+/// Loading: the file's bytes and the position of the next record.
+pub(super) struct Reader<'a> {
+    pub(super) b: &'a [u8],
+    pub(super) at: usize,
 }
 
 impl<'a> Reader<'a> {
-    fn take(&mut self, n: usize) -> Option<&'a [u8]> {
+    pub(super) fn take(&mut self, n: usize) -> Option<&'a [u8]> {
         let s = self.b.get(self.at..self.at.checked_add(n)?)?;
         self.at += n;
         Some(s)

@@ -49,16 +49,20 @@ pub fn run_case(case: &Case, options: &RunOptions) -> Result<RunSummary, Error> 
     })
 }
 
-/// Resume from `dir/checkpoint.bin` (the case stored in it, with an optional new end time).
+/// Resume from `dir/checkpoint.bin` (the case stored in it, with an optional new end time): a
+/// uniform run's checkpoint or a levels run's.
 pub fn resume(
     dir: &Path,
     end_time: Option<f64>,
     options: &RunOptions,
 ) -> Result<RunSummary, Error> {
     let path = checkpoint::path_in(dir);
-    let case_toml = match checkpoint::dimension(&path)? {
-        2 => Checkpoint::<2>::load(&path)?.case_toml,
-        _ => Checkpoint::<3>::load(&path)?.case_toml,
+    let case_toml = match super::levels_checkpoint::header(&path)? {
+        Some((case_toml, _)) => case_toml,
+        None => match checkpoint::dimension(&path)? {
+            2 => Checkpoint::<2>::load(&path)?.case_toml,
+            _ => Checkpoint::<3>::load(&path)?.case_toml,
+        },
     };
     let case = Case::parse(&case_toml, &path)?.with_overrides(None, end_time, None)?;
     run_case(

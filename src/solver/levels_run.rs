@@ -9,39 +9,52 @@
 //!   height at the left wall and the gauges read the base level, which covers all the fluid.
 //! * `summary.json` counts the physical fluid: the active particles. Its `levels` part gives
 //!   per level the particles and particle-steps, and the active mass books.
-//! * Checkpoints are not written yet: an interrupted run ends with its summary and cannot be
-//!   resumed.
+//! * `checkpoint.bin` ([`super::levels_checkpoint`]) is written after every output and on
+//!   interruption (Ctrl-C, [`RunOptions::stop`]); `--resume` ([`RunOptions::resume`]) continues
+//!   from it. After every output each level's solver is refreshed (cell order and neighbour
+//!   lists rebuilt, as [`crate::solver::Solver::from_state`] does on resume), so a run resumed
+//!   from an output's checkpoint is bitwise the uninterrupted one.
+//! * A failed step ends the run without `snapshot_last_good.vtu`.
 
-use super::checkpoint::Excluded;
+use super::checkpoint::{self, Excluded};
+use super::levels_checkpoint::{LevelState, LevelsCheckpoint};
 use super::summary::{FluidCount, LevelSummary, LevelsSummary, PhaseTimes, RunStatus, RunSummary};
-use super::{RunOptions, output, probes};
+use super::{RunOptions, Solver, output, probes};
 use crate::case::Case;
 use crate::error::Error;
 use crate::io::{Column, Table};
-use crate::solver::levels::{Levels, build};
+use crate::moments::interpolate::Fallback;
+use crate::solver::levels::{Level, Levels, build};
 use std::path::Path;
 use std::sync::atomic::Ordering;
 use std::time::Instant;
 
-/// Run a levels case in dimension D.
+/// Run a levels case in dimension D, from t = 0 or, with `options.resume`, from the
+/// checkpoint in the output directory.
 pub(super) fn run_dim<const D: usize>(
     case: &Case,
     options: &RunOptions,
 ) -> Result<RunSummary, Error> {
-    if options.resume {
-        return Err(Error::InvalidInput(
-            "`--resume` is not available for `method = \"levels\"` yet (its runs write no checkpoint); start the run again".into(),
-        ));
-    }
     let start = Instant::now();
     let out = &options.out;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let mut lv = build::levels::<D>(case)?;
-    let mut run = Run {
-        mass_start: lv.active_mass(),
-        momentum_start: active_momentum(&lv),
-        fluid_start: active_count(&lv),
-        ..Default::default()
+    let (mut lv, mut run) = if options.resume {
+        resumed::<D>(case, out)?
+    } else {
+        let lv = build::levels::<D>(case)?;
+        let run = Run {
+            mass_start: lv.active_mass(),
+            momentum_start: active_momentum(&lv),
+            fluid_start: active_count(&lv),
+            ..Default::default()
+        };
+        (lv, run)
+    };
+    let before = Before {
+        start,
+        mass: lv.active_mass(),
+        steps: lv.steps(),
+        particle_steps: particle_steps(&lv),
     };
     let loop_start = Instant::now();
     let ending = time_loop(case, options, &mut lv, &mut run)?;
@@ -53,7 +66,7 @@ pub(super) fn run_dim<const D: usize>(
     } else {
         super::validation::Validation::default()
     };
-    let summary = summarize(case, &lv, &run, start, loop_time, &ending, validation);
+    let summary = summarize(case, &lv, &run, &before, loop_time, &ending, validation);
     super::summary::write(&summary, out)?;
     match ending.1 {
         Some(message) => Err(Error::Simulation(message)),
@@ -74,6 +87,105 @@ struct Run {
     momentum_start: Vec<f64>,
     fluid_start: u64,
     fluid_max: u64,
+}
+
+/// The state at the start of this invocation, for the summary's per-invocation figures.
+struct Before {
+    start: Instant,
+    /// Active fluid mass (kg per m^{3−D}).
+    mass: f64,
+    steps: u64,
+    particle_steps: u64,
+}
+
+/// The levels and the run's bookkeeping from the checkpoint in `out`.
+fn resumed<const D: usize>(case: &Case, out: &Path) -> Result<(Levels<D>, Run), Error> {
+    let path = checkpoint::path_in(out);
+    let ck = LevelsCheckpoint::<D>::load(&path)?;
+    let zones = build::zones::<D>(case);
+    if ck.levels.len() != zones.n_levels() {
+        return Err(Error::InvalidInput(format!(
+            "{}: the checkpoint holds {} levels, the case has {}; resume with the case it was written for",
+            path.display(),
+            ck.levels.len(),
+            zones.n_levels()
+        )));
+    }
+    let levels = ck
+        .levels
+        .into_iter()
+        .enumerate()
+        .map(|(l, s)| {
+            let params = build::level_params::<D>(case, l);
+            Ok(Level {
+                spacing: params.spacing,
+                solver: Solver::from_state(params, s.particles, s.acceleration, s.time, s.steps)?,
+                next_id: s.next_id,
+                stats: s.stats,
+            })
+        })
+        .collect::<Result<Vec<_>, Error>>()?;
+    let lv = Levels::restore(
+        levels,
+        zones,
+        build::every(case),
+        Fallback::default(),
+        ck.books,
+        ck.coupling,
+    )?;
+    let run = Run {
+        next_output: ck.next_output,
+        next_probe: ck.next_probe,
+        probe_rows: ck.probe_rows,
+        snapshots: ck.snapshots,
+        phases: PhaseTimes::default(),
+        excluded: ck.excluded,
+        mass_start: ck.mass_start,
+        momentum_start: ck.momentum_start,
+        fluid_start: ck.fluid_start,
+        fluid_max: ck.fluid_max,
+    };
+    Ok((lv, run))
+}
+
+/// Write the checkpoint of the levels and the run to `out`.
+fn save_checkpoint<const D: usize>(
+    case: &Case,
+    lv: &Levels<D>,
+    run: &Run,
+    out: &Path,
+) -> Result<(), Error> {
+    LevelsCheckpoint {
+        case_toml: case.to_toml(),
+        levels: lv
+            .levels
+            .iter()
+            .map(|level| LevelState {
+                time: level.solver.time,
+                steps: level.solver.steps,
+                particles: level.solver.particles.clone(),
+                acceleration: level.solver.acceleration().to_vec(),
+                next_id: level.next_id,
+                stats: level.stats,
+            })
+            .collect(),
+        books: lv.books.clone(),
+        coupling: lv.coupling,
+        next_output: run.next_output,
+        next_probe: run.next_probe,
+        probe_rows: run.probe_rows.clone(),
+        snapshots: run.snapshots.clone(),
+        excluded: run.excluded.clone(),
+        mass_start: run.mass_start,
+        momentum_start: run.momentum_start.clone(),
+        fluid_start: run.fluid_start,
+        fluid_max: run.fluid_max,
+    }
+    .save(&checkpoint::path_in(out))
+}
+
+fn particle_steps<const D: usize>(lv: &Levels<D>) -> u64 {
+    lv.levels.iter().map(|l| l.stats.particle_steps).sum()
 }
 
 fn active_count<const D: usize>(lv: &Levels<D>) -> u64 {
@@ -117,6 +229,12 @@ fn time_loop<const D: usize>(
         }
         if t >= run.next_output as f64 * o.output_interval - 1e-9 * o.output_interval {
             write_output(case, lv, run, &options.out)?;
+            // the state a resumed run starts from: every level's cell order and neighbour
+            // lists rebuilt as from the checkpoint just written, so that the continuation is
+            // bitwise the same
+            for level in &mut lv.levels {
+                level.solver.refresh()?;
+            }
         }
         if t >= end * (1.0 - 1e-12) {
             break;
@@ -127,6 +245,9 @@ fn time_loop<const D: usize>(
             .is_some_and(|s| s.load(Ordering::SeqCst))
         {
             bar.finish_and_clear();
+            let t0 = Instant::now();
+            save_checkpoint(case, lv, run, &options.out)?;
+            run.phases.output += t0.elapsed().as_secs_f64();
             return Ok((RunStatus::Interrupted, None));
         }
         let target = (run.next_output as f64 * o.output_interval).min(end);
@@ -229,6 +350,7 @@ fn write_output<const D: usize>(
         .collect();
     crate::io::vtk_xml::write_pvd(&out.join("snapshots.pvd"), &series)?;
     probes::write(case, &run.probe_rows, out)?;
+    save_checkpoint(case, lv, run, out)?;
     run.phases.criterion += (t1 - t0).as_secs_f64();
     run.phases.output += t1.elapsed().as_secs_f64();
     Ok(())
@@ -252,7 +374,7 @@ fn summarize<const D: usize>(
     case: &Case,
     lv: &Levels<D>,
     run: &Run,
-    start: Instant,
+    before: &Before,
     loop_time: f64,
     ending: &(RunStatus, Option<String>),
     validation: super::validation::Validation,
@@ -264,7 +386,7 @@ fn summarize<const D: usize>(
         .iter()
         .map(|l| l.solver.particles.len() - l.solver.particles.n_fluid())
         .sum();
-    let particle_steps: u64 = lv.levels.iter().map(|l| l.stats.particle_steps).sum();
+    let particle_steps = particle_steps(lv);
     let active_steps: u64 = lv
         .levels
         .iter()
@@ -304,13 +426,14 @@ fn summarize<const D: usize>(
         n_fluid: n_fluid as usize,
         n_wall,
         steps: lv.steps(),
-        steps_this_run: lv.steps(),
+        steps_this_run: lv.steps() - before.steps,
         neighbor_rebuilds: lv.levels.iter().map(|l| l.solver.rebuilds).sum(),
         time: lv.time(),
-        wall_time: start.elapsed().as_secs_f64(),
-        particle_steps_per_second: particle_steps as f64 / loop_time.max(1e-12),
+        wall_time: before.start.elapsed().as_secs_f64(),
+        particle_steps_per_second: (particle_steps - before.particle_steps) as f64
+            / loop_time.max(1e-12),
         phases: run.phases,
-        fluid_mass: [run.mass_start, active_mass],
+        fluid_mass: [before.mass, active_mass],
         splits: lv.levels.iter().map(|l| l.stats.created).sum(),
         merges: 0,
         fluid_count: FluidCount {

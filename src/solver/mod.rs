@@ -5,7 +5,8 @@
 //! * [`driver`] — a case from its file to its outputs: time loop, adaptivity, exclusions,
 //!   outputs, interruption and resume ([`run_case`]);
 //! * [`checkpoint`] — the state for a bitwise resume;
-//! * `levels_run` — the same for a case with resolution levels;
+//! * `levels_run` — the same for a case with resolution levels, with its checkpoints in
+//!   `levels_checkpoint`;
 //! * [`exclusion`] — the run's record of excluded (lost) particles;
 //! * [`probes`] — front, height and pressure probes;
 //! * [`summary`] — `summary.json`;
@@ -20,6 +21,7 @@ pub mod checkpoint;
 pub mod driver;
 pub mod exclusion;
 pub mod figures;
+mod levels_checkpoint;
 mod levels_run;
 pub mod probes;
 mod progress;

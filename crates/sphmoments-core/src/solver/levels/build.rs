@@ -38,7 +38,7 @@ pub fn zones<const D: usize>(case: &Case) -> Zones<D> {
 /// The levels of `case` at t = 0.
 pub fn levels<const D: usize>(case: &Case) -> Result<Levels<D>, Error> {
     let zones = zones::<D>(case);
-    let every = case.file.adaptivity.as_ref().map_or(10, |a| a.every);
+    let every = every(case);
     let fallback = Fallback::default();
     let base = setup::solver::<D>(case)?;
     let next_id = base.particles.id.iter().copied().max().map_or(0, |m| m + 1);
@@ -55,6 +55,38 @@ pub fn levels<const D: usize>(case: &Case) -> Result<Levels<D>, Error> {
     Levels::from_levels(levels, zones, every, fallback)
 }
 
+/// Steps between the spawns and removals of families (`[adaptivity] every`, default 10).
+pub fn every(case: &Case) -> u64 {
+    case.file.adaptivity.as_ref().map_or(10, |a| a.every)
+}
+
+/// The solver parameters of level `l` (0 = base, at most [`MAX_LEVEL`]) of `case`: the
+/// case's, with spacing dx₀/2^l (m), support radius κ dx_l (m) and the tank's walls at the
+/// level's spacing (the base tank's rounded size, so every level's walls have the same faces).
+/// The set-up and the resume of a levels run both take them from here.
+pub fn level_params<const D: usize>(case: &Case, l: usize) -> Params<D> {
+    let mut params = setup::params::<D>(case);
+    if l == 0 {
+        return params;
+    }
+    let geometry = level_geometry::<D>(case, l);
+    params.spacing = geometry.spacing;
+    params.support_radius = geometry.support_radius;
+    params.tank = Some(geometry.walls());
+    params
+}
+
+/// The case's geometry at the spacing of level `l` ≥ 1, on the base tank's rounded size.
+fn level_geometry<const D: usize>(case: &Case, l: usize) -> setup::Geometry<D> {
+    let mut geometry = setup::geometry::<D>(case);
+    let dx = geometry.spacing / f64::from(1u32 << l.min(usize::from(MAX_LEVEL)));
+    // the base tank's rounded size, so every level's walls have the same faces
+    geometry.tank = geometry.tank_size();
+    geometry.spacing = dx;
+    geometry.support_radius = case.file.discretization.support_over_spacing * dx;
+    geometry
+}
+
 /// Level `l`: its walls near the zone and the daughters of `coarse` in the spawn region.
 fn fine_level<const D: usize>(
     case: &Case,
@@ -63,17 +95,9 @@ fn fine_level<const D: usize>(
     l: u8,
     fallback: Fallback,
 ) -> Result<Level<D>, Error> {
-    let mut geometry = setup::geometry::<D>(case);
-    let dx = geometry.spacing / f64::from(1u32 << l);
-    // the base tank's rounded size, so every level's walls have the same faces
-    geometry.tank = geometry.tank_size();
-    geometry.spacing = dx;
-    geometry.support_radius = case.file.discretization.support_over_spacing * dx;
-    let h = geometry.support_radius;
-    let mut params = setup::params::<D>(case);
-    params.spacing = dx;
-    params.support_radius = h;
-    params.tank = Some(geometry.walls());
+    let geometry = level_geometry::<D>(case, usize::from(l));
+    let params = level_params::<D>(case, usize::from(l));
+    let (dx, h) = (geometry.spacing, geometry.support_radius);
     let all = setup::build(&geometry, &params.eos, case.file.fluid.gravity)?;
     let mut walls = Particles::default();
     for a in 0..all.len() {

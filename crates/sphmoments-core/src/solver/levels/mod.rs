@@ -82,6 +82,20 @@ pub struct Levels<const D: usize> {
     status: Status,
 }
 
+/// Every fluid particle's status as its position gives it ([`Zones::is_active`]).
+fn status_from_positions<const D: usize>(levels: &[Level<D>], zones: &Zones<D>) -> Status {
+    let mut status = Status::default();
+    for (l, lv) in levels.iter().enumerate() {
+        let p = &lv.solver.particles;
+        for a in 0..p.len() {
+            if !p.is_wall[a] {
+                status.set(l, p.id[a], zones.is_active(l, &p.position[a]));
+            }
+        }
+    }
+    status
+}
+
 impl<const D: usize> Levels<D> {
     /// Levels at t = 0 (from [`build::levels`]): the first coupling pass, the books opened.
     pub fn from_levels(
@@ -100,18 +114,49 @@ impl<const D: usize> Levels<D> {
             status: Status::default(),
         };
         for (l, lv) in s.levels.iter_mut().enumerate() {
-            let p = &lv.solver.particles;
-            lv.stats.created = if l == 0 { 0 } else { p.n_fluid() as u64 };
-            for a in 0..p.len() {
-                if !p.is_wall[a] {
-                    s.status
-                        .set(l, p.id[a], s.zones.is_active(l, &p.position[a]));
-                }
-            }
+            lv.stats.created = if l == 0 {
+                0
+            } else {
+                lv.solver.particles.n_fluid() as u64
+            };
         }
+        s.status = status_from_positions(&s.levels, &s.zones);
         s.couple()?;
         s.books.initial = books::active_mass(&s.levels, &s.zones);
         Ok(s)
+    }
+
+    /// Levels continuing from a saved state (the application's checkpoints): every level's
+    /// solver as [`Solver::from_state`] rebuilt it, the books and the coupling counts as saved.
+    /// Each particle's booked status is rebuilt from its position (at the end of every step it
+    /// is [`Zones::is_active`] of every fluid particle). No coupling pass runs, so the passive
+    /// particles keep the fields they were saved with and the continuation is bitwise that of
+    /// the uninterrupted run. Fails when the levels do not match the zones.
+    pub fn restore(
+        levels: Vec<Level<D>>,
+        zones: Zones<D>,
+        every: u64,
+        fallback: Fallback,
+        books: MassBooks,
+        coupling: CouplingCounts,
+    ) -> Result<Self, Error> {
+        if levels.len() != zones.n_levels() {
+            return Err(Error::InvalidInput(format!(
+                "{} levels for the {} levels of the zones",
+                levels.len(),
+                zones.n_levels()
+            )));
+        }
+        let status = status_from_positions(&levels, &zones);
+        Ok(Self {
+            levels,
+            zones,
+            every: every.max(1),
+            fallback,
+            books,
+            coupling,
+            status,
+        })
     }
 
     /// Simulated time (s).

@@ -1,0 +1,216 @@
+//! Resolution levels: a run stopped half-way and resumed from its checkpoint writes the same
+//! bytes as the uninterrupted run (snapshots, probes.csv, the series and the last checkpoint);
+//! the uniform and the levels checkpoint loaders refuse each other's files with a message.
+
+use sphmoments::case::Case;
+use sphmoments::solver::checkpoint::{self, Checkpoint};
+use sphmoments::solver::{RunOptions, RunStatus, driver, run_case};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+/// End time (s) and output interval (s) of the short runs; the midpoint is an output time.
+const END: f64 = 0.1;
+const INTERVAL: f64 = 0.025;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The 2D tank at rest with a level-1 band, at H/dx = 10, to `end` (s).
+fn tank(end: f64) -> Case {
+    let path = root().join("cases/hydrostatic_tank_2d_levels.toml");
+    Case::load(&path)
+        .unwrap()
+        .with_overrides(Some(10.0), Some(end), Some(INTERVAL))
+        .unwrap()
+}
+
+/// A collapsing column at H/dx = 10 with a level-1 box in its lower part whose spawn region
+/// ends just inside the column's front, so that families are spawned and removed as the front
+/// moves out (the Colagrossi dam break's tank, the level-1 box moved from the right wall, no
+/// level 2).
+fn collapse(end: f64) -> Case {
+    let path = root().join("cases/dambreak_colagrossi_2d_levels.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let level2 = text.rfind("[[adaptivity.zone]]").unwrap();
+    let text = text[..level2]
+        .replace("min = [2.6, -0.1]", "min = [0.6, -0.1]")
+        .replace("max = [3.4, 1.2]", "max = [1.03, 0.3]");
+    Case::parse(&text, &path)
+        .unwrap()
+        .with_overrides(Some(10.0), Some(end), Some(INTERVAL))
+        .unwrap()
+}
+
+fn options(out: &Path) -> RunOptions {
+    RunOptions {
+        out: out.to_path_buf(),
+        ..Default::default()
+    }
+}
+
+/// Every output file of `a` (all but summary.json, which holds wall times) equals `b`'s.
+fn assert_same_outputs(a: &Path, b: &Path) -> usize {
+    let mut names: Vec<String> = std::fs::read_dir(a)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n != "summary.json")
+        .collect();
+    names.sort();
+    for must in [
+        "probes.csv",
+        "snapshots.pvd",
+        "checkpoint.bin",
+        "snapshot_0004.vtu",
+    ] {
+        assert!(
+            names.iter().any(|n| n == must),
+            "{must} missing in {names:?}"
+        );
+    }
+    for n in &names {
+        let (x, y) = (std::fs::read(a.join(n)).unwrap(), std::fs::read(b.join(n)));
+        assert!(
+            y.as_ref().is_ok_and(|y| *y == x),
+            "{n} differs between the uninterrupted and the resumed run"
+        );
+    }
+    names.len()
+}
+
+/// Run `case(END)` straight through, and to the midpoint then resumed to END; the two
+/// output directories must hold the same bytes. Returns the resumed run's summary.
+fn straight_and_resumed(case: fn(f64) -> Case) -> sphmoments::solver::RunSummary {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("straight"), dir.path().join("resumed"));
+    let s = run_case(&case(END), &options(&a)).unwrap();
+    assert_eq!(s.status, RunStatus::Completed);
+    let half = run_case(&case(0.5 * END), &options(&b)).unwrap();
+    assert_eq!(half.status, RunStatus::Completed);
+    assert!(half.steps > 0 && half.steps < s.steps);
+    let r = driver::resume(&b, Some(END), &options(&b)).unwrap();
+    assert_eq!(r.status, RunStatus::Completed);
+    assert_eq!((r.steps, r.time), (s.steps, s.time));
+    assert_eq!(r.steps_this_run, s.steps - half.steps);
+    assert_eq!(r.mass, s.mass);
+    assert_eq!(r.momentum, s.momentum);
+    let (ls, lr) = (s.levels.as_ref().unwrap(), r.levels.as_ref().unwrap());
+    assert_eq!(ls.books, lr.books);
+    assert_eq!(
+        (ls.corrected, ls.shepard, ls.no_support),
+        (lr.corrected, lr.shepard, lr.no_support)
+    );
+    for (x, y) in ls.levels.iter().zip(&lr.levels) {
+        assert_eq!(x.stats, y.stats);
+    }
+    assert!(assert_same_outputs(&a, &b) >= 8);
+    r
+}
+
+#[test]
+fn a_resumed_tank_with_a_level_one_band_is_bitwise_the_uninterrupted_run() {
+    let r = straight_and_resumed(tank);
+    assert_eq!(r.levels.unwrap().levels.len(), 2);
+}
+
+#[test]
+fn a_resumed_collapse_with_families_spawned_and_removed_is_bitwise_the_uninterrupted_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let at_mid = run_case(&collapse(0.5 * END), &options(dir.path())).unwrap();
+    let mid = at_mid.levels.unwrap().levels[1].stats;
+    let r = straight_and_resumed(collapse);
+    let end = r.levels.unwrap().levels[1].stats;
+    // families come and go in the resumed half
+    assert!(end.created > mid.created, "{mid:?} {end:?}");
+    assert!(end.removed > mid.removed, "{mid:?} {end:?}");
+}
+
+#[test]
+fn an_interrupted_levels_run_writes_a_checkpoint_and_resumes() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let stop = RunOptions {
+        stop: Some(Arc::new(AtomicBool::new(true))),
+        ..options(&out)
+    };
+    let s = run_case(&tank(END), &stop).unwrap();
+    assert_eq!(s.status, RunStatus::Interrupted);
+    let ck = checkpoint::path_in(&out);
+    assert!(ck.exists());
+    let r = driver::resume(&out, None, &options(&out)).unwrap();
+    assert_eq!(r.status, RunStatus::Completed);
+    assert!((r.time - END).abs() < 1e-12);
+}
+
+fn message<T>(r: Result<T, sphmoments::Error>) -> String {
+    match r {
+        Ok(_) => "accepted".into(),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn each_checkpoint_loader_refuses_the_others_files() {
+    let dir = tempfile::tempdir().unwrap();
+    // a uniform checkpoint where a levels run resumes
+    let uniform = dir.path().join("uniform");
+    std::fs::create_dir_all(&uniform).unwrap();
+    std::fs::copy(
+        root().join("tests/data/checkpoint_v2_adaptive_2d.bin"),
+        checkpoint::path_in(&uniform),
+    )
+    .unwrap();
+    let resume = RunOptions {
+        resume: true,
+        ..options(&uniform)
+    };
+    let m = message(run_case(&tank(END), &resume));
+    assert!(
+        m.contains("not a valid levels checkpoint (a checkpoint of a uniform run"),
+        "{m}"
+    );
+    // a levels checkpoint where a uniform run resumes
+    let levels = dir.path().join("levels");
+    run_case(&tank(INTERVAL), &options(&levels)).unwrap();
+    let path = checkpoint::path_in(&levels);
+    for m in [
+        message(Checkpoint::<2>::load(&path)),
+        message(checkpoint::dimension(&path)),
+    ] {
+        assert!(
+            m.contains("a checkpoint of a run with resolution levels"),
+            "{m}"
+        );
+    }
+    let plain = Case::load(&root().join("cases/hydrostatic_tank_2d.toml"))
+        .unwrap()
+        .with_overrides(Some(10.0), Some(END), Some(INTERVAL))
+        .unwrap();
+    let m = message(run_case(
+        &plain,
+        &RunOptions {
+            resume: true,
+            ..options(&levels)
+        },
+    ));
+    assert!(
+        m.contains("a checkpoint of a run with resolution levels"),
+        "{m}"
+    );
+    // a cut levels checkpoint is refused by the levels loader, naming the part
+    let bytes = std::fs::read(&path).unwrap();
+    for cut in [4, 12, bytes.len() / 2, bytes.len() - 1] {
+        std::fs::write(&path, &bytes[..cut]).unwrap();
+        let m = message(driver::resume(&levels, None, &options(&levels)));
+        assert!(m.contains("not a valid"), "{m}");
+    }
+    let mut longer = bytes.clone();
+    longer.push(0);
+    std::fs::write(&path, &longer).unwrap();
+    let m = message(driver::resume(&levels, None, &options(&levels)));
+    assert!(
+        m.contains("not a valid levels checkpoint (trailing bytes)"),
+        "{m}"
+    );
+}
