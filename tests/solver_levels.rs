@@ -279,9 +279,9 @@ fn tank_with_a_level_two_box_stays_at_rest_2d() {
     let c = case("hydrostatic_tank_2d_levels.toml", Some(10.0), zone2);
     let mut lv = build::levels::<2>(&c).unwrap();
     assert_eq!(lv.levels.len(), 3);
-    // to 0.6 s to keep the suite short; to 2 s (docs/adaptivity.md): RMS 0.40 / 1.14 / 0.97 %,
+    // to 1 s to keep the suite short; to 2 s (docs/adaptivity.md): RMS 0.40 / 1.14 / 0.97 %,
     // drift over 1-2 s 0.027 / 0.044 / 0.39 of the levels' spacings, |v| 1.3e-3 sqrt(gH)
-    let (errors, drift, v, lost) = tank_at_rest(&mut lv, 0.5, 0.6);
+    let (errors, drift, v, lost) = tank_at_rest(&mut lv, 0.5, 1.0);
     println!("pressure (RMS, max, n) {errors:?}, drift {drift:?} dx, |v| {v:.2e} sqrt(gH)");
     assert_eq!(lost, 0);
     for (l, e) in errors.iter().enumerate() {

@@ -432,7 +432,13 @@ fn summarize<const D: usize>(
         wall_time: before.start.elapsed().as_secs_f64(),
         particle_steps_per_second: (particle_steps - before.particle_steps) as f64
             / loop_time.max(1e-12),
-        phases: run.phases,
+        phases: PhaseTimes {
+            neighbors: lv.levels.iter().map(|l| l.solver.timings.neighbors).sum(),
+            forces: lv.levels.iter().map(|l| l.solver.timings.forces).sum(),
+            integration: lv.levels.iter().map(|l| l.solver.timings.integration).sum(),
+            adaptivity: lv.machinery_time,
+            ..run.phases
+        },
         fluid_mass: [before.mass, active_mass],
         splits: lv.levels.iter().map(|l| l.stats.created).sum(),
         merges: 0,

@@ -34,6 +34,7 @@ use crate::moments::interpolate::Fallback;
 use books::{MassBooks, Status};
 use coupling::CouplingCounts;
 use std::collections::BTreeMap;
+use std::time::Instant;
 use zone::Zones;
 
 /// Counters of one level.
@@ -79,6 +80,9 @@ pub struct Levels<const D: usize> {
     pub books: MassBooks,
     /// What the coupling passes did since t = 0.
     pub coupling: CouplingCounts,
+    /// Wall time (s) of everything [`Levels::step`] does besides the levels' own steps: the
+    /// active counts, exclusions, coupling, families and books (not kept across a resume).
+    pub machinery_time: f64,
     status: Status,
 }
 
@@ -111,6 +115,7 @@ impl<const D: usize> Levels<D> {
             fallback,
             books: MassBooks::default(),
             coupling: CouplingCounts::default(),
+            machinery_time: 0.0,
             status: Status::default(),
         };
         for (l, lv) in s.levels.iter_mut().enumerate() {
@@ -155,6 +160,7 @@ impl<const D: usize> Levels<D> {
             fallback,
             books,
             coupling,
+            machinery_time: 0.0,
             status,
         })
     }
@@ -206,20 +212,25 @@ impl<const D: usize> Levels<D> {
     /// One step of length `dt` (s) for all levels (module docs); returns the excluded
     /// particles with their levels.
     pub fn step(&mut self, dt: f64) -> Result<Vec<(usize, LostParticle<D>)>, Error> {
+        let mut spent = 0.0;
         for l in 0..self.levels.len() {
+            let t0 = Instant::now();
             let n_active = self.n_active(l) as u64;
+            spent += t0.elapsed().as_secs_f64();
             let lv = &mut self.levels[l];
             lv.stats.particle_steps += lv.solver.particles.len() as u64;
             lv.stats.fluid_particle_steps += lv.solver.particles.n_fluid() as u64;
             lv.stats.active_particle_steps += n_active;
             lv.solver.step(dt)?;
         }
+        let t0 = Instant::now();
         let lost = self.exclude_lost()?;
         self.couple()?;
         if self.steps().is_multiple_of(self.every) {
             self.adapt()?;
         }
         books::book_transfers(&self.levels, &self.zones, &mut self.status, &mut self.books);
+        self.machinery_time += spent + t0.elapsed().as_secs_f64();
         Ok(lost)
     }
 
