@@ -40,6 +40,16 @@ enum What {
         #[arg(long, default_value_t = 3, value_parser = at_least_one())]
         repeat: usize,
     },
+    /// Resolution levels: the time of one active particle-step on the tank with a level-1 band
+    /// against a fluid particle-step of the uniform tank at the base and at the fine resolution.
+    Levels {
+        /// Steps timed per row (after one warm-up step).
+        #[arg(long, default_value_t = 500, value_parser = clap::value_parser!(u64).range(1..))]
+        steps: u64,
+        /// Repetitions, each from a fresh set-up; the fastest is reported.
+        #[arg(long, default_value_t = 3, value_parser = at_least_one())]
+        repeat: usize,
+    },
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -87,6 +97,33 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     let b = crate::solver::bench::adaptivity_benchmark(r, steps, criterion)?;
                     println!("{}", crate::solver::bench::adaptivity_row(&b));
                 }
+            }
+        }
+        What::Levels { steps, repeat } => {
+            println!("threads: {}", rayon::current_num_threads());
+            let rows = crate::solver::bench_levels::levels_benchmark(steps, repeat)?;
+            println!(
+                "| run | steps | solution particle-steps | all particle-steps | wall (s) | machinery (s) | µs per solution particle-step | ratio to uniform base | ratio to uniform fine |"
+            );
+            println!("|---|---|---|---|---|---|---|---|---|");
+            let (base, fine) = (
+                rows[1].micros_per_solution_step(),
+                rows[2].micros_per_solution_step(),
+            );
+            for r in &rows {
+                let us = r.micros_per_solution_step();
+                println!(
+                    "| {} | {} | {} | {} | {:.3} | {:.3} | {:.4} | {:.3} | {:.3} |",
+                    r.name,
+                    r.steps,
+                    r.solution_steps,
+                    r.particle_steps,
+                    r.t_total,
+                    r.t_machinery,
+                    us,
+                    us / base,
+                    us / fine
+                );
             }
         }
     }

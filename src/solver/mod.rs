@@ -12,11 +12,13 @@
 //! * [`summary`] — `summary.json`;
 //! * [`validation`] — the experiments' data and the measures a run is compared by;
 //! * [`figures`] — the run's figures;
-//! * [`mod@bench`] — `sphmoments bench solver`.
+//! * [`mod@bench`] — `sphmoments bench solver`;
+//! * [`bench_levels`] — `sphmoments bench levels`.
 
 pub use sphmoments_core::solver::*;
 
 pub mod bench;
+pub mod bench_levels;
 pub mod checkpoint;
 pub mod driver;
 pub mod exclusion;
