@@ -6,7 +6,8 @@ resolution levels (docs/levels.md).
         [--average 0.005] [--arrival 1000] [--window 0.25] [--span 0 2]
 
 For each probe column p_NAME of each run's probes.csv:
-  * peak: the largest value of the centred moving average over --average s (Pa) and its time;
+  * peak: the largest value of the centred moving average over --average s (Pa) and its time
+    (with --first-peak W: within W s after the arrival);
   * arrival: the first sample above --arrival Pa (s);
   * window means: the means over consecutive --window s windows of --span (Pa);
 and the errors against REF_DIR's: |peak − ref|, |arrival − ref|, and the mean over the windows
@@ -47,8 +48,11 @@ def moving_average(t, p, width):
 def measures(cols, probe, args):
     t, p = cols["t"], cols["p_" + probe]
     avg = moving_average(t, p, args.average)
-    k = max(range(len(avg)), key=lambda i: avg[i])
     arrival = next((ti for ti, pi in zip(t, p) if pi > args.arrival), None)
+    span = range(len(avg))
+    if args.first_peak is not None and arrival is not None:
+        span = [i for i in span if arrival <= t[i] <= arrival + args.first_peak]
+    k = max(span, key=lambda i: avg[i])
     a, b = args.span
     n = round((b - a) / args.window)
     means = []
@@ -86,6 +90,7 @@ def main():
     ap.add_argument("--arrival", type=float, default=1000.0, help="arrival threshold (Pa)")
     ap.add_argument("--window", type=float, default=0.25, help="window width (s)")
     ap.add_argument("--span", type=float, nargs=2, default=[0.0, 2.0], help="window span (s)")
+    ap.add_argument("--first-peak", type=float, help="peak only within this many s after the arrival (the first peak)")
     ap.add_argument("--json", help="also write the measures and errors to this file")
     args = ap.parse_args()
     ref_cols = read(args.ref)

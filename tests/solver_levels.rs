@@ -178,28 +178,27 @@ fn linear_density_and_velocity_cross_the_buffers_exactly() {
     // field; one coupling pass must give the written level's passive particles the field
     for written in 0..2 {
         let mut lv = build::levels::<2>(&c).unwrap();
+        let roles = lv.roles().clone();
         for l in 0..2 {
             let p = &mut lv.levels[l].solver.particles;
             for a in 0..p.len() {
                 let (rho, v) = linear(&p.position[a]);
                 p.density[a] = rho;
                 p.velocity[a] = v;
-                if l == written && !p.is_wall[a] && lv.zones.source_of(l, &p.position[a]).is_some()
-                {
+                if l == written && roles.source(l, a).is_some() {
                     p.density[a] = 977.0;
                     p.velocity[a] = [5.0, -5.0];
                 }
             }
         }
         let mut counts = CouplingCounts::default();
-        let removed =
-            coupling::couple(&mut lv.levels, &lv.zones, lv.fallback, &mut counts).unwrap();
+        let removed = coupling::couple(&mut lv.levels, &roles, lv.fallback, &mut counts).unwrap();
         assert!(removed.iter().all(Vec::is_empty));
         assert_eq!(counts.shepard + counts.no_support, 0, "{counts:?}");
         let p = &lv.levels[written].solver.particles;
         let mut checked = 0;
         for a in 0..p.len() {
-            if p.is_wall[a] || lv.zones.source_of(written, &p.position[a]).is_none() {
+            if roles.source(written, a).is_none() {
                 continue;
             }
             let (rho, v) = linear(&p.position[a]);

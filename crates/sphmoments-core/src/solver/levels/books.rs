@@ -1,19 +1,19 @@
 //! The mass books of the levels: the active fluid mass and every term that changes it.
 //!
-//! A particle's mass counts as *active* while the particle is active (module docs of
-//! [`super::zone`]). The active mass changes only by the terms booked here, so
+//! A particle's mass counts as *active* while the particle is active ([`super::roles`]). The active mass changes only by the terms booked here, so
 //!
 //! ```text
 //! active = initial + created + activated − deactivated − removed − excluded
 //! ```
 //!
-//! holds to rounding ([`MassBooks::residual`]). With the overlapping levels every daughter
-//! family carries its mother's mass, so the mass that goes passive on one level comes active
-//! on the other as the particles cross a zone's face; the two transfer terms differ by how far
-//! mothers and daughters have drifted apart when they cross.
+//! holds to rounding ([`MassBooks::residual`]). Every daughter family carries its mother's
+//! mass and changes role with her, so the mass that goes passive on one level comes active on
+//! the other in the same step: `activated` and `deactivated` differ only by the particles
+//! created active (a mother in a zone whose daughters were not yet spawned), by exclusions and
+//! by orphans (daughters whose mother was excluded).
 
 use super::Level;
-use super::zone::Zones;
+use super::roles::Roles;
 
 /// The active fluid mass and the terms that changed it (kg per m^{3−D}).
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
@@ -81,15 +81,15 @@ impl Status {
     }
 }
 
-/// The actual active fluid mass of `levels`, summed per level in id order.
-pub fn active_mass<const D: usize>(levels: &[Level<D>], zones: &Zones<D>) -> f64 {
+/// The actual active fluid mass of `levels` with `roles`, summed per level in id order.
+pub fn active_mass<const D: usize>(levels: &[Level<D>], roles: &Roles) -> f64 {
     levels
         .iter()
         .enumerate()
         .map(|(l, lv)| {
             let p = &lv.solver.particles;
             let mut by_id: Vec<(u32, f64)> = (0..p.len())
-                .filter(|&a| !p.is_wall[a] && zones.is_active(l, &p.position[a]))
+                .filter(|&a| roles.is_active(l, a))
                 .map(|a| (p.id[a], p.mass[a]))
                 .collect();
             by_id.sort_unstable_by_key(|e| e.0);
@@ -101,7 +101,7 @@ pub fn active_mass<const D: usize>(levels: &[Level<D>], zones: &Zones<D>) -> f64
 /// Book the particles whose status changed since the last call (in id order per level).
 pub fn book_transfers<const D: usize>(
     levels: &[Level<D>],
-    zones: &Zones<D>,
+    roles: &Roles,
     status: &mut Status,
     books: &mut MassBooks,
 ) {
@@ -110,7 +110,7 @@ pub fn book_transfers<const D: usize>(
         let mut changed: Vec<(u32, bool, f64)> = (0..p.len())
             .filter(|&a| !p.is_wall[a])
             .filter_map(|a| {
-                let now = zones.is_active(l, &p.position[a]);
+                let now = roles.is_active(l, a);
                 (now != status.get(l, p.id[a])).then_some((p.id[a], now, p.mass[a]))
             })
             .collect();

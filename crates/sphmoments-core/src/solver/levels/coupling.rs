@@ -1,5 +1,5 @@
-//! The coupling of the levels: every passive particle takes ρ and v from the level its
-//! position belongs to, by the first-order corrected interpolation of
+//! The coupling of the levels: every passive particle takes ρ and v from the level that
+//! carries its family ([`super::roles`]), by the first-order corrected interpolation of
 //! [`crate::moments::interpolate`] (the moments matrix M_a of the source level at the particle's
 //! position), with the Shepard fallback where M_a is ill-conditioned; p follows from the
 //! equation of state. Passive particles keep no acceleration of their own (a = 0), so over the
@@ -11,7 +11,7 @@
 //! coarser level without support keeps its own fields.
 
 use super::Level;
-use super::zone::Zones;
+use super::roles::Roles;
 use crate::error::Error;
 use crate::moments::interpolate::{Fallback, Interpolated, Method, interpolate};
 
@@ -62,7 +62,7 @@ pub fn from_level<const D: usize>(
 /// One coupling pass over all levels; returns per level the particles (indices) to remove.
 pub fn couple<const D: usize>(
     levels: &mut [Level<D>],
-    zones: &Zones<D>,
+    roles: &Roles,
     fallback: Fallback,
     counts: &mut CouplingCounts,
 ) -> Result<Vec<Vec<usize>>, Error> {
@@ -72,10 +72,8 @@ pub fn couple<const D: usize>(
         .iter()
         .enumerate()
         .map(|(l, lv)| {
-            let p = &lv.solver.particles;
-            (0..p.len())
-                .filter(|&a| !p.is_wall[a])
-                .filter_map(|a| zones.source_of(l, &p.position[a]).map(|s| (a, s)))
+            (0..lv.solver.particles.len())
+                .filter_map(|a| roles.source(l, a).map(|s| (a, s)))
                 .collect()
         })
         .collect();

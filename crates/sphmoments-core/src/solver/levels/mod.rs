@@ -26,6 +26,7 @@ pub mod books;
 pub mod build;
 pub mod coupling;
 pub mod family;
+pub mod roles;
 pub mod zone;
 
 use super::{LostParticle, Solver};
@@ -33,6 +34,7 @@ use crate::error::Error;
 use crate::moments::interpolate::Fallback;
 use books::{MassBooks, Status};
 use coupling::CouplingCounts;
+use roles::Roles;
 use std::collections::BTreeMap;
 use std::time::Instant;
 use zone::Zones;
@@ -84,16 +86,17 @@ pub struct Levels<const D: usize> {
     /// active counts, exclusions, coupling, families and books (not kept across a resume).
     pub machinery_time: f64,
     status: Status,
+    roles: Roles,
 }
 
-/// Every fluid particle's status as its position gives it ([`Zones::is_active`]).
-fn status_from_positions<const D: usize>(levels: &[Level<D>], zones: &Zones<D>) -> Status {
+/// Every fluid particle's status as its role gives it.
+fn status_from_roles<const D: usize>(levels: &[Level<D>], roles: &Roles) -> Status {
     let mut status = Status::default();
     for (l, lv) in levels.iter().enumerate() {
         let p = &lv.solver.particles;
         for a in 0..p.len() {
             if !p.is_wall[a] {
-                status.set(l, p.id[a], zones.is_active(l, &p.position[a]));
+                status.set(l, p.id[a], roles.is_active(l, a));
             }
         }
     }
@@ -117,6 +120,7 @@ impl<const D: usize> Levels<D> {
             coupling: CouplingCounts::default(),
             machinery_time: 0.0,
             status: Status::default(),
+            roles: Roles::default(),
         };
         for (l, lv) in s.levels.iter_mut().enumerate() {
             lv.stats.created = if l == 0 {
@@ -125,9 +129,11 @@ impl<const D: usize> Levels<D> {
                 lv.solver.particles.n_fluid() as u64
             };
         }
-        s.status = status_from_positions(&s.levels, &s.zones);
+        s.roles = Roles::of(&s.levels, &s.zones);
         s.couple()?;
-        s.books.initial = books::active_mass(&s.levels, &s.zones);
+        s.roles = Roles::of(&s.levels, &s.zones);
+        s.status = status_from_roles(&s.levels, &s.roles);
+        s.books.initial = books::active_mass(&s.levels, &s.roles);
         Ok(s)
     }
 
@@ -152,7 +158,8 @@ impl<const D: usize> Levels<D> {
                 zones.n_levels()
             )));
         }
-        let status = status_from_positions(&levels, &zones);
+        let roles = Roles::of(&levels, &zones);
+        let status = status_from_roles(&levels, &roles);
         Ok(Self {
             levels,
             zones,
@@ -162,6 +169,7 @@ impl<const D: usize> Levels<D> {
             coupling,
             machinery_time: 0.0,
             status,
+            roles,
         })
     }
 
@@ -192,21 +200,22 @@ impl<const D: usize> Levels<D> {
 
     /// The actual active fluid mass (kg per m^{3−D}).
     pub fn active_mass(&self) -> f64 {
-        books::active_mass(&self.levels, &self.zones)
+        books::active_mass(&self.levels, &self.roles)
+    }
+
+    /// The roles of the particles (valid between steps).
+    pub fn roles(&self) -> &Roles {
+        &self.roles
     }
 
     /// Active fluid particles of `level`.
     pub fn n_active(&self, level: usize) -> usize {
-        let p = &self.levels[level].solver.particles;
-        (0..p.len())
-            .filter(|&a| !p.is_wall[a] && self.zones.is_active(level, &p.position[a]))
-            .count()
+        self.roles.n_active(level)
     }
 
     /// True for particle `a` of `level` when it is active.
     pub fn is_active(&self, level: usize, a: usize) -> bool {
-        let p = &self.levels[level].solver.particles;
-        !p.is_wall[a] && self.zones.is_active(level, &p.position[a])
+        self.roles.is_active(level, a)
     }
 
     /// One step of length `dt` (s) for all levels (module docs); returns the excluded
@@ -225,11 +234,13 @@ impl<const D: usize> Levels<D> {
         }
         let t0 = Instant::now();
         let lost = self.exclude_lost()?;
+        self.roles = Roles::of(&self.levels, &self.zones);
         self.couple()?;
         if self.steps().is_multiple_of(self.every) {
             self.adapt()?;
         }
-        books::book_transfers(&self.levels, &self.zones, &mut self.status, &mut self.books);
+        self.roles = Roles::of(&self.levels, &self.zones);
+        books::book_transfers(&self.levels, &self.roles, &mut self.status, &mut self.books);
         self.machinery_time += spent + t0.elapsed().as_secs_f64();
         Ok(lost)
     }
@@ -256,7 +267,7 @@ impl<const D: usize> Levels<D> {
     fn couple(&mut self) -> Result<(), Error> {
         let remove = coupling::couple(
             &mut self.levels,
-            &self.zones,
+            &self.roles,
             self.fallback,
             &mut self.coupling,
         )?;
@@ -295,6 +306,7 @@ impl<const D: usize> Levels<D> {
     /// Spawn and remove the families of every level above the base ([`family`]), finest
     /// level last so that a level's new mothers have their daughters at once.
     pub fn adapt(&mut self) -> Result<(), Error> {
+        let mut born = Vec::new();
         for l in 1..self.levels.len() {
             let zone = self.zones.zones[l - 1].clone();
             let fams = family::families(&self.levels[l], &zone);
@@ -329,19 +341,23 @@ impl<const D: usize> Levels<D> {
                 step,
                 self.fallback,
             )?;
-            let mut born = Vec::new();
-            for a in 0..new.len() {
-                born.push((
-                    new.id[a],
-                    self.zones.is_active(l, &new.position[a]),
-                    new.mass[a],
-                ));
-            }
+            let first_new = fine.next_id - new.len() as u32;
             fine.stats.created += new.len() as u64;
             let (p, acc) = fine.solver.state_mut();
             family::append(p, acc, new);
             fine.solver.refresh()?;
-            for (id, active, m) in born {
+            born.push((l, first_new));
+        }
+        // the newborn daughters' roles (their mothers' as the families now stand)
+        let roles = Roles::of(&self.levels, &self.zones);
+        for (l, first_new) in born {
+            let p = &self.levels[l].solver.particles;
+            let mut new: Vec<(u32, bool, f64)> = (0..p.len())
+                .filter(|&a| !p.is_wall[a] && p.id[a] >= first_new)
+                .map(|a| (p.id[a], roles.is_active(l, a), p.mass[a]))
+                .collect();
+            new.sort_unstable_by_key(|e| e.0);
+            for (id, active, m) in new {
                 if active {
                     self.books.created += m;
                 }

@@ -1,9 +1,9 @@
 //! The zones of the resolution levels: unions of boxes, and the regions a level's particles
 //! need around them.
 //!
-//! Level ℓ ≥ 1 is *active* inside its zone Z_ℓ and outside Z_{ℓ+1}; level 0 everywhere
-//! outside Z_1. Around Z_ℓ, level ℓ keeps *passive* particles, whose fields come from level
-//! ℓ − 1 (module docs of [`super`]):
+//! Level ℓ ≥ 1 carries the solution where its families' mothers lie inside its zone Z_ℓ
+//! ([`super::roles`]). Around Z_ℓ, level ℓ keeps *passive* particles, whose fields come from
+//! level ℓ − 1 (module docs of [`super`]):
 //! * the spawn region S_ℓ = Z_ℓ grown by w_ℓ = h_ℓ + dx_{ℓ−1}: a particle of level ℓ − 1 in
 //!   S_ℓ has daughters, so every active particle of level ℓ finds a full support of its own
 //!   level (h_ℓ), with one parent spacing to spare for the daughters' offsets;
@@ -121,29 +121,12 @@ impl<const D: usize> Zones<D> {
         }
     }
 
-    /// True when a particle of `level` at `x` is active: inside its zone, outside the next.
-    pub fn is_active(&self, level: usize, x: &[f64; D]) -> bool {
-        self.inside(level, x) && !self.inside(level + 1, x)
-    }
-
     /// The finest level whose zone contains `x` (where probes read).
     pub fn finest_at(&self, x: &[f64; D]) -> usize {
         (0..self.n_levels())
             .rev()
             .find(|&l| self.inside(l, x))
             .unwrap_or(0)
-    }
-
-    /// The level a passive particle of `level` at `x` takes its fields from: the level below
-    /// outside its zone, the level above inside the next zone; `None` when active.
-    pub fn source_of(&self, level: usize, x: &[f64; D]) -> Option<usize> {
-        if !self.inside(level, x) {
-            Some(level - 1)
-        } else if self.inside(level + 1, x) {
-            Some(level + 1)
-        } else {
-            None
-        }
     }
 }
 
@@ -173,15 +156,17 @@ mod tests {
     }
 
     #[test]
-    fn each_point_has_exactly_one_active_level() {
+    fn the_finest_level_at_a_point_is_the_last_zone_holding_it() {
         let z = zones();
-        for x in [[-0.5, 0.5], [0.1, 0.1], [0.3, 0.3], [0.5, 0.5], [2.0, 2.0]] {
-            let active: Vec<usize> = (0..3).filter(|&l| z.is_active(l, &x)).collect();
-            assert_eq!(active.len(), 1, "{x:?}: {active:?}");
-            assert_eq!(active[0], z.finest_at(&x));
-            for l in 0..3 {
-                assert_eq!(z.source_of(l, &x).is_none(), l == active[0]);
-            }
+        for (x, finest) in [
+            ([-0.5, 0.5], 0),
+            ([0.1, 0.1], 1),
+            ([0.3, 0.3], 2),
+            ([0.5, 0.5], 2),
+            ([2.0, 2.0], 0),
+        ] {
+            assert_eq!(z.finest_at(&x), finest, "{x:?}");
+            assert!((0..=finest).all(|l| z.inside(l, &x)) && !z.inside(finest + 1, &x));
         }
     }
 
