@@ -432,3 +432,44 @@ fn a_uniform_flow_crosses_a_zone_without_a_pressure_jump() {
     let res = lv.books.residual(lv.active_mass());
     assert!(res <= 1e-12, "books {:?}", lv.books);
 }
+
+#[test]
+fn a_gauge_in_a_zone_reads_the_finest_level_there() {
+    // the tank at rest: the surface of a lattice of spacing dx filled to H lies at H to within
+    // dx/2 (the fluid fraction 1/2 between the top layer at H - dx/2 and the air); the gauge
+    // inside the level-1 box reads level 1 (its height is level 1's, to the bit), the one
+    // outside reads level 0
+    let extra = "\n[[gauge]]\nname = \"in\"\nposition = [0.5]\n\n[[gauge]]\nname = \"out\"\nposition = [0.1]\n";
+    let c = case("hydrostatic_tank_2d_levels.toml", None, extra);
+    let lv = build::levels::<2>(&c).unwrap();
+    let base = &lv.levels[0].solver;
+    let row =
+        sphmoments::solver::probes::row_from(&c, 0.0, (&base.particles, base.kernel()), |x| {
+            let level = &lv.levels[lv.zones.finest_at(x)];
+            (
+                &level.solver.particles,
+                level.solver.kernel(),
+                level.spacing,
+            )
+        });
+    let (inside, outside) = (row[row.len() - 2], row[row.len() - 1]);
+    let height = |l: usize, x: f64| {
+        let s = &lv.levels[l];
+        sphmoments::solver::gauge::water_height(
+            &s.solver.particles,
+            s.solver.kernel(),
+            &[x],
+            s.spacing,
+        )
+        .unwrap()
+    };
+    let (dx0, dx1) = (lv.levels[0].spacing, lv.levels[1].spacing);
+    assert_eq!(inside.to_bits(), height(1, 0.5).to_bits());
+    assert_eq!(outside.to_bits(), height(0, 0.1).to_bits());
+    assert!((inside - 0.5).abs() <= 0.5 * dx1, "inside: {inside} m");
+    assert!((outside - 0.5).abs() <= 0.5 * dx0, "outside: {outside} m");
+    assert!(
+        height(0, 0.5) != inside,
+        "levels 0 and 1 give the same height: nothing checked"
+    );
+}

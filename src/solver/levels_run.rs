@@ -5,8 +5,10 @@
 //! * Snapshots hold every level's particles, fluid and walls, with the columns `level` and
 //!   `active` (1 for the particles that carry the solution; passive particles only complete
 //!   their level's supports), the moments diagnostics of each level over its own particles.
-//! * Pressure probes read the finest level whose zone holds their point; the front, the
-//!   height at the left wall and the gauges read the base level, which covers all the fluid.
+//! * Pressure probes read the finest level whose zone holds their point; a gauge reads the
+//!   finest level whose zone holds the surface point the base level gives on its line
+//!   ([`probes::row_from`]); the front is the leading active particle of any level; the
+//!   height at the left wall reads the base level, which covers all the fluid.
 //! * `summary.json` counts the physical fluid: the active particles. Its `levels` part gives
 //!   per level the particles and particle-steps, and the active mass books.
 //! * `checkpoint.bin` ([`super::levels_checkpoint`]) is written after every output and on
@@ -66,6 +68,9 @@ pub(super) fn run_dim<const D: usize>(
     } else {
         super::validation::Validation::default()
     };
+    if options.figures {
+        super::levels_figure::write(&lv, &case.file.name, out)?;
+    }
     let summary = summarize(case, &lv, &run, &before, loop_time, &ending, validation);
     super::summary::write(&summary, out)?;
     match ending.1 {
@@ -298,10 +303,36 @@ fn time_loop<const D: usize>(
 /// probes.csv's row: pressure probes on the finest level at their point, the rest on level 0.
 fn probe_row<const D: usize>(case: &Case, lv: &Levels<D>) -> Vec<f64> {
     let base = &lv.levels[0].solver;
-    probes::row_from(case, lv.time(), (&base.particles, base.kernel()), |x| {
-        let s = &lv.levels[lv.zones.finest_at(x)].solver;
-        (&s.particles, s.kernel())
-    })
+    let mut row = probes::row_from(case, lv.time(), (&base.particles, base.kernel()), |x| {
+        let level = &lv.levels[lv.zones.finest_at(x)];
+        (
+            &level.solver.particles,
+            level.solver.kernel(),
+            level.spacing,
+        )
+    });
+    // the front of the solution: the leading active particle of any level
+    let front = active_front(lv);
+    if front.is_finite() {
+        row[2] = front;
+        row[3] = front / case.file.scaling.length;
+    }
+    row
+}
+
+/// The surge front (m): the largest x of an active fluid particle of any level plus half its
+/// level's spacing (the passive particles lag the level that carries their family).
+fn active_front<const D: usize>(lv: &Levels<D>) -> f64 {
+    let mut front = f64::NEG_INFINITY;
+    for (l, level) in lv.levels.iter().enumerate() {
+        let p = &level.solver.particles;
+        for a in 0..p.len() {
+            if lv.is_active(l, a) {
+                front = front.max(p.position[a][0] + 0.5 * level.spacing);
+            }
+        }
+    }
+    front
 }
 
 /// One snapshot of every level (with `level` and `active`), the series file and the probes.

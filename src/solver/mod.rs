@@ -24,6 +24,7 @@ pub mod driver;
 pub mod exclusion;
 pub mod figures;
 mod levels_checkpoint;
+mod levels_figure;
 mod levels_run;
 pub mod probes;
 mod progress;

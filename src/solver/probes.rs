@@ -110,17 +110,21 @@ pub fn header(case: &crate::case::Case) -> Vec<String> {
 /// case validation rules out).
 pub fn row<const D: usize>(case: &Case, solver: &Solver<D>) -> Vec<f64> {
     let set = (&solver.particles, solver.kernel());
-    row_from(case, solver.time, set, |_| set)
+    let dx = case.spacing();
+    row_from(case, solver.time, set, |_| (set.0, set.1, dx))
 }
 
-/// [`row`] from particle sets: the front, the height and the gauges read `base`, each pressure
-/// probe reads the set `at(x)` gives for its point x (the resolution levels: the finest level
-/// whose zone holds x).
+/// [`row`] from particle sets: the front and the height at the left wall read `base`; each
+/// pressure probe reads the set `at(x)` gives for its point x (with the resolution levels: the
+/// finest level whose zone holds x, with that level's spacing); each gauge reads `base` first,
+/// and when the surface point found there lies where `at` gives a finer set, reads that set
+/// (its own spacing sets the sampling step) at the same column. A finer set that finds the
+/// gauge dry there (its zone ends below the surface) leaves the base's height.
 pub fn row_from<'a, const D: usize>(
     case: &Case,
     t: f64,
-    base: (&Particles<D>, &Kernel<D>),
-    at: impl Fn(&[f64; D]) -> (&'a Particles<D>, &'a Kernel<D>),
+    base: (&'a Particles<D>, &'a Kernel<D>),
+    at: impl Fn(&[f64; D]) -> (&'a Particles<D>, &'a Kernel<D>, f64),
 ) -> Vec<f64> {
     let f = &case.file;
     let (g, l, rho0) = (f.fluid.gravity, f.scaling.length, f.fluid.rest_density);
@@ -139,18 +143,37 @@ pub fn row_from<'a, const D: usize>(
     let tank = super::setup::geometry::<D>(case).tank_size();
     for probe in &f.probe {
         let x: [f64; D] = std::array::from_fn(|k| probe.position[k].clamp(0.0, tank[k]));
-        let (set, k) = at(&x);
+        let (set, k, _) = at(&x);
         let pr = pressure_at(set, k, x);
         row.push(pr);
         row.push(pr / (rho0 * g * l));
     }
     for gauge in &f.gauge {
-        let at: Vec<f64> = (gauge.position.iter().zip(tank))
+        let column: Vec<f64> = (gauge.position.iter().zip(tank))
             .map(|(&x, t)| x.clamp(0.0, t))
             .collect();
-        row.push(super::gauge::water_height(p, kernel, &at, dx).unwrap_or(f64::NAN));
+        row.push(gauge_height(p, kernel, &column, dx, &at).unwrap_or(f64::NAN));
     }
     row
+}
+
+/// The water height of one gauge (see [`row_from`]): the base set's, or the finer set's that
+/// `at` gives at the base's surface point.
+fn gauge_height<'a, const D: usize>(
+    p: &'a Particles<D>,
+    kernel: &Kernel<D>,
+    column: &[f64],
+    dx: f64,
+    at: &impl Fn(&[f64; D]) -> (&'a Particles<D>, &'a Kernel<D>, f64),
+) -> Result<f64, Error> {
+    let h = super::gauge::water_height(p, kernel, column, dx)?;
+    let surface: [f64; D] = std::array::from_fn(|k| if k + 1 < D { column[k] } else { h });
+    let (fine, fine_kernel, fine_dx) = at(&surface);
+    if std::ptr::eq(fine, p) {
+        return Ok(h);
+    }
+    let hf = super::gauge::water_height(fine, fine_kernel, column, fine_dx)?;
+    Ok(if hf > 0.0 { hf } else { h })
 }
 
 /// Write `probes.csv` (the header line with the scalings, the column names, the rows).

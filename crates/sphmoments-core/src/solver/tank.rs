@@ -104,6 +104,36 @@ impl<const D: usize> TankWalls<D> {
         n
     }
 
+    /// Calls `f` with the unit normal into the fluid of every wall face that `x` (m) lies
+    /// within `reach` (m) of, or beyond: the floor, the side walls' inner faces and the
+    /// obstacles' faces ([`Obstacle::distance_and_normal`]: a point inside a box gets the face
+    /// of least depth).
+    pub fn for_each_face_near(&self, x: &[f64; D], reach: f64, mut f: impl FnMut([f64; D])) {
+        let unit = |k: usize, sign: f64| {
+            let mut n = [0.0; D];
+            n[k] = sign;
+            n
+        };
+        let v = D - 1;
+        if x[v] < reach {
+            f(unit(v, 1.0));
+        }
+        for k in 0..v {
+            if x[k] < reach {
+                f(unit(k, 1.0));
+            }
+            if self.size[k] - x[k] < reach {
+                f(unit(k, -1.0));
+            }
+        }
+        for o in &self.obstacles {
+            let (d, n) = o.distance_and_normal(x);
+            if d < reach {
+                f(n);
+            }
+        }
+    }
+
     /// True when `x` (m) lies inside an obstacle deeper than half a spacing below its surface
     /// (among its wall particles).
     pub fn is_in_obstacle(&self, x: &[f64; D]) -> bool {

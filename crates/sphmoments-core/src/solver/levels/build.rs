@@ -127,13 +127,9 @@ pub fn level_from<const D: usize>(
         particles.refinement[a].level = l;
         next_id += 1;
     }
-    let tank = params.tank.clone();
-    let allowed = |x: &[f64; D]| {
-        tank.as_ref()
-            .is_none_or(|t| t.is_inside_tank(x) && !t.is_in_obstacle(x))
-    };
     let empty = Default::default();
-    let daughters: Vec<Daughter<D>> = family::plan_spawns(coarse, zone, &empty, allowed);
+    let daughters: Vec<Daughter<D>> =
+        family::plan_spawns(coarse, zone, &empty, params.tank.as_ref(), 0.5 * dx);
     let new = family::daughters_as_particles(
         &daughters,
         coarse,

@@ -6,8 +6,15 @@
 //!   ([`crate::solver::adaptivity::stencil::lattice`]) at x ± dx_ℓ/2 per axis, each of mass
 //!   m/2^D, so a block of the parent lattice becomes the lattice of half the spacing. The
 //!   daughters' ρ and v come from level ℓ − 1 by the corrected interpolation, so a linear
-//!   field is carried exactly. A mother whose daughters would land outside the tank or in a
-//!   wall waits for a later adaptation.
+//!   field is carried exactly.
+//! * **Near a wall.** A mother closer to a wall face than dx_{ℓ−1}/2 (the tip of a surge rides
+//!   the floor closer than that) would put daughters nearer the face than the level's own
+//!   stand-off dx_ℓ/2, or beyond it. Her whole stencil is moved along the face's normal until
+//!   every daughter stands dx_ℓ/2 off ([`place`]); masses are unchanged, so mass and momentum
+//!   stay exact, and the family's centroid moves by at most dx_{ℓ−1}/2. (Without the move such a
+//!   mother never got daughters and carried the front through the zones at the coarse
+//!   resolution: in the Colagrossi case the two leading particles on the floor.) A mother whose
+//!   daughters still land outside the tank or in an obstacle waits for a later adaptation.
 //! * **Remove.** A family (the daughters that name one mother) is removed once its mother has
 //!   left the removal region R_ℓ (or no longer exists) and none of its daughters is in S_ℓ.
 //!
@@ -22,6 +29,7 @@ use crate::moments::interpolate::{Fallback, Method};
 use crate::solver::adaptivity::stencil;
 use crate::solver::eos::Tait;
 use crate::solver::particles::{Particles, Refinement};
+use crate::solver::tank::TankWalls;
 use std::collections::BTreeMap;
 
 /// A daughter to create on level ℓ.
@@ -49,12 +57,14 @@ pub fn families<const D: usize>(fine: &Level<D>, zone: &Zone<D>) -> BTreeMap<u32
 }
 
 /// The daughters of every mother of `coarse` in S_ℓ without a family (`families`), in the
-/// coarse level's particle order; `allowed` tells where a daughter may lie.
+/// coarse level's particle order, placed by [`place`] in the walls `tank` of the fine level
+/// with its stand-off `standoff` (m).
 pub fn plan_spawns<const D: usize>(
     coarse: &Level<D>,
     zone: &Zone<D>,
     families: &BTreeMap<u32, bool>,
-    allowed: impl Fn(&[f64; D]) -> bool,
+    tank: Option<&TankWalls<D>>,
+    standoff: f64,
 ) -> Vec<Daughter<D>> {
     let p = &coarse.solver.particles;
     let kappa = coarse.solver.params.support_radius / coarse.spacing;
@@ -68,14 +78,9 @@ pub fn plan_spawns<const D: usize>(
         {
             continue;
         }
-        let x = p.position[a];
-        let pos: Vec<[f64; D]> = offsets
-            .iter()
-            .map(|o| std::array::from_fn(|k| x[k] + o[k]))
-            .collect();
-        if !pos.iter().all(&allowed) {
+        let Some(pos) = place(tank, standoff, &p.position[a], &offsets) else {
             continue;
-        }
+        };
         let masses = st.masses(p.mass[a]);
         for (position, mass) in pos.into_iter().zip(masses) {
             out.push(Daughter {
@@ -86,6 +91,57 @@ pub fn plan_spawns<const D: usize>(
         }
     }
     out
+}
+
+/// The positions of the daughters of a mother at `x` (m) with the stencil `offsets` (m): x +
+/// offsets, moved as a whole along the normal of each wall face of `tank` (floor, side walls,
+/// obstacles the mother lies outside of) that a daughter would stand nearer than `standoff`
+/// (m) to. None when a daughter still lies outside the tank or inside an obstacle.
+pub fn place<const D: usize>(
+    tank: Option<&TankWalls<D>>,
+    standoff: f64,
+    x: &[f64; D],
+    offsets: &[[f64; D]],
+) -> Option<Vec<[f64; D]>> {
+    let mut centre = *x;
+    if let Some(t) = tank {
+        // (signed distance of the mother to the face, unit normal into the fluid)
+        let v = D - 1;
+        let mut faces: Vec<(f64, [f64; D])> = Vec::new();
+        let unit = |k: usize, sign: f64| -> [f64; D] {
+            std::array::from_fn(|j| if j == k { sign } else { 0.0 })
+        };
+        faces.push((x[v], unit(v, 1.0)));
+        for k in 0..v {
+            faces.push((x[k], unit(k, 1.0)));
+            faces.push((t.size[k] - x[k], unit(k, -1.0)));
+        }
+        for o in &t.obstacles {
+            let (d, n) = o.distance_and_normal(x);
+            if d > 0.0 {
+                faces.push((d, n));
+            }
+        }
+        for (s, n) in faces {
+            let nearest = offsets
+                .iter()
+                .map(|o| (0..D).map(|k| o[k] * n[k]).sum::<f64>())
+                .fold(f64::INFINITY, f64::min);
+            let deficit = standoff - (s + nearest);
+            // a daughter exactly at the stand-off (a mother on the initial lattice) stays put
+            if deficit > 1e-9 * standoff {
+                for k in 0..D {
+                    centre[k] += deficit * n[k];
+                }
+            }
+        }
+    }
+    let pos: Vec<[f64; D]> = offsets
+        .iter()
+        .map(|o| std::array::from_fn(|k| centre[k] + o[k]))
+        .collect();
+    let allowed = |y: &[f64; D]| tank.is_none_or(|t| t.is_inside_tank(y) && !t.is_in_obstacle(y));
+    pos.iter().all(allowed).then_some(pos)
 }
 
 /// The fluid particles of `fine` whose families are to be removed: mother gone or outside
@@ -165,5 +221,59 @@ pub fn append<const D: usize>(p: &mut Particles<D>, acc: &mut Vec<[f64; D]>, new
     p.refinement.extend(new.refinement);
     if with_acc {
         acc.extend(std::iter::repeat_n([0.0; D], n));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solver::tank::Obstacle;
+
+    #[test]
+    fn daughters_of_a_mother_near_a_wall_stand_off_it_by_half_their_spacing() {
+        let dx = 0.02; // the mother's spacing; the daughters' is dx/2, their stand-off dx/4
+        let tank = TankWalls::<2> {
+            size: [1.0, 1.0],
+            thickness: 0.06,
+            spacing: 0.5 * dx,
+            obstacles: vec![Obstacle {
+                min: [0.5, 0.0],
+                max: [0.6, 0.2],
+            }],
+        };
+        let q = 0.25 * dx;
+        let offsets = [[-q, -q], [q, -q], [-q, q], [q, q]];
+        let standoff = 0.25 * dx;
+        let near = |x: [f64; 2]| place(Some(&tank), standoff, &x, &offsets).unwrap();
+        // on the initial lattice (dx/2 off the floor): the plain stencil
+        let on_lattice = near([0.31, 0.5 * dx]);
+        for (d, o) in on_lattice.iter().zip(&offsets) {
+            assert_eq!(*d, [0.31 + o[0], 0.5 * dx + o[1]]);
+        }
+        // sunk to 0.001 m above the floor: moved up as a whole, the lowest at the stand-off
+        let sunk = near([0.31, 0.001]);
+        let lowest = sunk.iter().map(|d| d[1]).fold(f64::INFINITY, f64::min);
+        assert!(
+            (lowest - standoff).abs() < 1e-15,
+            "lowest daughter at {lowest}"
+        );
+        assert!((sunk[3][1] - sunk[0][1] - 2.0 * q).abs() < 1e-15);
+        assert!(sunk.iter().zip(&offsets).all(|(d, o)| d[0] == 0.31 + o[0]));
+        // in the corner of the floor and the left wall: moved along both normals
+        let corner = near([0.002, 0.003]);
+        assert!(
+            corner
+                .iter()
+                .all(|d| d[0] >= standoff * (1.0 - 1e-12) && d[1] >= standoff * (1.0 - 1e-12))
+        );
+        // next to the obstacle's left face: moved to the left
+        let by_obstacle = near([0.499, 0.1]);
+        let rightmost = by_obstacle
+            .iter()
+            .map(|d| d[0])
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!((0.5 - rightmost - standoff).abs() < 1e-12, "{rightmost}");
+        // inside the obstacle: no family
+        assert!(place(Some(&tank), standoff, &[0.55, 0.1], &offsets).is_none());
     }
 }

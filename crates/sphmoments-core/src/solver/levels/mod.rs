@@ -319,11 +319,9 @@ impl<const D: usize> Levels<D> {
             self.remove(l, &removals)?;
             let fams = family::families(&self.levels[l], &zone);
             let tank = self.levels[l].solver.params.tank.clone();
-            let allowed = |x: &[f64; D]| {
-                tank.as_ref()
-                    .is_none_or(|t| t.is_inside_tank(x) && !t.is_in_obstacle(x))
-            };
-            let daughters = family::plan_spawns(&self.levels[l - 1], &zone, &fams, allowed);
+            let standoff = 0.5 * self.levels[l].spacing;
+            let daughters =
+                family::plan_spawns(&self.levels[l - 1], &zone, &fams, tank.as_ref(), standoff);
             if daughters.is_empty() {
                 continue;
             }
