@@ -251,8 +251,9 @@ fn tank_at_rest<const D: usize>(
 
 #[test]
 fn tank_with_a_level_one_box_stays_at_rest_2d() {
-    // to 1 s at H/dx = 10 to keep the suite short; to 2 s at the case's H/dx = 20 (docs/adaptivity.md): 0.42 % / 0.89 % pressure RMS, drift over 1-2 s
-    // 0.10 dx0 / 0.73 dx1, |v| 6.5e-3 sqrt(gH); here at 10 to keep the suite short
+    // to 1 s at H/dx = 10 to keep the suite short; to 2 s at the case's H/dx = 20
+    // (docs/adaptivity.md): 0.40 % / 0.92 % pressure RMS, drift over 1-2 s 0.099 dx0 /
+    // 0.68 dx1, |v| 7.3e-3 sqrt(gH)
     let c = case("hydrostatic_tank_2d_levels.toml", Some(10.0), "");
     let mut lv = build::levels::<2>(&c).unwrap();
     let (errors, drift, v, lost) = tank_at_rest(&mut lv, 0.5, 1.0);
@@ -278,8 +279,8 @@ fn tank_with_a_level_two_box_stays_at_rest_2d() {
     let c = case("hydrostatic_tank_2d_levels.toml", Some(10.0), zone2);
     let mut lv = build::levels::<2>(&c).unwrap();
     assert_eq!(lv.levels.len(), 3);
-    // to 1 s to keep the suite short; to 2 s (docs/adaptivity.md): RMS 0.40 / 1.14 / 0.97 %,
-    // drift over 1-2 s 0.027 / 0.044 / 0.39 of the levels' spacings, |v| 1.3e-3 sqrt(gH)
+    // to 1 s to keep the suite short; to 2 s (docs/adaptivity.md): RMS 0.40 / 1.16 / 1.00 %,
+    // drift over 1-2 s 0.025 / 0.038 / 0.38 of the levels' spacings, |v| 1.5e-3 sqrt(gH)
     let (errors, drift, v, lost) = tank_at_rest(&mut lv, 0.5, 1.0);
     println!("pressure (RMS, max, n) {errors:?}, drift {drift:?} dx, |v| {v:.2e} sqrt(gH)");
     assert_eq!(lost, 0);

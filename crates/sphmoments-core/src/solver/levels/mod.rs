@@ -139,8 +139,8 @@ impl<const D: usize> Levels<D> {
 
     /// Levels continuing from a saved state (the application's checkpoints): every level's
     /// solver as [`Solver::from_state`] rebuilt it, the books and the coupling counts as saved.
-    /// Each particle's booked status is rebuilt from its position (at the end of every step it
-    /// is [`Zones::is_active`] of every fluid particle). No coupling pass runs, so the passive
+    /// Each particle's booked status is rebuilt from the roles (at the end of every step it is
+    /// [`Roles::is_active`] of every fluid particle). No coupling pass runs, so the passive
     /// particles keep the fields they were saved with and the continuation is bitwise that of
     /// the uninterrupted run. Fails when the levels do not match the zones.
     pub fn restore(
