@@ -214,3 +214,31 @@ fn each_checkpoint_loader_refuses_the_others_files() {
         "{m}"
     );
 }
+
+#[test]
+fn a_levels_run_draws_every_levels_active_particles() {
+    // levels.svg's legend counts the active particles of each level: they must be the
+    // summary's counts (the 2D chart shows every particle)
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let summary = run_case(
+        &tank(0.01),
+        &RunOptions {
+            figures: true,
+            ..options(&out)
+        },
+    )
+    .unwrap();
+    let png = std::fs::read(out.join("levels.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    let svg = std::fs::read_to_string(out.join("levels.svg")).unwrap();
+    let levels = summary.levels.expect("a levels run has a levels summary");
+    assert_eq!(levels.levels.len(), 2);
+    for l in &levels.levels {
+        let entry = format!("level {} active ({})", l.level, l.active);
+        assert!(
+            l.active > 0 && svg.contains(&entry),
+            "{entry} not in levels.svg"
+        );
+    }
+}
