@@ -192,7 +192,14 @@ fn linear_density_and_velocity_cross_the_buffers_exactly() {
             }
         }
         let mut counts = CouplingCounts::default();
-        let removed = coupling::couple(&mut lv.levels, &roles, lv.fallback, &mut counts).unwrap();
+        let removed = coupling::couple(
+            &mut lv.levels,
+            &roles,
+            lv.fallback,
+            &mut counts,
+            coupling::Reach::All,
+        )
+        .unwrap();
         assert!(removed.iter().all(Vec::is_empty));
         assert_eq!(counts.shepard + counts.no_support, 0, "{counts:?}");
         let p = &lv.levels[written].solver.particles;

@@ -97,6 +97,15 @@ fn straight_and_resumed(case: fn(f64) -> Case) -> sphmoments::solver::RunSummary
     assert_eq!(r.momentum, s.momentum);
     let (ls, lr) = (s.levels.as_ref().unwrap(), r.levels.as_ref().unwrap());
     assert_eq!(ls.books, lr.books);
+    // the summary's active mass is read after the last output's refresh, which reorders the
+    // particles: the books must still close on it
+    for (what, l) in [("straight", ls), ("resumed", lr)] {
+        assert!(
+            l.books_residual <= 1e-12,
+            "{what}: books off by {:e}",
+            l.books_residual
+        );
+    }
     assert_eq!(
         (ls.corrected, ls.shepard, ls.no_support),
         (lr.corrected, lr.shepard, lr.no_support)

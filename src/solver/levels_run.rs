@@ -237,9 +237,7 @@ fn time_loop<const D: usize>(
             // the state a resumed run starts from: every level's cell order and neighbour
             // lists rebuilt as from the checkpoint just written, so that the continuation is
             // bitwise the same
-            for level in &mut lv.levels {
-                level.solver.refresh()?;
-            }
+            lv.refresh()?;
         }
         if t >= end * (1.0 - 1e-12) {
             break;

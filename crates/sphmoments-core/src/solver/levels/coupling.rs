@@ -5,6 +5,10 @@
 //! equation of state. Passive particles keep no acceleration of their own (a = 0), so over the
 //! next step they drift with the interpolated velocity.
 //!
+//! A pass reaches every passive particle ([`Reach::All`], before each adaptation) or only those
+//! an active particle of their level can see ([`Reach::SeenByActive`], between adaptations):
+//! the others are in no active support and keep their last fields for at most `every` steps.
+//!
 //! The values come from the states all levels reached at the end of the step, before any is
 //! changed, so the order of the levels does not matter. A passive daughter with no support in
 //! its source level (Shepard sum below the threshold) is removed; a passive particle of a
@@ -60,20 +64,57 @@ pub fn from_level<const D: usize>(
     interpolate(&pos, &vol, &val, targets, level.solver.kernel(), fallback)
 }
 
-/// One coupling pass over all levels; returns per level the particles (indices) to remove.
+/// Which passive particles a pass gives fields to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Reach {
+    /// Every passive particle.
+    All,
+    /// The passive particles that an active particle of their level has among its neighbour
+    /// candidates (within h_ℓ plus the Verlet skin, [`seen_by_active`]): those that can be in
+    /// an active particle's support before the next pass. The others keep the fields of the
+    /// last pass and drift with its velocity.
+    SeenByActive,
+}
+
+/// Per particle of `level` (index `l`): true when an active particle of the level has it among
+/// its Verlet candidates (within h_ℓ + skin at the last rebuild, which holds every pair within
+/// h_ℓ now); all true when the level's list is not current for its particles.
+pub fn seen_by_active<const D: usize>(level: &Level<D>, roles: &Roles, l: usize) -> Vec<bool> {
+    let s = &level.solver;
+    let n = s.particles.len();
+    if !s.verlet.is_current_for(n) {
+        return vec![true; n];
+    }
+    let mut seen = vec![false; n];
+    for a in (0..n).filter(|&a| roles.is_active(l, a)) {
+        for &b in s.verlet.row(a) {
+            seen[b as usize] = true;
+        }
+    }
+    seen
+}
+
+/// One coupling pass over all levels, for the passive particles `reach` names; returns per
+/// level the particles (indices) to remove.
 pub fn couple<const D: usize>(
     levels: &mut [Level<D>],
     roles: &Roles,
     fallback: Fallback,
     counts: &mut CouplingCounts,
+    reach: Reach,
 ) -> Result<Vec<Vec<usize>>, Error> {
     let n = levels.len();
-    // (particle index, source level) of every passive fluid particle, per level
+    // (particle index, source level) of every passive fluid particle reached, per level
     let passive: Vec<Vec<(usize, usize)>> = levels
         .iter()
         .enumerate()
         .map(|(l, lv)| {
+            let seen = match reach {
+                Reach::All => None,
+                Reach::SeenByActive => Some(seen_by_active(lv, roles, l)),
+            };
             (0..lv.solver.particles.len())
+                .filter(|&a| seen.as_ref().is_none_or(|s| s[a]))
                 .filter_map(|a| roles.source(l, a).map(|s| (a, s)))
                 .collect()
         })

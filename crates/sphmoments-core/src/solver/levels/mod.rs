@@ -18,7 +18,8 @@
 //! One step ([`Levels::step`]), with one dt for all levels (the finest level's limit):
 //! 1. every level takes its kick–drift–kick step ([`Solver::step`]);
 //! 2. the particles that left the tank or ended in a wall are excluded, level by level;
-//! 3. the passive particles take their fields from the other levels ([`coupling::couple`]);
+//! 3. the passive particles take their fields from the other levels ([`coupling::couple`]:
+//!    all of them before an adaptation, else those an active particle sees);
 //! 4. every `every` steps, families are spawned and removed ([`Levels::adapt`]);
 //! 5. the mass books record the particles that changed between active and passive.
 
@@ -33,7 +34,7 @@ use super::{LostParticle, Solver};
 use crate::error::Error;
 use crate::moments::interpolate::Fallback;
 use books::{MassBooks, Status};
-use coupling::CouplingCounts;
+use coupling::{CouplingCounts, Reach};
 use roles::Roles;
 use std::collections::BTreeMap;
 use std::time::Instant;
@@ -130,7 +131,7 @@ impl<const D: usize> Levels<D> {
             };
         }
         s.roles = Roles::of(&s.levels, &s.zones);
-        s.couple()?;
+        s.couple(Reach::All)?;
         s.roles = Roles::of(&s.levels, &s.zones);
         s.status = status_from_roles(&s.levels, &s.roles);
         s.books.initial = books::active_mass(&s.levels, &s.roles);
@@ -218,6 +219,19 @@ impl<const D: usize> Levels<D> {
         self.roles.is_active(level, a)
     }
 
+    /// Refresh every level's solver (cell order and neighbour lists rebuilt,
+    /// [`Solver::refresh`]) and the roles, which are held per particle index and follow the new
+    /// order. (Refreshing the solvers alone left the roles of the old order until the next step:
+    /// the active mass and counts read in between, the summary's at the end of a run, were those
+    /// of the permuted roles.)
+    pub fn refresh(&mut self) -> Result<(), Error> {
+        for level in &mut self.levels {
+            level.solver.refresh()?;
+        }
+        self.roles = Roles::of(&self.levels, &self.zones);
+        Ok(())
+    }
+
     /// One step of length `dt` (s) for all levels (module docs); returns the excluded
     /// particles with their levels.
     pub fn step(&mut self, dt: f64) -> Result<Vec<(usize, LostParticle<D>)>, Error> {
@@ -235,8 +249,15 @@ impl<const D: usize> Levels<D> {
         let t0 = Instant::now();
         let lost = self.exclude_lost()?;
         self.roles = Roles::of(&self.levels, &self.zones);
-        self.couple()?;
-        if self.steps().is_multiple_of(self.every) {
+        let adapting = self.steps().is_multiple_of(self.every);
+        // every passive particle before an adaptation (the daughters are spawned from the
+        // fields), else those an active particle can see
+        self.couple(if adapting {
+            Reach::All
+        } else {
+            Reach::SeenByActive
+        })?;
+        if adapting {
             self.adapt()?;
         }
         self.roles = Roles::of(&self.levels, &self.zones);
@@ -264,12 +285,13 @@ impl<const D: usize> Levels<D> {
     }
 
     /// The coupling pass, then the removal of passive daughters without support.
-    fn couple(&mut self) -> Result<(), Error> {
+    fn couple(&mut self, reach: Reach) -> Result<(), Error> {
         let remove = coupling::couple(
             &mut self.levels,
             &self.roles,
             self.fallback,
             &mut self.coupling,
+            reach,
         )?;
         for (l, list) in remove.into_iter().enumerate() {
             self.remove(l, &list)?;
