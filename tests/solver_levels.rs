@@ -259,8 +259,8 @@ fn tank_at_rest<const D: usize>(
 #[test]
 fn tank_with_a_level_one_box_stays_at_rest_2d() {
     // to 1 s at H/dx = 10 to keep the suite short; to 2 s at the case's H/dx = 20
-    // (docs/adaptivity.md): 0.40 % / 0.92 % pressure RMS, drift over 1-2 s 0.099 dx0 /
-    // 0.68 dx1, |v| 7.3e-3 sqrt(gH)
+    // (docs/adaptivity.md): 0.40 % / 0.94 % pressure RMS, drift over 1-2 s 0.116 dx0 /
+    // 0.50 dx1, |v| 3.7e-3 sqrt(gH)
     let c = case("hydrostatic_tank_2d_levels.toml", Some(10.0), "");
     let mut lv = build::levels::<2>(&c).unwrap();
     let (errors, drift, v, lost) = tank_at_rest(&mut lv, 0.5, 1.0);
