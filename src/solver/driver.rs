@@ -396,13 +396,7 @@ fn write_output<const D: usize>(
         }
     }
     run.next_output += 1;
-    let series: Vec<(f64, PathBuf)> = run
-        .snapshots
-        .iter()
-        .map(|(t, f)| (*t, out.join(f)))
-        .collect();
-    crate::io::vtk_xml::write_pvd(&out.join("snapshots.pvd"), &series)?;
-    probes::write(case, &run.probe_rows, out)?;
+    probes::write_with_series(case, &run.probe_rows, &run.snapshots, out)?;
     save_checkpoint(case, solver, run, out)?;
     run.phases.criterion += (t1 - t0).as_secs_f64();
     run.phases.output += t1.elapsed().as_secs_f64();

@@ -372,13 +372,7 @@ fn write_output<const D: usize>(
         .unwrap_or_default();
     run.snapshots.push((lv.time(), name));
     run.next_output += 1;
-    let series: Vec<(f64, std::path::PathBuf)> = run
-        .snapshots
-        .iter()
-        .map(|(t, f)| (*t, out.join(f)))
-        .collect();
-    crate::io::vtk_xml::write_pvd(&out.join("snapshots.pvd"), &series)?;
-    probes::write(case, &run.probe_rows, out)?;
+    probes::write_with_series(case, &run.probe_rows, &run.snapshots, out)?;
     save_checkpoint(case, lv, run, out)?;
     run.phases.criterion += (t1 - t0).as_secs_f64();
     run.phases.output += t1.elapsed().as_secs_f64();

@@ -20,6 +20,7 @@ pub use sphmoments_core::solver::*;
 pub mod bench;
 pub mod bench_levels;
 pub mod checkpoint;
+mod checkpoint_codec;
 pub mod driver;
 pub mod exclusion;
 pub mod figures;

@@ -176,6 +176,20 @@ fn gauge_height<'a, const D: usize>(
     Ok(if hf > 0.0 { hf } else { h })
 }
 
+/// The files rewritten after every output: `probes.csv` ([`write`]) and the snapshot series
+/// `snapshots.pvd` (`snapshots`: time (s) and file name in `out` of each snapshot so far).
+pub(super) fn write_with_series(
+    case: &Case,
+    rows: &[Vec<f64>],
+    snapshots: &[(f64, String)],
+    out: &Path,
+) -> Result<(), Error> {
+    let series: Vec<(f64, std::path::PathBuf)> =
+        snapshots.iter().map(|(t, f)| (*t, out.join(f))).collect();
+    crate::io::vtk_xml::write_pvd(&out.join("snapshots.pvd"), &series)?;
+    write(case, rows, out)
+}
+
 /// Write `probes.csv` (the header line with the scalings, the column names, the rows).
 pub fn write(case: &Case, rows: &[Vec<f64>], out: &Path) -> Result<(), Error> {
     let header = header(case);

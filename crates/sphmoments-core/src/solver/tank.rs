@@ -104,34 +104,37 @@ impl<const D: usize> TankWalls<D> {
         n
     }
 
-    /// Calls `f` with the unit normal into the fluid of every wall face that `x` (m) lies
-    /// within `reach` (m) of, or beyond: the floor, the side walls' inner faces and the
-    /// obstacles' faces ([`Obstacle::distance_and_normal`]: a point inside a box gets the face
-    /// of least depth).
-    pub fn for_each_face_near(&self, x: &[f64; D], reach: f64, mut f: impl FnMut([f64; D])) {
-        let unit = |k: usize, sign: f64| {
-            let mut n = [0.0; D];
-            n[k] = sign;
-            n
+    /// Calls `f(d, n)` for every wall face: the floor and the side walls' inner faces with the
+    /// signed distance d (m) of `x` (m) from the face's plane (negative beyond it), and each
+    /// obstacle with the distance from `x` to the box (0 on or inside it) and the normal of
+    /// [`Obstacle::distance_and_normal`]; n is the face's unit normal into the fluid. The
+    /// tank's 2D − 1 faces come first (floor, then each side axis' two faces), the obstacles
+    /// after them in their order.
+    pub fn for_each_face(&self, x: &[f64; D], mut f: impl FnMut(f64, [f64; D])) {
+        let unit = |k: usize, sign: f64| -> [f64; D] {
+            std::array::from_fn(|j| if j == k { sign } else { 0.0 })
         };
         let v = D - 1;
-        if x[v] < reach {
-            f(unit(v, 1.0));
-        }
+        f(x[v], unit(v, 1.0));
         for k in 0..v {
-            if x[k] < reach {
-                f(unit(k, 1.0));
-            }
-            if self.size[k] - x[k] < reach {
-                f(unit(k, -1.0));
-            }
+            f(x[k], unit(k, 1.0));
+            f(self.size[k] - x[k], unit(k, -1.0));
         }
         for o in &self.obstacles {
             let (d, n) = o.distance_and_normal(x);
+            f(d, n);
+        }
+    }
+
+    /// Calls `f` with the unit normal into the fluid of every wall face that `x` (m) lies
+    /// within `reach` (m) of, or beyond ([`TankWalls::for_each_face`]; a point inside an
+    /// obstacle gets its face of least depth).
+    pub fn for_each_face_near(&self, x: &[f64; D], reach: f64, mut f: impl FnMut([f64; D])) {
+        self.for_each_face(x, |d, n| {
             if d < reach {
                 f(n);
             }
-        }
+        });
     }
 
     /// True when `x` (m) lies inside an obstacle deeper than half a spacing below its surface

@@ -105,24 +105,14 @@ pub fn place<const D: usize>(
 ) -> Option<Vec<[f64; D]>> {
     let mut centre = *x;
     if let Some(t) = tank {
-        // (signed distance of the mother to the face, unit normal into the fluid)
-        let v = D - 1;
-        let mut faces: Vec<(f64, [f64; D])> = Vec::new();
-        let unit = |k: usize, sign: f64| -> [f64; D] {
-            std::array::from_fn(|j| if j == k { sign } else { 0.0 })
-        };
-        faces.push((x[v], unit(v, 1.0)));
-        for k in 0..v {
-            faces.push((x[k], unit(k, 1.0)));
-            faces.push((t.size[k] - x[k], unit(k, -1.0)));
-        }
-        for o in &t.obstacles {
-            let (d, n) = o.distance_and_normal(x);
-            if d > 0.0 {
-                faces.push((d, n));
+        // the tank's 2D − 1 faces come first; an obstacle the mother lies in (distance 0)
+        // gives no direction, and `allowed` refuses her below
+        let mut face = 0;
+        t.for_each_face(x, |s, n| {
+            face += 1;
+            if face > 2 * D - 1 && s <= 0.0 {
+                return;
             }
-        }
-        for (s, n) in faces {
             let nearest = offsets
                 .iter()
                 .map(|o| (0..D).map(|k| o[k] * n[k]).sum::<f64>())
@@ -134,7 +124,7 @@ pub fn place<const D: usize>(
                     centre[k] += deficit * n[k];
                 }
             }
-        }
+        });
     }
     let pos: Vec<[f64; D]> = offsets
         .iter()

@@ -252,7 +252,7 @@ impl<const D: usize> Levels<D> {
         let adapting = self.steps().is_multiple_of(self.every);
         // every passive particle before an adaptation (the daughters are spawned from the
         // fields), else those an active particle can see
-        self.couple(if adapting {
+        let removed = self.couple(if adapting {
             Reach::All
         } else {
             Reach::SeenByActive
@@ -260,7 +260,10 @@ impl<const D: usize> Levels<D> {
         if adapting {
             self.adapt()?;
         }
-        self.roles = Roles::of(&self.levels, &self.zones);
+        // the roles follow the particle set: anew only where it changed since the pass above
+        if adapting || removed {
+            self.roles = Roles::of(&self.levels, &self.zones);
+        }
         books::book_transfers(&self.levels, &self.roles, &mut self.status, &mut self.books);
         self.machinery_time += spent + t0.elapsed().as_secs_f64();
         Ok(lost)
@@ -285,7 +288,8 @@ impl<const D: usize> Levels<D> {
     }
 
     /// The coupling pass, then the removal of passive daughters without support.
-    fn couple(&mut self, reach: Reach) -> Result<(), Error> {
+    /// Returns true when some particle was removed.
+    fn couple(&mut self, reach: Reach) -> Result<bool, Error> {
         let remove = coupling::couple(
             &mut self.levels,
             &self.roles,
@@ -293,10 +297,11 @@ impl<const D: usize> Levels<D> {
             &mut self.coupling,
             reach,
         )?;
+        let removed = remove.iter().any(|list| !list.is_empty());
         for (l, list) in remove.into_iter().enumerate() {
             self.remove(l, &list)?;
         }
-        Ok(())
+        Ok(removed)
     }
 
     /// Remove the particles `list` (indices) of level `l`, booking their mass.
