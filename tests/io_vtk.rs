@@ -95,7 +95,7 @@ fn the_checker_detects_a_difference() {
         s(&d.join("m.vtu")),
     ]);
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/python/check_vtu.py");
-    let out = std::process::Command::new("python3")
+    let out = std::process::Command::new(readers_python())
         .args([s(&script), s(&d.join("m.csv")), s(&d.join("m.vtu"))])
         .output()
         .unwrap();

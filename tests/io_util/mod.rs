@@ -24,19 +24,33 @@ pub fn run_ok(args: &[&str]) -> Output {
     out
 }
 
-/// True when python3 with vtk, numpy and pyvista is available. Without them the caller skips,
-/// except under CI (env CI set), where this panics: the VTK checks must run there.
+/// The Python interpreter that has the readers (vtk, numpy, pyvista): `$SPHMOMENTS_READERS_PYTHON`
+/// (scripts/test-all.sh sets it to its venv's, target/readers-venv/bin/python), else `python3`.
+pub fn readers_python() -> std::ffi::OsString {
+    std::env::var_os("SPHMOMENTS_READERS_PYTHON")
+        .filter(|p| !p.is_empty())
+        .unwrap_or_else(|| "python3".into())
+}
+
+/// True when the readers' Python (`readers_python`) with vtk, numpy and pyvista is available.
+/// Without them the caller skips, except under CI (env CI set), where this panics: the VTK checks
+/// must run there.
 pub fn python_ready() -> bool {
-    let ok = Command::new("python3")
+    let ok = Command::new(readers_python())
         .args(["-c", "import vtk, numpy, pyvista"])
         .output()
         .is_ok_and(|o| o.status.success());
     if !ok {
         assert!(
             std::env::var_os("CI").is_none(),
-            "CI is set but python3 with vtk, numpy and pyvista is missing (.ci/run installs them)"
+            "CI is set but {:?} with vtk, numpy and pyvista is missing (scripts/test-all.sh \
+             installs them into target/readers-venv)",
+            readers_python()
         );
-        eprintln!("note: python3 with vtk/numpy/pyvista not found; skipping the VTK reader check");
+        eprintln!(
+            "note: {:?} with vtk/numpy/pyvista not found; skipping the VTK reader check",
+            readers_python()
+        );
     }
     ok
 }
@@ -46,11 +60,11 @@ pub fn python(script: &str, args: &[&str]) {
     let script = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/python")
         .join(script);
-    let out = Command::new("python3")
+    let out = Command::new(readers_python())
         .arg(script)
         .args(args)
         .output()
-        .expect("python3 starts");
+        .expect("the readers' Python starts");
     assert!(
         out.status.success(),
         "python {args:?} failed:\n{}\n{}",
