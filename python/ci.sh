@@ -15,7 +15,7 @@ if [ ! -x "$venv/bin/python" ]; then
     python3 -m venv "$venv"
 fi
 "$venv/bin/python" -m pip install --quiet --upgrade pip
-"$venv/bin/python" -m pip install --quiet "maturin>=1.16,<2" numpy pytest
+"$venv/bin/python" -m pip install --quiet "maturin>=1.16,<2" numpy pytest h5py
 
 # the wheel (abi3: one file for CPython 3.10 and newer), installed into the venv
 wheels=$(mktemp -d)

@@ -33,6 +33,7 @@ from ._sphmoments import (
     kernels,
     moments,
 )
+from ._pysph import PySPHArray, PySPHOutput, read_pysph
 
 __all__ = [
     "ARRANGEMENTS",
@@ -40,6 +41,8 @@ __all__ = [
     "DENSITY_NAMES",
     "KERNELS",
     "MASS_NAMES",
+    "PySPHArray",
+    "PySPHOutput",
     "SURFACE_METHODS",
     "VOLUME_NAMES",
     "__version__",
@@ -48,6 +51,7 @@ __all__ = [
     "kernels",
     "moments",
     "read",
+    "read_pysph",
     "write",
 ]
 

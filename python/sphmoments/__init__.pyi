@@ -2,6 +2,7 @@
 
 import os
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from typing import Union
 
 import numpy as np
@@ -89,3 +90,34 @@ def generate(
 ) -> dict[str, np.ndarray]: ...
 def read(path: PathLike) -> dict[str, np.ndarray]: ...
 def write(path: PathLike, columns: Mapping[str, ArrayLike]) -> list[str]: ...
+
+@dataclass(frozen=True)
+class PySPHArray:
+    name: str
+    columns: dict[str, np.ndarray]
+    constants: dict[str, np.ndarray]
+    h: np.ndarray
+    def __len__(self) -> int: ...
+    def positions(self, dim: int) -> np.ndarray: ...
+    @property
+    def volumes(self) -> np.ndarray: ...
+    def as_boundary(self, dim: int) -> dict[str, np.ndarray]: ...
+
+@dataclass(frozen=True)
+class PySPHOutput:
+    arrays: dict[str, PySPHArray]
+    solver_data: dict[str, object]
+    kernel: str | None
+    radius_scale: float
+    sphmoments_kernel: str | None = None
+    def __getitem__(self, name: str) -> PySPHArray: ...
+    @property
+    def time(self) -> float: ...
+
+def read_pysph(
+    path: PathLike,
+    *,
+    kernel: object | None = None,
+    radius_scale: float | None = None,
+    use_pysph: bool | None = None,
+) -> PySPHOutput: ...

@@ -13,7 +13,7 @@ import pytest
 import sphmoments
 
 STUB = Path(sphmoments.__file__).with_name("__init__.pyi")
-PUBLIC = ["classify", "generate", "kernels", "moments", "read", "write"]
+PUBLIC = ["classify", "generate", "kernels", "moments", "read", "read_pysph", "write"]
 
 
 def stub_functions():
