@@ -1,71 +1,36 @@
 //! `read` and `write`: particle files (CSV, VTK) as dicts of NumPy arrays.
 
 use crate::convert::table_to_dict;
-use crate::{to_py, value_error};
+use crate::{csv_table, to_py, value_error};
 use numpy::{AllowTypeChange, PyArray1, PyArrayLike1};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList};
 use sphmoments::io::{self, Column, Table};
 use std::path::PathBuf;
 
 /// The columns of a `.csv`, `.vtu`, `.vtp` or legacy `.vtk` file (`.npz` is read by the
 /// Python wrapper with `numpy.load`), see `sphmoments.read`. A CSV column whose every cell is
-/// an integer literal (`12`, `-3`; not `1.0` or `1e3`) is an `int64` array.
+/// an integer literal (`12`, `-3`; not `1.0` or `1e3`) is an `int64` array (`csv_table`).
 #[pyfunction]
 pub fn read(py: Python<'_>, path: PathBuf) -> PyResult<Bound<'_, PyDict>> {
-    let (table, integers) = py
-        .detach(|| {
-            let table = io::read_table(&path)?;
-            let integers = match io::Format::of(&path) {
-                Some(io::Format::Csv) => integer_columns(&path, &table)?,
-                _ => Vec::new(),
-            };
-            Ok::<_, sphmoments::Error>((table, integers))
-        })
-        .map_err(to_py)?;
-    let dict = table_to_dict(py, table)?;
-    for (name, values) in integers {
-        dict.set_item(name, PyArray1::from_vec(py, values))?;
+    let is_csv = matches!(io::Format::of(&path), Some(io::Format::Csv)) && !path.is_dir();
+    if !is_csv {
+        let table = py.detach(|| io::read_table(&path)).map_err(to_py)?;
+        return table_to_dict(py, table);
     }
-    Ok(dict)
-}
-
-/// The number columns of a CSV (already read as `table`) whose every cell is an integer
-/// literal, with their values (the fields as the library splits them: comma-separated,
-/// trimmed, blank lines and `#` lines skipped).
-fn integer_columns(
-    path: &std::path::Path,
-    table: &Table,
-) -> Result<Vec<(String, Vec<i64>)>, sphmoments::Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| sphmoments::Error::io(path, e))?;
-    let mut lines = text
-        .lines()
-        .map(str::trim)
-        .filter(|t| !t.is_empty() && !t.starts_with('#'));
-    if lines.next().is_none() {
-        return Ok(Vec::new());
-    }
-    let mut values: Vec<Option<Vec<i64>>> = table
-        .columns
-        .iter()
-        .map(|c| matches!(c, Column::F64(v) if !v.is_empty()).then(Vec::new))
-        .collect();
-    for line in lines {
-        for (cell, v) in line.split(',').zip(values.iter_mut()) {
-            if let Some(col) = v {
-                match cell.trim().parse::<i64>() {
-                    Ok(x) => col.push(x),
-                    Err(_) => *v = None,
-                }
+    let columns = py.detach(|| csv_table::read_csv(&path)).map_err(to_py)?;
+    let dict = PyDict::new(py);
+    let np = py.import("numpy")?;
+    for (name, column) in columns {
+        match column {
+            csv_table::Column::Int(v) => dict.set_item(name, PyArray1::from_vec(py, v))?,
+            csv_table::Column::Float(v) => dict.set_item(name, PyArray1::from_vec(py, v))?,
+            csv_table::Column::Text(v) => {
+                dict.set_item(name, np.call_method1("array", (PyList::new(py, v)?, "U"))?)?
             }
         }
     }
-    Ok(table
-        .names
-        .iter()
-        .zip(values)
-        .filter_map(|(name, v)| v.map(|v| (name.clone(), v)))
-        .collect())
+    Ok(dict)
 }
 
 /// One 1-D column from an array-like: integer and bool dtypes as uint32, floats as float64,

@@ -7,6 +7,7 @@
 
 mod assemble;
 mod convert;
+mod csv_table;
 mod files;
 mod generate;
 mod moments;
