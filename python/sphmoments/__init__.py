@@ -99,7 +99,9 @@ def write(path: str | os.PathLike[str], columns: dict[str, object]) -> list[str]
         The file; its extension chooses the format.
     columns : mapping of str to array_like
         1-D arrays of equal length: integer and bool dtypes are written as unsigned 32-bit
-        counts, floats as float64 in shortest round-trip form, strings as text. The
+        counts, or, when a value is negative or above 2^32 - 1, as float64 (exact: CSV shows
+        ``-3``; values beyond 2^53 in magnitude are refused); floats as float64 in shortest
+        round-trip form, strings as text. The
         ``matrix`` entry of a ``moments``/``classify`` result is left out (the ``m{i}{j}``
         columns hold its entries). The points of a ``.vtu`` are the ``x, y[, z]`` columns,
         in the length unit of the data.
@@ -112,6 +114,7 @@ def write(path: str | os.PathLike[str], columns: dict[str, object]) -> list[str]
     Raises
     ------
     ValueError
-        Columns of different lengths, a negative integer, an unknown extension.
+        Columns of different lengths, an integer beyond 2^53 in magnitude that is no
+        unsigned 32-bit count, an unknown extension.
     """
     return _sphmoments.write(os.fspath(path), dict(columns))

@@ -33,8 +33,44 @@ pub fn read(py: Python<'_>, path: PathBuf) -> PyResult<Bound<'_, PyDict>> {
     Ok(dict)
 }
 
-/// One 1-D column from an array-like: integer and bool dtypes as uint32, floats as float64,
-/// strings as text.
+/// The largest integer below which every integer is a float64 exactly.
+const EXACT_F64: u64 = 1 << 53;
+
+/// An integer or bool column: counts (uint32) when every value fits one, else float64 (every
+/// value exact: |x| <= 2^53), as the writers hold floats, counts and text only.
+fn integer_column(name: &str, array: &Bound<'_, PyAny>, kind: &str) -> PyResult<Column> {
+    // uint64 values beyond i64::MAX would wrap in int64: the unsigned ones as uint64
+    let (values, negative): (Vec<u64>, Vec<bool>) = if kind == "u" {
+        let a = array.call_method1("astype", ("uint64",))?;
+        let a: PyArrayLike1<'_, u64, AllowTypeChange> = a.extract()?;
+        a.as_array().iter().map(|&x| (x, false)).unzip()
+    } else {
+        let a = array.call_method1("astype", ("int64",))?;
+        let a: PyArrayLike1<'_, i64, AllowTypeChange> = a.extract()?;
+        a.as_array()
+            .iter()
+            .map(|&x| (x.unsigned_abs(), x < 0))
+            .unzip()
+    };
+    if !negative.contains(&true) && values.iter().all(|&x| x <= u64::from(u32::MAX)) {
+        return Ok(Column::U32(values.iter().map(|&x| x as u32).collect()));
+    }
+    let mut out = Vec::with_capacity(values.len());
+    for (&x, &neg) in values.iter().zip(&negative) {
+        if x > EXACT_F64 {
+            let shown = if neg { format!("-{x}") } else { x.to_string() };
+            return Err(value_error(format!(
+                "column `{name}`: {shown} is neither an unsigned 32-bit count nor exact as a \
+                 float64 (|x| <= 2^53); convert the column to float first"
+            )));
+        }
+        out.push(if neg { -(x as f64) } else { x as f64 });
+    }
+    Ok(Column::F64(out))
+}
+
+/// One 1-D column from an array-like: integer and bool dtypes as uint32 (float64 when a value
+/// is negative or beyond 2^32 − 1), floats as float64, strings as text.
 fn column(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Column> {
     let np = value.py().import("numpy")?;
     let array = np.call_method1("asarray", (value,))?;
@@ -46,20 +82,7 @@ fn column(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Column> {
     }
     let kind: String = array.getattr("dtype")?.getattr("kind")?.extract()?;
     match kind.as_str() {
-        "b" | "i" | "u" => {
-            let array = array.call_method1("astype", ("int64",))?;
-            let a: PyArrayLike1<'_, i64, AllowTypeChange> = array.extract()?;
-            let v = a.as_array();
-            let mut out = Vec::with_capacity(v.len());
-            for &x in v.iter() {
-                out.push(u32::try_from(x).map_err(|_| {
-                    value_error(format!(
-                        "column `{name}`: {x} does not fit an unsigned 32-bit count"
-                    ))
-                })?);
-            }
-            Ok(Column::U32(out))
-        }
+        "b" | "i" | "u" => integer_column(name, &array, &kind),
         "f" => {
             let array = array.call_method1("astype", ("float64",))?;
             let a: PyArrayLike1<'_, f64, AllowTypeChange> = array.extract()?;

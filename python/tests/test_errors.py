@@ -97,6 +97,8 @@ def test_bad_files(tmp_path):
         sphmoments.write(tmp_path / "p.txt", {"x": [1.0]})
     with pytest.raises(ValueError, match="column `y` has 2 rows, `x` has 1"):
         sphmoments.write(tmp_path / "p.csv", {"x": [1.0], "y": [1.0, 2.0]})
-    with pytest.raises(ValueError, match="does not fit an unsigned 32-bit count"):
-        sphmoments.write(tmp_path / "p.csv", {"n": np.array([-1])})
+    with pytest.raises(ValueError, match=r"column `n`: -9007199254740993 is neither"):
+        sphmoments.write(tmp_path / "p.csv", {"n": np.array([-1, -(2**53 + 1)])})
+    with pytest.raises(ValueError, match=r"column `n`: 18446744073709551615 is neither"):
+        sphmoments.write(tmp_path / "p.csv", {"n": np.array([2**64 - 1], dtype=np.uint64)})
     assert not (tmp_path / "p.csv").exists()

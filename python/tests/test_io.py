@@ -57,3 +57,23 @@ def test_legacy_vtk_is_read(tmp_path):
     back = sphmoments.read(path)
     assert list(back) == ["x", "y", "z", "Mass"]
     assert list(back["y"]) == [0.0, 0.25] and list(back["Mass"]) == [1.0, 2.0]
+
+
+@pytest.mark.parametrize("ext", ["csv", "vtu", "npz"])
+def test_negative_and_large_integers_are_written(tmp_path, ext):
+    n = np.array([-3, 0, 7, -(2**53), 2**53], dtype=np.int64)
+    big = np.array([0, 1, 2**32, 5, 2**40], dtype=np.uint64)  # beyond uint32
+    small = np.array([0, 1, 2, 2**32 - 1, 4], dtype=np.int64)  # counts, as before
+    cols = {"x": np.arange(5.0), "y": np.zeros(5), "n": n, "big": big, "small": small}
+    path = tmp_path / f"i.{ext}"
+    assert sphmoments.write(path, cols) == []
+    back = sphmoments.read(path)
+    for name in ("n", "big", "small"):
+        assert np.array_equal(back[name], cols[name]), name  # every value exact
+    if ext == "csv":
+        rows = path.read_text().splitlines()
+        assert rows[1].split(",")[2:5] == ["-3", "0", "0"]
+        assert rows[4].split(",")[2] == str(-(2**53))
+        assert back["n"].dtype == np.int64  # integer literals again
+    if ext == "npz":
+        assert back["n"].dtype == np.float64 and back["small"].dtype == np.uint32
