@@ -108,5 +108,27 @@ def test_paraview_plugin_takes_names_from_the_package():
 
     src = Path(paraview.plugin_path()).read_text()
     assert "paraview_plugin_version = sphmoments.__version__" in src
-    for literal in ('"wendland-c2"', "0.2,", '"volumetricmeasure"'):
-        assert literal not in src, f"the plugin repeats {literal}"
+    modules = sorted(Path(paraview.plugin_dir()).glob("**/*.py"))
+    assert {m.name for m in modules} >= {"sphmoments_filters.py", "names.py", "properties.py",
+                                          "vtk_data.py"}
+    # ParaView loads every .py file of a PV_PLUGIN_PATH directory: only the plugin file there
+    assert sorted(m.name for m in Path(paraview.plugin_dir()).glob("*.py")) == [
+        "__init__.py", "sphmoments_filters.py"]
+    for module in modules:
+        text = module.read_text()
+        assert len(text.splitlines()) < 500, f"{module.name} is long"
+        for literal in ('"wendland-c2"', "0.2,", '"volumetricmeasure"'):
+            assert literal not in text, f"{module.name} repeats {literal}"
+
+
+def test_plugin_modules_import_without_paraview():
+    # names.py is plain Python; vtk_data.py needs VTK's Python modules only (not ParaView)
+    from sphmoments.paraview.plugin import names
+
+    assert names.KERNELS == tuple(sphmoments.KERNELS)
+    assert names.KERNELS[names.DEFAULT_KERNEL] == "wendland-c2"
+    pytest.importorskip("vtkmodules")
+    from sphmoments.paraview.plugin import vtk_data
+
+    out = vtk_data.columns({"id": [0], "x": [1.0], "n_h": [3]})  # without id and coordinates
+    assert list(out) == ["n_h"] and out["n_h"].tolist() == [3]

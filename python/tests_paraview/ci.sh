@@ -64,6 +64,15 @@ export SPHMOMENTS_BIN="$bin"
 snapshot="$work/run/snapshot_0002.vtu"
 
 QT_QPA_PLATFORM=offscreen pvpython python/tests_paraview/test_filters.py "$snapshot" "$work/cli"
+# the plugin's directory on PV_PLUGIN_PATH: ParaView loads each of its .py files as a plugin
+if ! PV_PLUGIN_PATH="$pkgdir/paraview" QT_QPA_PLATFORM=offscreen \
+    pvpython python/tests_paraview/plugin_path.py > "$work/plugin_path.log" 2>&1 ||
+    grep -q Traceback "$work/plugin_path.log"; then
+    cat "$work/plugin_path.log" >&2
+    echo "ci.sh: loading the plugin through PV_PLUGIN_PATH failed" >&2
+    exit 1
+fi
+grep "^PV_PLUGIN_PATH" "$work/plugin_path.log"
 # The screenshots: pvpython with offscreen render windows on an Xvfb server of its own, a
 # child of this script. `-noreset`: without it the server resets whenever its last client
 # disconnects, and a connection made during the reset is refused (EAGAIN or ECONNRESET); ParaView

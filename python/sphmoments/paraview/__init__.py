@@ -3,7 +3,8 @@
 ParaView loads the plugin file itself (see docs/paraview.md); importing this package does not
 import ParaView. ``plugin_path()`` is the file to load in ParaView (Tools > Manage Plugins >
 Load New, or ``LoadPlugin(plugin_path(), ns=globals())`` in pvpython), ``plugin_dir()`` the
-directory to put on ``PV_PLUGIN_PATH``.
+directory to put on ``PV_PLUGIN_PATH``. The plugin file imports its parts from the subpackage
+``sphmoments.paraview.plugin`` (a directory of its own, which ParaView does not load as plugins).
 """
 
 import os
