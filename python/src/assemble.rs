@@ -6,11 +6,11 @@ use crate::convert::{self, BoundaryArg, PerParticle};
 use crate::table::{self, Columns};
 use crate::{to_py, value_error};
 use pyo3::prelude::*;
-use sphmoments::io::VolumeSource;
-use sphmoments::kernel::KernelKind;
-use sphmoments::moments::MomentsInput;
-use sphmoments::moments::support::{Length, Names, Support};
-use sphmoments::neighbors::periodic::{self, PeriodicAxis};
+use sphmoments_core::io::VolumeSource;
+use sphmoments_core::kernel::KernelKind;
+use sphmoments_core::moments::MomentsInput;
+use sphmoments_core::moments::support::{Length, Names, Support};
+use sphmoments_core::neighbors::periodic::{self, PeriodicAxis};
 
 /// The arguments `moments` and `classify` share.
 pub struct SetArgs<'py, 'k> {

@@ -5,7 +5,7 @@ use crate::value_error;
 use numpy::{AllowTypeChange, PyArray1, PyArrayLike1, PyArrayLikeDyn};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
-use sphmoments::io::{Column, Table};
+use sphmoments_core::io::{Column, Table};
 
 /// Positions as a flat row-major vector and the dimension, from an (N, 2) or (N, 3) array-like
 /// (any float dtype, lists, non-contiguous arrays).

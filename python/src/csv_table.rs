@@ -3,7 +3,7 @@
 //! core's `io::read_csv_table` (blank lines and `#` lines skipped, fields split at commas and
 //! trimmed, the same header checks and messages), which gives float or text columns only.
 
-use sphmoments::Error;
+use sphmoments_core::Error;
 use std::path::Path;
 
 /// One column's values, as far as its cells have been read.

@@ -5,7 +5,7 @@ use crate::{csv_table, to_py, value_error};
 use numpy::{AllowTypeChange, PyArray1, PyArrayLike1};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use sphmoments::io::{self, Column, Table};
+use sphmoments_core::io::{self, Column, Table};
 use std::path::PathBuf;
 
 /// The columns of a `.csv`, `.vtu`, `.vtp` or legacy `.vtk` file (`.npz` is read by the

@@ -6,8 +6,8 @@ use crate::{to_py, value_error};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use sphmoments::generators::{ArrangementName, FreeSurface, Options};
-use sphmoments::kernel::KernelKind;
+use sphmoments_core::generators::{ArrangementName, FreeSurface, Options};
+use sphmoments_core::kernel::KernelKind;
 
 /// The kernel table of `sphmoments kernels --dim dim`, at full precision.
 ///

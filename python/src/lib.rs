@@ -15,20 +15,22 @@ mod table;
 
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use sphmoments::criterion::SurfaceMethod;
-use sphmoments::generators::ArrangementName;
-use sphmoments::io::points;
-use sphmoments::kernel::KernelKind;
+use sphmoments_core::criterion::SurfaceMethod;
+use sphmoments_core::generators::ArrangementName;
+use sphmoments_core::io::points;
+use sphmoments_core::kernel::KernelKind;
 
 /// A library error as the Python exception a user expects: `ValueError` for bad input,
 /// `FileNotFoundError`/`OSError` for files, `RuntimeError` for internal failures.
-pub(crate) fn to_py(e: sphmoments::Error) -> PyErr {
+pub(crate) fn to_py(e: sphmoments_core::Error) -> PyErr {
     let message = e.to_string();
     match &e {
-        sphmoments::Error::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound => {
+        sphmoments_core::Error::Io { source, .. }
+            if source.kind() == std::io::ErrorKind::NotFound =>
+        {
             PyFileNotFoundError::new_err(message)
         }
-        sphmoments::Error::Io { .. } => PyOSError::new_err(message),
+        sphmoments_core::Error::Io { .. } => PyOSError::new_err(message),
         e if e.is_user_error() => PyValueError::new_err(message),
         _ => PyRuntimeError::new_err(message),
     }

@@ -8,10 +8,10 @@ use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::PyUserWarning;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sphmoments::criterion::{ColumnValues, Params, SurfaceMethod};
-use sphmoments::io::Column;
-use sphmoments::moments::{Diagnostics, MomentsInput};
-use sphmoments::neighbors::resolution::{self, Check};
+use sphmoments_core::criterion::{ColumnValues, Params, SurfaceMethod};
+use sphmoments_core::io::Column;
+use sphmoments_core::moments::{Diagnostics, MomentsInput};
+use sphmoments_core::neighbors::resolution::{self, Check};
 
 /// Check the resolution and compute the diagnostics, the GIL released; the message of a check
 /// that did not stop the run comes back as a warning.

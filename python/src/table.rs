@@ -7,9 +7,9 @@ use crate::{to_py, value_error};
 use numpy::{AllowTypeChange, PyArrayLike1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sphmoments::io::points::{Array, PointSet};
-use sphmoments::io::{Column, VolumeSource};
-use sphmoments::moments::boundary_where::BoundaryWhere;
+use sphmoments_core::io::points::{Array, PointSet};
+use sphmoments_core::io::{Column, VolumeSource};
+use sphmoments_core::moments::boundary_where::BoundaryWhere;
 use std::path::Path;
 
 /// The name the library's messages give a table (in place of a file name).
