@@ -408,7 +408,7 @@ fn a_uniform_flow_crosses_a_zone_without_a_pressure_jump() {
     )
     .unwrap();
     let zones = Zones { zones: vec![zone] };
-    let mut lv = Levels::from_levels(vec![coarse, fine], zones, 10, fallback).unwrap();
+    let mut lv = Levels::from_levels(vec![coarse, fine], zones, 10, fallback, None).unwrap();
     let mass0 = lv.levels[0].solver.particles.fluid_mass();
     let (mut p_max, mut dv_max, mut steps) = (0.0f64, 0.0f64, 0);
     // the block (x in [0, 0.4] m) moves 0.75 m: it enters the box (x in [0.5, 0.65] m), crosses it

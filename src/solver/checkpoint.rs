@@ -26,7 +26,7 @@ const MAGIC: &[u8; 8] = b"SPHMCKP2";
 
 /// The magic of a checkpoint of a run with resolution levels (`super::levels_checkpoint`),
 /// named here so that this loader refuses such a file by what it is.
-pub(super) const LEVELS_MAGIC: &[u8; 8] = b"SPHMLVL1";
+pub(super) const LEVELS_MAGIC: &[u8; 8] = b"SPHMLVL2";
 
 /// The message for a levels checkpoint given to the uniform loader.
 const LEVELS_FILE: &str = "a checkpoint of a run with resolution levels (`method = \"levels\"`), which the uniform solver cannot continue; resume it with its own case";
@@ -128,7 +128,7 @@ impl<const D: usize> Checkpoint<D> {
                 "written by an earlier version without variable resolution; rerun the case",
             ));
         }
-        if magic == LEVELS_MAGIC {
+        if magic.starts_with(b"SPHMLVL") {
             return Err(bad(LEVELS_FILE));
         }
         if magic != MAGIC {
@@ -318,7 +318,7 @@ pub fn dimension(path: &Path) -> Result<usize, Error> {
     } else {
         None
     };
-    let message = if magic == Some(LEVELS_MAGIC.as_slice()) {
+    let message = if magic.is_some_and(|m| m.starts_with(b"SPHMLVL")) {
         format!("not a valid checkpoint ({LEVELS_FILE})")
     } else {
         "not a valid checkpoint".into()

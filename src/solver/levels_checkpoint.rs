@@ -6,7 +6,9 @@
 //! (first, so that [`header`] reads them alone), then per level its time, steps, particle
 //! arrays in their stored order (with h_a and the refinement bookkeeping), the accelerations
 //! of the last evaluation, the next fresh id and the counters; the active mass books, the
-//! coupling counts; the next output and probe indices, the probe rows, the snapshot list, the
+//! coupling counts; the zones' placement (a flag, then the next placement's time, each
+//! level's blocks with their unflagged counts and the zone history, all as f64 lists); the
+//! next output and probe indices, the probe rows, the snapshot list, the
 //! excluded particles and the run totals (active mass, momentum and particle count at t = 0,
 //! the largest active count).
 //!
@@ -22,8 +24,10 @@ use super::checkpoint::{
 use super::levels::LevelStats;
 use super::levels::books::MassBooks;
 use super::levels::coupling::CouplingCounts;
+use super::levels::placement::{Block, ZoneRecord};
 use super::particles::Particles;
 use crate::error::Error;
+use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::Path;
 
@@ -44,6 +48,17 @@ pub(super) struct LevelState<const D: usize> {
     pub stats: LevelStats,
 }
 
+/// The saved state of the zones' placement (the core's `Placer`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(super) struct SavedPlacement<const D: usize> {
+    /// Time of the next placement (s).
+    pub next_update: f64,
+    /// Per level above the base: the blocks and their unflagged placements.
+    pub blocks: Vec<BTreeMap<Block<D>, u32>>,
+    /// Every placement since t = 0.
+    pub history: Vec<ZoneRecord>,
+}
+
 /// Everything needed to continue a levels run.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub(super) struct LevelsCheckpoint<const D: usize> {
@@ -55,6 +70,8 @@ pub(super) struct LevelsCheckpoint<const D: usize> {
     pub books: MassBooks,
     /// What the coupling passes did since t = 0.
     pub coupling: CouplingCounts,
+    /// The zones' placement (`None`: fixed boxes).
+    pub placement: Option<SavedPlacement<D>>,
     /// Index of the next snapshot.
     pub next_output: u64,
     /// Index of the next probe sample.
@@ -96,6 +113,8 @@ impl<const D: usize> LevelsCheckpoint<D> {
         if magic != LEVELS_MAGIC {
             let what = if magic.starts_with(b"SPHMCKP") {
                 "a checkpoint of a uniform run, without resolution levels; resume it with its own case"
+            } else if magic.starts_with(b"SPHMLVL") {
+                "written by an earlier version, without placed zones; rerun the case"
             } else {
                 "magic"
             };
@@ -154,6 +173,7 @@ fn walk<C: Codec, const D: usize>(c: &mut C, ck: &mut LevelsCheckpoint<D>) -> Re
     for x in [&mut k.corrected, &mut k.shepard, &mut k.no_support] {
         c.u64(x, "coupling")?;
     }
+    placement(c, &mut ck.placement)?;
     c.u64(&mut ck.next_output, "outputs")?;
     c.u64(&mut ck.next_probe, "probes")?;
     seq(c, &mut ck.probe_rows, "probe rows", |c, row| {
@@ -227,6 +247,76 @@ fn books<C: Codec>(c: &mut C, b: &mut MassBooks) -> Result<(), Fault> {
             removed_passive: rp,
             excluded_passive: ep,
         };
+    }
+    Ok(())
+}
+
+/// The zones' placement: a flag (0: fixed boxes), the next placement's time, per level its
+/// blocks (D coordinates and the count each) and the history (six values a record).
+fn placement<C: Codec, const D: usize>(
+    c: &mut C,
+    saved: &mut Option<SavedPlacement<D>>,
+) -> Result<(), Fault> {
+    let mut flag = u64::from(saved.is_some());
+    c.u64(&mut flag, "placement")?;
+    c.check(flag <= 1, "placement")?;
+    if flag == 0 {
+        *saved = None;
+        return Ok(());
+    }
+    let s = saved.get_or_insert_with(SavedPlacement::default);
+    scalar(c, &mut s.next_update, "placement")?;
+    let mut lists: Vec<Vec<f64>> = s
+        .blocks
+        .iter()
+        .map(|m| {
+            m.iter()
+                .flat_map(|(b, n)| b.iter().map(|&x| x as f64).chain([f64::from(*n)]))
+                .collect()
+        })
+        .collect();
+    seq(c, &mut lists, "placement blocks", |c, v| {
+        c.f64s(v, "placement blocks")
+    })?;
+    if c.reading() {
+        s.blocks = Vec::with_capacity(lists.len());
+        for v in &lists {
+            c.check(v.len().is_multiple_of(D + 1), "placement blocks")?;
+            s.blocks.push(
+                v.chunks_exact(D + 1)
+                    .map(|e| (std::array::from_fn(|k| e[k] as i64), e[D] as u32))
+                    .collect(),
+            );
+        }
+    }
+    let mut history: Vec<f64> = s
+        .history
+        .iter()
+        .flat_map(|r| {
+            [
+                r.time,
+                f64::from(r.level),
+                r.flagged as f64,
+                r.blocks as f64,
+                r.boxes as f64,
+                r.measure,
+            ]
+        })
+        .collect();
+    c.f64s(&mut history, "placement history")?;
+    c.check(history.len().is_multiple_of(6), "placement history")?;
+    if c.reading() {
+        s.history = history
+            .chunks_exact(6)
+            .map(|e| ZoneRecord {
+                time: e[0],
+                level: e[1] as u8,
+                flagged: e[2] as u64,
+                blocks: e[3] as u64,
+                boxes: e[4] as u64,
+                measure: e[5],
+            })
+            .collect();
     }
     Ok(())
 }

@@ -19,7 +19,7 @@
 //! * A failed step ends the run without `snapshot_last_good.vtu`.
 
 use super::checkpoint::{self, Excluded};
-use super::levels_checkpoint::{LevelState, LevelsCheckpoint};
+use super::levels_checkpoint::{LevelState, LevelsCheckpoint, SavedPlacement};
 use super::summary::{FluidCount, LevelSummary, LevelsSummary, PhaseTimes, RunStatus, RunSummary};
 use super::{RunOptions, Solver, output, probes};
 use crate::case::Case;
@@ -70,6 +70,9 @@ pub(super) fn run_dim<const D: usize>(
     };
     if options.figures {
         super::levels_figure::write(&lv, &case.file.name, out)?;
+        if let Some(p) = &lv.placer {
+            super::levels_zones::write_figure(&p.history, &case.file.name, D, out)?;
+        }
     }
     let summary = summarize(case, &lv, &run, &before, loop_time, &ending, validation);
     super::summary::write(&summary, out)?;
@@ -107,7 +110,7 @@ struct Before {
 fn resumed<const D: usize>(case: &Case, out: &Path) -> Result<(Levels<D>, Run), Error> {
     let path = checkpoint::path_in(out);
     let ck = LevelsCheckpoint::<D>::load(&path)?;
-    let zones = build::zones::<D>(case);
+    let mut zones = build::zones::<D>(case);
     if ck.levels.len() != zones.n_levels() {
         return Err(Error::InvalidInput(format!(
             "{}: the checkpoint holds {} levels, the case has {}; resume with the case it was written for",
@@ -130,6 +133,33 @@ fn resumed<const D: usize>(case: &Case, out: &Path) -> Result<(Levels<D>, Run), 
             })
         })
         .collect::<Result<Vec<_>, Error>>()?;
+    let mut placer = build::placer::<D>(case, zones.n_levels())?;
+    if let Some(p) = placer.as_mut() {
+        let saved = ck.placement.ok_or_else(|| {
+            Error::InvalidInput(format!(
+                "{}: the checkpoint has fixed zones, the case places them; resume with the case it was written for",
+                path.display()
+            ))
+        })?;
+        if saved.blocks.len() != p.blocks.len() {
+            return Err(Error::InvalidInput(format!(
+                "{}: the checkpoint places {} levels, the case {}",
+                path.display(),
+                saved.blocks.len(),
+                p.blocks.len()
+            )));
+        }
+        p.next_update = saved.next_update;
+        p.blocks = saved.blocks;
+        p.history = saved.history;
+        for l in 1..zones.n_levels() {
+            let (h, dx) = (
+                levels[l].solver.params.support_radius,
+                levels[l - 1].spacing,
+            );
+            zones.zones[l - 1] = p.zone(l, h, dx).0;
+        }
+    }
     let lv = Levels::restore(
         levels,
         zones,
@@ -137,6 +167,7 @@ fn resumed<const D: usize>(case: &Case, out: &Path) -> Result<(Levels<D>, Run), 
         Fallback::default(),
         ck.books,
         ck.coupling,
+        placer,
     )?;
     let run = Run {
         next_output: ck.next_output,
@@ -176,6 +207,11 @@ fn save_checkpoint<const D: usize>(
             .collect(),
         books: lv.books.clone(),
         coupling: lv.coupling,
+        placement: lv.placer.as_ref().map(|p| SavedPlacement {
+            next_update: p.next_update,
+            blocks: p.blocks.clone(),
+            history: p.history.clone(),
+        }),
         next_output: run.next_output,
         next_probe: run.next_probe,
         probe_rows: run.probe_rows.clone(),
@@ -373,6 +409,9 @@ fn write_output<const D: usize>(
     run.snapshots.push((lv.time(), name));
     run.next_output += 1;
     probes::write_with_series(case, &run.probe_rows, &run.snapshots, out)?;
+    if let Some(p) = &lv.placer {
+        super::levels_zones::write_csv(&p.history, out)?;
+    }
     save_checkpoint(case, lv, run, out)?;
     run.phases.criterion += (t1 - t0).as_secs_f64();
     run.phases.output += t1.elapsed().as_secs_f64();
@@ -437,6 +476,11 @@ fn summarize<const D: usize>(
         corrected: lv.coupling.corrected,
         shepard: lv.coupling.shepard,
         no_support: lv.coupling.no_support,
+        placements: lv.placer.as_ref().map_or(0, |p| {
+            p.history.iter().filter(|r| r.level == 1).count() as u64
+        }),
+        placement_time: lv.placement_time,
+        machinery_time: lv.machinery_time,
     };
     let excluded_mass = run.excluded.iter().fold(0.0, |s, e| s + e.mass);
     RunSummary {

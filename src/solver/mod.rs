@@ -27,6 +27,7 @@ pub mod figures;
 mod levels_checkpoint;
 mod levels_figure;
 mod levels_run;
+mod levels_zones;
 pub mod probes;
 mod progress;
 pub mod summary;

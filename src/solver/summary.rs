@@ -192,6 +192,14 @@ pub struct LevelsSummary {
     pub shepard: u64,
     /// … without support.
     pub no_support: u64,
+    /// Placements of the zones since t = 0 (0 for fixed boxes).
+    pub placements: u64,
+    /// Wall time of the zones' placement in this invocation (s): flags, blocks, boxes and the
+    /// new zones' wall dummies (the families it spawned and removed not included).
+    pub placement_time: f64,
+    /// Wall time of all the levels' machinery in this invocation (s): active counts, coupling,
+    /// families, books and placement.
+    pub machinery_time: f64,
 }
 
 /// One level of a run.

@@ -4,7 +4,7 @@
 //! ```toml
 //! [adaptivity]
 //! version = 1                 # format of this section
-//! method = "split-merge"      # or "levels" (resolution levels in fixed boxes: case::levels)
+//! method = "split-merge"      # or "levels" (resolution levels: case::levels)
 //! trigger = "region"          # "region", "criterion", "region-or-criterion", "region-and-criterion",
 //!                             # "criterion-or-surface", or the controls "surface-band" and
 //!                             # "random", and the physical peer "vorticity" (with
@@ -214,6 +214,29 @@ pub struct AdaptivitySpec {
     /// Largest displacement per iteration, in particle spacings Δx_a = (m_a/ρ_a)^{1/D}.
     #[serde(default = "default_max_shift")]
     pub max_shift: f64,
+    /// Levels placed by a trigger (`method = "levels"`, `case::levels`): the finest level the
+    /// trigger may create (1 or 2; default 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_level: Option<u8>,
+    /// Levels placed by a trigger: the time between two placements (s; default 0.05 √(H/g)
+    /// with H the reference length).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub update_interval: Option<f64>,
+    /// Levels placed by a trigger: the placements a block must stay unflagged before it leaves
+    /// the zone (default 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub release_after: Option<u32>,
+    /// Levels placed by a trigger: the side of the block grid's cells (m; default the base
+    /// support radius h₀).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub block: Option<f64>,
+    /// Levels placed by a trigger: the smallest side of a zone box (m; default 2 blocks).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_box: Option<f64>,
+    /// Levels with `trigger = "vorticity"`: a particle is flagged where |ω| h_ℓ / √(gH)
+    /// exceeds this (dimensionless; default 0.5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vorticity_threshold: Option<f64>,
 }
 
 fn default_trigger() -> Trigger {
@@ -269,7 +292,7 @@ impl AdaptivitySpec {
             return Err("`adaptivity.every` must be at least 1 step".into());
         }
         if self.method == Method::Levels {
-            return self.validate_levels(d);
+            return self.validate_levels();
         }
         if !self.zone.is_empty() {
             return Err(
@@ -290,18 +313,26 @@ impl AdaptivitySpec {
         self.validate_support_and_shifting()
     }
 
-    /// The levels' section: fixed boxes (trigger `region`), no split-merge region, valid zones.
-    fn validate_levels(&self, d: usize) -> Result<(), String> {
-        if self.trigger != Trigger::Region {
+    /// The levels' section: a trigger the levels know, no split-merge keys (the zones and the
+    /// placement: `case::placement::validate`).
+    fn validate_levels(&self) -> Result<(), String> {
+        if !matches!(
+            self.trigger,
+            Trigger::Region | Trigger::Criterion | Trigger::CriterionOrSurface | Trigger::Vorticity
+        ) {
             return Err(format!(
-                "`adaptivity.trigger` = \"{}\" is not available with `method = \"levels\"` (its zones are the fixed `[[adaptivity.zone]]` boxes: leave `trigger` out or set \"region\")",
+                "`adaptivity.trigger` = \"{}\" is not available with `method = \"levels\"` (\"region\": the fixed `[[adaptivity.zone]]` boxes; \"criterion\", \"criterion-or-surface\" or \"vorticity\": zones placed as the flow goes)",
                 trigger_name(self.trigger)
             ));
+        }
+        if self.refined_fraction.is_some() {
+            return Err("`adaptivity.refined_fraction` belongs to split-merge; levels placed by `vorticity` use `vorticity_threshold`".into());
         }
         if self.region_min.is_some() || self.region_max.is_some() {
             return Err("`adaptivity.region_min`/`region_max` belong to split-merge; with `method = \"levels\"` give `[[adaptivity.zone]]` boxes".into());
         }
-        super::levels::validate_zones(&self.zone, d)
+        // the zones and the placement keys: `case::placement::validate`
+        Ok(())
     }
 
     /// The region (both corners or neither, as the trigger needs) and the controls' fraction.

@@ -13,6 +13,22 @@
 //! min = [2.2, 0.0, 0.0]       # m: lower corner
 //! max = [3.3, 1.0, 0.4]       # m: upper corner; may cross walls and the free surface
 //! ```
+//!
+//! Or the zones are placed as the flow goes (`trigger`, [`super::placement::Placement`]), with
+//! or without fixed boxes beside them:
+//!
+//! ```toml
+//! [adaptivity]
+//! version = 1
+//! method = "levels"
+//! trigger = "criterion"       # or "criterion-or-surface", "vorticity" ("region": boxes only)
+//! max_level = 2               # the finest level the trigger creates (1 or 2)
+//! update_interval = 0.0124    # s between placements (default 0.05 sqrt(H/g))
+//! release_after = 2           # placements a block stays unflagged before it leaves the zone
+//! block = 0.072               # m: the block grid's cell (default the base support radius)
+//! min_box = 0.144             # m: the smallest side of a zone box (default 2 blocks)
+//! vorticity_threshold = 0.5   # "vorticity": |ω| h / sqrt(g H) above this is flagged
+//! ```
 
 use serde::{Deserialize, Serialize};
 

@@ -46,6 +46,7 @@ mod adaptivity;
 mod gauge;
 pub mod levels;
 mod obstacle;
+pub mod placement;
 
 pub use adaptivity::{AdaptivitySpec, PressureGradient, StencilPattern, SupportRule, Trigger};
 pub use gauge::GaugeSpec;
@@ -354,6 +355,7 @@ impl Case {
         positive("scaling.time_factor", f.scaling.time_factor)?;
         if let Some(a) = &f.adaptivity {
             a.validate(f.dimension)?;
+            placement::validate(a, f.dimension)?;
         }
         validate_probes(&f.probe, f.dimension)?;
         obstacle::validate(&f.obstacle, &f.geometry, f.dimension, self.spacing())?;

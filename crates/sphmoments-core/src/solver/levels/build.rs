@@ -4,25 +4,41 @@
 //! spawn region.
 
 use super::family::{self, Daughter};
-use super::zone::{Zone, Zones};
+use super::placement::Placer;
+use super::walls::WallSite;
+use super::zone::{self as zone_mod, Zone, Zones};
 use super::{Level, Levels};
 use crate::case::Case;
 use crate::case::levels::MAX_LEVEL;
+use crate::case::placement::Placement;
 use crate::error::Error;
 use crate::moments::interpolate::Fallback;
 use crate::solver::particles::Particles;
 use crate::solver::{Params, Solver, setup};
 
-/// The zones of a case's levels (levels 1 … the finest named), for support radius κ dx_ℓ.
+/// The case's placement of its zones, `None` for fixed boxes.
+pub fn placement(case: &Case) -> Option<Placement> {
+    let spec = case.file.adaptivity.as_ref()?;
+    let h0 = case.file.discretization.support_over_spacing * case.spacing();
+    let d = &case.file.discretization;
+    Placement::of(spec, d.reference_length, case.file.fluid.gravity, h0)
+}
+
+/// The finest level of a case: its finest box's, or the placement's `max_level`.
+fn finest(case: &Case) -> u8 {
+    let spec = case.file.adaptivity.as_ref();
+    let specs = spec.map_or(&[][..], |a| &a.zone[..]);
+    let boxes = specs.iter().map(|z| z.level).max().unwrap_or(0);
+    let placed = placement(case).map_or(0, |p| p.max_level);
+    boxes.max(placed).min(MAX_LEVEL)
+}
+
+/// The zones of a case's levels (levels 1 … the finest) at the set-up, for support radius
+/// κ dx_ℓ: the fixed boxes (none yet of a placing trigger's).
 pub fn zones<const D: usize>(case: &Case) -> Zones<D> {
     let spec = case.file.adaptivity.as_ref();
     let specs = spec.map_or(&[][..], |a| &a.zone[..]);
-    let finest = specs
-        .iter()
-        .map(|z| z.level)
-        .max()
-        .unwrap_or(0)
-        .min(MAX_LEVEL);
+    let finest = finest(case);
     let dx0 = case.spacing();
     let kappa = case.file.discretization.support_over_spacing;
     Zones {
@@ -52,7 +68,46 @@ pub fn levels<const D: usize>(case: &Case) -> Result<Levels<D>, Error> {
         let fine = fine_level(case, &levels[l - 1], &zones.zones[l - 1], l as u8, fallback)?;
         levels.push(fine);
     }
-    Levels::from_levels(levels, zones, every, fallback)
+    let placer = placer::<D>(case, zones.n_levels())?;
+    Levels::from_levels(levels, zones, every, fallback, placer)
+}
+
+/// The placer of a case's zones before its first placement (`None` for fixed boxes), with
+/// the wall sites of its `n_levels` − 1 fine levels.
+pub fn placer<const D: usize>(case: &Case, n_levels: usize) -> Result<Option<Placer<D>>, Error> {
+    let Some(spec) = placement(case) else {
+        return Ok(None);
+    };
+    let specs = case
+        .file
+        .adaptivity
+        .as_ref()
+        .map_or(&[][..], |a| &a.zone[..]);
+    let fixed = (1..n_levels)
+        .map(|l| zone_mod::boxes_of_level(specs, l as u8))
+        .collect();
+    let g = case.file.fluid.gravity.abs();
+    let velocity_scale = (g * case.file.discretization.reference_length).sqrt();
+    let pools = (1..n_levels)
+        .map(|l| wall_pool(case, l))
+        .collect::<Result<_, _>>()?;
+    Ok(Some(Placer::new(spec, velocity_scale, fixed, pools)))
+}
+
+/// Every wall site of level `l` ≥ 1 (the tank and obstacles at the level's spacing), the
+/// pool of a level whose zone moves ([`super::walls`]).
+fn wall_pool<const D: usize>(case: &Case, l: usize) -> Result<Vec<WallSite<D>>, Error> {
+    let geometry = level_geometry::<D>(case, l);
+    let params = level_params::<D>(case, l);
+    let all = setup::build(&geometry, &params.eos, case.file.fluid.gravity)?;
+    Ok((0..all.len())
+        .filter(|&a| all.is_wall[a])
+        .map(|a| WallSite {
+            position: all.position[a],
+            density: all.density[a],
+            mass: all.mass[a],
+        })
+        .collect())
 }
 
 /// Steps between the spawns and removals of families (`[adaptivity] every`, default 10).

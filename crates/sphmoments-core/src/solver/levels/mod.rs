@@ -27,7 +27,9 @@ pub mod books;
 pub mod build;
 pub mod coupling;
 pub mod family;
+pub mod placement;
 pub mod roles;
+pub mod walls;
 pub mod zone;
 
 use super::{LostParticle, Solver};
@@ -35,6 +37,7 @@ use crate::error::Error;
 use crate::moments::interpolate::Fallback;
 use books::{MassBooks, Status};
 use coupling::{CouplingCounts, Reach};
+use placement::Placer;
 use roles::Roles;
 use std::collections::BTreeMap;
 use std::time::Instant;
@@ -86,6 +89,11 @@ pub struct Levels<const D: usize> {
     /// Wall time (s) of everything [`Levels::step`] does besides the levels' own steps: the
     /// active counts, exclusions, coupling, families and books (not kept across a resume).
     pub machinery_time: f64,
+    /// The part of `machinery_time` (s) the zones' placement took: the flags, the blocks and
+    /// boxes, the wall dummies of the new zones.
+    pub placement_time: f64,
+    /// The placement of the zones as the flow goes (`None`: fixed boxes).
+    pub placer: Option<Placer<D>>,
     status: Status,
     roles: Roles,
 }
@@ -105,12 +113,14 @@ fn status_from_roles<const D: usize>(levels: &[Level<D>], roles: &Roles) -> Stat
 }
 
 impl<const D: usize> Levels<D> {
-    /// Levels at t = 0 (from [`build::levels`]): the first coupling pass, the books opened.
+    /// Levels at t = 0 (from [`build::levels`]): the first coupling pass, the first placement
+    /// of the zones (with a `placer`), the books opened.
     pub fn from_levels(
         levels: Vec<Level<D>>,
         zones: Zones<D>,
         every: u64,
         fallback: Fallback,
+        placer: Option<Placer<D>>,
     ) -> Result<Self, Error> {
         let mut s = Self {
             levels,
@@ -120,6 +130,8 @@ impl<const D: usize> Levels<D> {
             books: MassBooks::default(),
             coupling: CouplingCounts::default(),
             machinery_time: 0.0,
+            placement_time: 0.0,
+            placer,
             status: Status::default(),
             roles: Roles::default(),
         };
@@ -133,7 +145,27 @@ impl<const D: usize> Levels<D> {
         s.roles = Roles::of(&s.levels, &s.zones);
         s.couple(Reach::All)?;
         s.roles = Roles::of(&s.levels, &s.zones);
+        if s.placer.is_some() {
+            // the first placement: level by level, each from the one below as it now stands
+            for l in 1..s.levels.len() {
+                s.place_level(l)?;
+                s.nest_and_wall()?;
+                s.adapt()?;
+                s.roles = Roles::of(&s.levels, &s.zones);
+                s.couple(Reach::All)?;
+                s.roles = Roles::of(&s.levels, &s.zones);
+            }
+            let t = s.time();
+            if let Some(p) = s.placer.as_mut() {
+                p.placed(t);
+            }
+            // the set-up's daughters are created mass, not transfers: the levels as placed
+            for lv in s.levels.iter_mut().skip(1) {
+                lv.stats.created = lv.solver.particles.n_fluid() as u64;
+            }
+        }
         s.status = status_from_roles(&s.levels, &s.roles);
+        s.books = MassBooks::default();
         s.books.initial = books::active_mass(&s.levels, &s.roles);
         Ok(s)
     }
@@ -151,6 +183,7 @@ impl<const D: usize> Levels<D> {
         fallback: Fallback,
         books: MassBooks,
         coupling: CouplingCounts,
+        placer: Option<Placer<D>>,
     ) -> Result<Self, Error> {
         if levels.len() != zones.n_levels() {
             return Err(Error::InvalidInput(format!(
@@ -169,6 +202,8 @@ impl<const D: usize> Levels<D> {
             books,
             coupling,
             machinery_time: 0.0,
+            placement_time: 0.0,
+            placer,
             status,
             roles,
         })
@@ -249,7 +284,8 @@ impl<const D: usize> Levels<D> {
         let t0 = Instant::now();
         let lost = self.exclude_lost()?;
         self.roles = Roles::of(&self.levels, &self.zones);
-        let adapting = self.steps().is_multiple_of(self.every);
+        let placing = self.placer.as_ref().is_some_and(|p| p.due(self.time()));
+        let adapting = placing || self.steps().is_multiple_of(self.every);
         // every passive particle before an adaptation (the daughters are spawned from the
         // fields), else those an active particle can see
         let removed = self.couple(if adapting {
@@ -257,7 +293,9 @@ impl<const D: usize> Levels<D> {
         } else {
             Reach::SeenByActive
         })?;
-        if adapting {
+        if placing {
+            self.place()?;
+        } else if adapting {
             self.adapt()?;
         }
         // the roles follow the particle set: anew only where it changed since the pass above
@@ -267,6 +305,73 @@ impl<const D: usize> Levels<D> {
         books::book_transfers(&self.levels, &self.roles, &mut self.status, &mut self.books);
         self.machinery_time += spent + t0.elapsed().as_secs_f64();
         Ok(lost)
+    }
+
+    /// One placement of every level's zone ([`placement`]), each level's families spawned and
+    /// removed after its zone moved, so that the next level is placed from it as it stands.
+    fn place(&mut self) -> Result<(), Error> {
+        let t0 = Instant::now();
+        for l in 1..self.levels.len() {
+            self.place_level(l)?;
+        }
+        self.nest_and_wall()?;
+        let t = self.time();
+        if let Some(p) = self.placer.as_mut() {
+            p.placed(t);
+        }
+        self.placement_time += t0.elapsed().as_secs_f64();
+        self.adapt()
+    }
+
+    /// Place level `l`'s zone from level l − 1's flags and give level `l` the wall dummies
+    /// that the new zone reaches.
+    fn place_level(&mut self, l: usize) -> Result<(), Error> {
+        let Some(placer) = self.placer.as_mut() else {
+            return Ok(());
+        };
+        let t = self.levels[0].solver.time;
+        let (h, parent_dx) = (
+            self.levels[l].solver.params.support_radius,
+            self.levels[l - 1].spacing,
+        );
+        let roles = placement::roles_of(&self.roles, l - 1).to_vec();
+        let positions = placement::restricted(&self.levels, &self.roles, l - 1);
+        let zone = placer.place(
+            l,
+            &mut self.levels[l - 1].solver,
+            &roles,
+            &positions,
+            t,
+            (h, parent_dx),
+        )?;
+        self.zones.zones[l - 1] = zone;
+        Ok(())
+    }
+
+    /// Nest every zone about the next finer one ([`Placer::nest`]), finest first, and give
+    /// each level the wall dummies its zone now reaches.
+    fn nest_and_wall(&mut self) -> Result<(), Error> {
+        let Some(placer) = self.placer.as_mut() else {
+            return Ok(());
+        };
+        let n = self.levels.len();
+        for l in (1..n.saturating_sub(1)).rev() {
+            let inner = &self.zones.zones[l];
+            let margin = inner.removal_width + self.levels[l].spacing;
+            if placer.nest(l, inner, margin) {
+                let (h, parent_dx) = (
+                    self.levels[l].solver.params.support_radius,
+                    self.levels[l - 1].spacing,
+                );
+                self.zones.zones[l - 1] = placer.zone(l, h, parent_dx).0;
+            }
+        }
+        for l in 1..n {
+            if let Some(pool) = placer.pools.get(l - 1) {
+                walls::sync(&mut self.levels[l], l as u8, pool, &self.zones.zones[l - 1])?;
+            }
+        }
+        Ok(())
     }
 
     /// Exclude each level's lost particles, booking the active ones.

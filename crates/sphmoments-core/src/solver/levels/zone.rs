@@ -39,6 +39,18 @@ impl<const D: usize> Aabb<D> {
     }
 }
 
+/// The case's fixed boxes of `level`.
+pub fn boxes_of_level<const D: usize>(specs: &[ZoneSpec], level: u8) -> Vec<Aabb<D>> {
+    specs
+        .iter()
+        .filter(|z| z.level == level)
+        .map(|z| Aabb {
+            min: std::array::from_fn(|k| z.min[k]),
+            max: std::array::from_fn(|k| z.max[k]),
+        })
+        .collect()
+}
+
 /// The zone of one level: a union of boxes, with the widths of its spawn and removal regions.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Zone<const D: usize> {
@@ -54,14 +66,12 @@ impl<const D: usize> Zone<D> {
     /// The zone of `level` from the case's boxes, for support radius `h` (m) of the level and
     /// spacing `parent_dx` (m) of the level below.
     pub fn from_specs(specs: &[ZoneSpec], level: u8, h: f64, parent_dx: f64) -> Self {
-        let boxes = specs
-            .iter()
-            .filter(|z| z.level == level)
-            .map(|z| Aabb {
-                min: std::array::from_fn(|k| z.min[k]),
-                max: std::array::from_fn(|k| z.max[k]),
-            })
-            .collect();
+        Self::from_boxes(boxes_of_level(specs, level), h, parent_dx)
+    }
+
+    /// The zone of the boxes `boxes` (m), for support radius `h` (m) of the level and spacing
+    /// `parent_dx` (m) of the level below.
+    pub fn from_boxes(boxes: Vec<Aabb<D>>, h: f64, parent_dx: f64) -> Self {
         let spawn_width = h + parent_dx;
         Self {
             boxes,
