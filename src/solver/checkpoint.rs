@@ -12,7 +12,7 @@
 //! The layout is described once, by `walk` over the fields, with the primitive records of a
 //! `Codec` (u64, a counted list of f64 or bytes, raw bytes); saving walks it with a writer and
 //! loading with a reader, so the two directions cannot drift apart. The checkpoints of a run with
-//! resolution levels (`super::levels_checkpoint`, magic `SPHMLVL1`) are made of the same records;
+//! resolution levels (`super::levels_checkpoint`, magic `SPHMLVL2`) are made of the same records;
 //! this loader refuses them by their magic.
 
 use super::checkpoint_codec::points;

@@ -1,7 +1,7 @@
 //! Checkpoints of a run with resolution levels: every level's state and the run's bookkeeping
 //! in a little-endian binary file, written atomically, for a bitwise resume.
 //!
-//! Layout: magic `SPHMLVL1`, then the records of [`super::checkpoint`] (u64 counts, f64/u8
+//! Layout: magic `SPHMLVL2`, then the records of [`super::checkpoint`] (u64 counts, f64/u8
 //! values, the same primitives through the same `Codec`): the case TOML and the dimension
 //! (first, so that [`header`] reads them alone), then per level its time, steps, particle
 //! arrays in their stored order (with h_a and the refinement bookkeeping), the accelerations
