@@ -1,5 +1,5 @@
 //! The wall dummies of a level whose zone moves: the level's full set of wall sites (the tank
-//! and the obstacles at the level's own spacing, [`super::build::wall_pool`]), of which the
+//! and the obstacles at the level's own spacing, `build::wall_pool`), of which the
 //! level keeps those its zone can reach: within one support and one spacing of the zone's
 //! removal region ([`super::zone::Zone::near`], as fixed zones keep theirs at the set-up).
 //! Walls do not move, so a site is known by its position; sites that leave the reach are
