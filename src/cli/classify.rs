@@ -1,9 +1,11 @@
 //! `sphmoments classify`: moments diagnostics plus the adaptivity criterion's flags.
 
 use super::input::{InputArgs, write_output};
+use super::series::{self, Kind, SeriesArgs};
+use super::series_table::Summary;
 use crate::criterion::{ColumnValues, Params, SurfaceMethod};
 use crate::io::Column;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `sphmoments classify`.
 #[derive(clap::Args, Debug)]
@@ -31,11 +33,15 @@ pub struct Args {
     /// fraction (0 to 1) of the distance from the bulk median to their flag's threshold.
     #[arg(long, value_name = "FRACTION", default_value_t = Params::default().coarsen_margin)]
     coarsen_margin: f64,
-    /// Output file (.csv): the moments columns, then free_surface,low_resolution,nonuniform,
-    /// refine,coarsen (0/1), surface_score,low_resolution_score,nonuniform_score, then the
-    /// input's other columns.
-    #[arg(short, long, value_name = "FILE")]
+    /// Output file (.csv, .vtu or .npz): the moments columns, then free_surface,low_resolution,
+    /// nonuniform,refine,coarsen (0/1), surface_score,low_resolution_score,nonuniform_score,
+    /// then the input's other columns. For a series input, a directory: one output per
+    /// snapshot named after its input (--format), series.pvd, series.csv (time, particles, the
+    /// count and fraction of each flag, det_err and lambda_min quantiles) and series.png.
+    #[arg(short, long, value_name = "FILE|DIR")]
     output: PathBuf,
+    #[command(flatten)]
+    series: SeriesArgs,
 }
 
 fn parse_method(s: &str) -> Result<SurfaceMethod, String> {
@@ -50,6 +56,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         &args.output,
     ) {
         return r;
+    }
+    if let Some(s) = series::Series::of(&args.input.input)? {
+        let params = params(&args);
+        let (input, flags, out) = (&args.input, &args.series, &args.output);
+        return match args.input.dim {
+            2 => series::run(&s, input, flags, out, Kind::Classify, |i, o| {
+                snapshot::<2>(i, &params, o, true)
+            }),
+            _ => series::run(&s, input, flags, out, Kind::Classify, |i, o| {
+                snapshot::<3>(i, &params, o, true)
+            }),
+        };
+    }
+    if args.series.format.is_some() {
+        return Err(super::usage(
+            "--format is for a series input; a single file's output takes its format from -o",
+        ));
     }
     match args.input.dim {
         2 => run_dim::<2>(&args),
@@ -70,10 +93,29 @@ fn params(args: &Args) -> Params {
 }
 
 fn run_dim<const D: usize>(args: &Args) -> anyhow::Result<()> {
-    let input = args.input.load::<D>()?;
-    let params = params(args);
+    let s = snapshot::<D>(&args.input, &params(args), &args.output, false)?;
+    let n = s.particles.max(1) as f64;
+    for (name, count) in s.flags {
+        eprintln!(
+            "{name}: {count} of {} ({:.2} %)",
+            s.particles,
+            100.0 * count as f64 / n
+        );
+    }
+    eprintln!("{} particles -> {}", s.particles, args.output.display());
+    Ok(())
+}
+
+/// Classify one file's particles and write them to `output`; returns the counts.
+fn snapshot<const D: usize>(
+    input: &InputArgs,
+    params: &Params,
+    output: &Path,
+    stats: bool,
+) -> anyhow::Result<Summary> {
+    let input = input.load::<D>()?;
     let diag = input.diagnostics(false)?;
-    let c = input.set.classify(&diag, &params)?;
+    let c = input.set.classify(&diag, params)?;
     let mut table = diag.to_table(&input.set.positions);
     for (name, values) in c.columns() {
         let column = match values {
@@ -82,15 +124,9 @@ fn run_dim<const D: usize>(args: &Args) -> anyhow::Result<()> {
         };
         table.push(name, column);
     }
-    write_output(&args.output, table, input.extra)?;
-    let n = diag.len().max(1) as f64;
-    for (name, count) in c.counts() {
-        eprintln!(
-            "{name}: {count} of {} ({:.2} %)",
-            diag.len(),
-            100.0 * count as f64 / n
-        );
-    }
-    eprintln!("{} particles -> {}", diag.len(), args.output.display());
-    Ok(())
+    write_output(output, table, input.extra)?;
+    Ok(Summary {
+        flags: c.counts().to_vec(),
+        ..Summary::of(&diag, stats)
+    })
 }

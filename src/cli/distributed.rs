@@ -65,7 +65,9 @@ fn reported(comm: &distributed::Comm, r: anyhow::Result<()>) -> anyhow::Result<(
 }
 
 fn unsupported(input: &InputArgs) -> Option<&'static str> {
-    if input.smoothing_length_from.is_some() {
+    if super::series::names_series(&input.input) {
+        Some("a series input (.pvd, directory or glob)")
+    } else if input.smoothing_length_from.is_some() {
         Some("--smoothing-length-from")
     } else if !input.periodic.is_empty() || !input.domain.is_empty() {
         Some("--periodic")

@@ -15,7 +15,10 @@ use std::path::{Path, PathBuf};
 pub struct InputArgs {
     /// Particle file by extension: .csv (header x,y[,z] and optionally volume, or mass and
     /// density), .vtu/.vtp (VTK XML) or .vtk (legacy VTK, POLYDATA or UNSTRUCTURED_GRID).
-    #[arg(short, long, value_name = "FILE")]
+    /// Or a series of snapshots, processed one at a time with the same options: a .pvd (its
+    /// times are kept), a directory (its snapshot files of one extension, sorted by name) or a
+    /// quoted glob pattern such as 'out/snap_*.vtu' (sorted by path); -o then names a directory.
+    #[arg(short, long, value_name = "FILE|SERIES")]
     pub input: PathBuf,
     /// Spatial dimension: 2 (columns x,y; VTK points in the x-y or x-z plane) or 3.
     #[arg(long, value_parser = super::parse_dim)]
@@ -74,8 +77,9 @@ pub struct InputArgs {
     /// Boundary (wall) particles in another file, any input format (repeatable): they complete
     /// the kernel supports and take part in M_a, but only the main input's rows are output.
     /// Their volumes come from the same --volume-from/--mass-from/--density-from names (or the
-    /// recognised ones, or --volume).
-    #[arg(long, value_name = "FILE")]
+    /// recognised ones, or --volume). For a series input each --boundary is one file for every
+    /// snapshot, or a series (.pvd, directory or glob) of as many files, matched by position.
+    #[arg(long, value_name = "FILE|SERIES")]
     pub boundary: Vec<PathBuf>,
     /// Rows of the main input that are boundary particles, by an array value:
     /// NAME=V[,V...] (e.g. `type=1` or `Type=0,1`); they act like --boundary particles.

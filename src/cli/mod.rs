@@ -12,6 +12,8 @@ mod kernels;
 mod moments;
 mod reproduce;
 mod run;
+mod series;
+mod series_table;
 mod study;
 
 use clap::{Parser, Subcommand};

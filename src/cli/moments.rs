@@ -1,7 +1,9 @@
 //! `sphmoments moments`: per-particle moments matrix and diagnostics.
 
 use super::input::{InputArgs, write_output_view};
-use std::path::PathBuf;
+use super::series::{self, Kind, SeriesArgs};
+use super::series_table::Summary;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `sphmoments moments`.
 #[derive(clap::Args, Debug)]
@@ -12,9 +14,13 @@ pub struct Args {
     #[arg(long)]
     cheap: bool,
     /// Output file, format by extension: .csv, .vtu (ParaView) or .npz (NumPy). Columns: id,x,y[,z],n_h,sum_r,det_err,lambda_min,m00…m{d}{d}[,det_err_con],
-    /// then the input's other columns.
-    #[arg(short, long, value_name = "FILE")]
+    /// then the input's other columns. For a series input, a directory: one output per
+    /// snapshot named after its input (--format), series.pvd, series.csv (time, particles,
+    /// det_err and lambda_min quantiles) and series.png.
+    #[arg(short, long, value_name = "FILE|DIR")]
     output: PathBuf,
+    #[command(flatten)]
+    series: SeriesArgs,
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -26,6 +32,22 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     ) {
         return r;
     }
+    if let Some(s) = series::Series::of(&args.input.input)? {
+        let (input, flags, out, cheap) = (&args.input, &args.series, &args.output, args.cheap);
+        return match args.input.dim {
+            2 => series::run(&s, input, flags, out, Kind::Moments, |i, o| {
+                snapshot::<2>(i, cheap, o, true)
+            }),
+            _ => series::run(&s, input, flags, out, Kind::Moments, |i, o| {
+                snapshot::<3>(i, cheap, o, true)
+            }),
+        };
+    }
+    if args.series.format.is_some() {
+        return Err(super::usage(
+            "--format is for a series input; a single file's output takes its format from -o",
+        ));
+    }
     match args.input.dim {
         2 => run_dim::<2>(&args),
         _ => run_dim::<3>(&args),
@@ -33,10 +55,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 }
 
 fn run_dim<const D: usize>(args: &Args) -> anyhow::Result<()> {
-    let input = args.input.load::<D>()?;
-    let diag = input.diagnostics(args.cheap)?;
-    let table = diag.table_view(&input.set.positions);
-    write_output_view(&args.output, &input.set.positions, table, &input.extra)?;
-    eprintln!("{} particles -> {}", diag.len(), args.output.display());
+    let s = snapshot::<D>(&args.input, args.cheap, &args.output, false)?;
+    eprintln!("{} particles -> {}", s.particles, args.output.display());
     Ok(())
+}
+
+/// The moments of one file's particles, written to `output`; returns the counts.
+fn snapshot<const D: usize>(
+    input: &InputArgs,
+    cheap: bool,
+    output: &Path,
+    stats: bool,
+) -> anyhow::Result<Summary> {
+    let input = input.load::<D>()?;
+    let diag = input.diagnostics(cheap)?;
+    let table = diag.table_view(&input.set.positions);
+    write_output_view(output, &input.set.positions, table, &input.extra)?;
+    Ok(Summary::of(&diag, stats))
 }
