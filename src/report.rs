@@ -1,11 +1,12 @@
 //! Report sections: each part of the project (kernels, study, criterion, solver) contributes a
 //! [`Section`] of Markdown text and figures to the `reproduce` report, written by [`write()`] as
 //! `report.md` (figures linked) and a self-contained `report.html` (figures embedded as base64
-//! PNG, readable in a browser without the rest of the directory).
+//! PNG, readable in a browser without the rest of the directory), which opens with a table of
+//! contents linking to every heading (each has an `id`).
 
 mod html;
 
-pub use html::markdown_to_html;
+pub use html::{Anchors, markdown_to_html, markdown_to_html_in};
 
 use crate::error::Error;
 use base64::Engine;
@@ -62,10 +63,17 @@ impl Section {
     /// The section as HTML with its figures embedded as base64 PNG; `dir` resolves relative
     /// figure paths. A missing figure is an error.
     pub fn to_html(&self, dir: &Path) -> Result<String, Error> {
+        self.to_html_in(dir, &mut Anchors::default())
+    }
+
+    /// [`Section::to_html`] with the ids of its headings drawn from `anchors`, so that they
+    /// are unique across the page.
+    pub fn to_html_in(&self, dir: &Path, anchors: &mut Anchors) -> Result<String, Error> {
+        let title = html::escape(&self.title);
+        let id = anchors.heading(2, &self.title, &title);
         let mut s = format!(
-            "<section>\n<h2>{}</h2>\n{}",
-            html::escape(&self.title),
-            markdown_to_html(&self.markdown)
+            "<section>\n<h2 id=\"{id}\">{title}</h2>\n{}",
+            markdown_to_html_in(&self.markdown, anchors)
         );
         for (path, caption) in &self.figures {
             let full = if path.is_absolute() {
@@ -88,18 +96,22 @@ impl Section {
 const STYLE: &str = "body{font-family:sans-serif;max-width:60em;margin:2em auto;padding:0 1em;line-height:1.4}\
 table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:.2em .5em;text-align:right}\
 th{background:#eee}pre{background:#f6f6f6;padding:.5em;overflow-x:auto}img{max-width:100%}\
-figure{margin:1em 0}figcaption{font-style:italic;color:#444}";
+figure{margin:1em 0}figcaption{font-style:italic;color:#444}nav.toc ul{margin:.2em 0}";
 
 /// Write `dir/report.md` and the self-contained `dir/report.html` from `sections`, atomically.
 /// Returns the two paths.
 pub fn write(dir: &Path, title: &str, sections: &[Section]) -> Result<(PathBuf, PathBuf), Error> {
     let mut md = format!("# {title}\n\n");
-    let mut body = format!("<h1>{}</h1>\n", html::escape(title));
+    let mut anchors = Anchors::default();
+    let h1 = html::escape(title);
+    let top = anchors.heading(1, title, &h1);
+    let mut body = String::new();
     for s in sections {
         md.push_str(&s.to_markdown());
         md.push('\n');
-        body.push_str(&s.to_html(dir)?);
+        body.push_str(&s.to_html_in(dir, &mut anchors)?);
     }
+    let body = format!("<h1 id=\"{top}\">{h1}</h1>\n{}{body}", anchors.contents());
     let md_path = dir.join("report.md");
     let html_path = dir.join("report.html");
     crate::io::atomic_write(&md_path, |w| w.write_all(md.as_bytes()))?;

@@ -85,3 +85,61 @@ fn a_missing_figure_is_an_error_and_leaves_no_report() {
     assert!(!dir.path().join("report.html").exists());
     assert!(!dir.path().join("report.md").exists());
 }
+
+/// The `id="…"` of every `<hN …>` tag of `html`, with N; panics on a heading without one.
+fn heading_ids(html: &str) -> Vec<(usize, String)> {
+    let mut out = Vec::new();
+    for part in html.split("<h").skip(1) {
+        let Some(level) = part.chars().next().and_then(|c| c.to_digit(10)) else {
+            continue; // <head>, <html>
+        };
+        let tag = &part[..part.find('>').unwrap()];
+        let id = tag
+            .split("id=\"")
+            .nth(1)
+            .unwrap_or_else(|| panic!("heading without an id: <h{tag}>"))
+            .split('"')
+            .next()
+            .unwrap();
+        out.push((level as usize, id.to_string()));
+    }
+    out
+}
+
+#[test]
+fn report_html_has_a_contents_linking_every_section_heading() {
+    let dir = tempfile::tempdir().unwrap();
+    let sections = [
+        Section::with_markdown("Kernels & moments", "### Wendland C2\n\ntext\n\n### Cubic"),
+        Section::with_markdown("Kernels & moments", "#### Deep\n\n## Odd level"),
+        Section::new("Figs. 1–4 (λ_min)"),
+    ];
+    let (_, html_path) = sphmoments::report::write(dir.path(), "A report", &sections).unwrap();
+    let html = std::fs::read_to_string(html_path).unwrap();
+    let headings = heading_ids(&html);
+    // the title, three sections, four headings inside them: every one has an id, all distinct
+    assert_eq!(headings.len(), 1 + 3 + 4, "{html}");
+    let ids: std::collections::BTreeSet<&str> = headings.iter().map(|h| h.1.as_str()).collect();
+    assert_eq!(ids.len(), headings.len(), "ids repeat: {headings:?}");
+    // the contents come before the first section and link to each heading below the title
+    let nav_end = html.find("</nav>").expect("a table of contents");
+    assert!(nav_end < html.find("<section>").unwrap());
+    let nav = &html[html.find("<nav").unwrap()..nav_end];
+    let links: Vec<&str> = nav
+        .split("href=\"#")
+        .skip(1)
+        .map(|l| l.split('"').next().unwrap())
+        .collect();
+    let below_title: Vec<&str> = headings
+        .iter()
+        .filter(|h| h.0 >= 2)
+        .map(|h| h.1.as_str())
+        .collect();
+    assert_eq!(links, below_title, "{nav}");
+    // every section's <h2> is linked, in order, with its title as the link text
+    assert_eq!(nav.matches("Kernels &amp; moments</a>").count(), 2);
+    assert!(nav.contains("Figs. 1–4 (λ_min)</a>"), "{nav}");
+    // the lists are balanced
+    assert_eq!(nav.matches("<ul>").count(), nav.matches("</ul>").count());
+    assert_eq!(nav.matches("<li>").count(), nav.matches("</li>").count());
+}

@@ -67,8 +67,73 @@ fn is_separator(line: &str) -> bool {
     t.starts_with('|') && t.chars().all(|c| matches!(c, '|' | '-' | ':' | ' '))
 }
 
-/// Convert Markdown text to an HTML fragment.
+/// The ids given to a page's headings, unique within the page, and the headings for its table
+/// of contents (level, id, HTML text) in page order.
+#[derive(Debug, Default)]
+pub struct Anchors {
+    used: std::collections::BTreeSet<String>,
+    /// The headings with their ids: (level 1–6, id, heading as HTML).
+    pub headings: Vec<(usize, String, String)>,
+}
+
+impl Anchors {
+    /// A fresh id for a heading of `text` (letters and digits lower-cased, runs of anything
+    /// else as one `-`; `-2`, `-3`, … where the page already has it), recorded with the heading.
+    pub fn heading(&mut self, level: usize, text: &str, html: &str) -> String {
+        let mut slug = String::new();
+        for c in text.chars().flat_map(char::to_lowercase) {
+            if c.is_alphanumeric() {
+                slug.push(c);
+            } else if !slug.is_empty() && !slug.ends_with('-') {
+                slug.push('-');
+            }
+        }
+        let slug = match slug.trim_end_matches('-') {
+            "" => "section".to_string(),
+            s => s.to_string(),
+        };
+        let mut id = slug.clone();
+        let mut k = 2;
+        while self.used.contains(&id) {
+            id = format!("{slug}-{k}");
+            k += 1;
+        }
+        self.used.insert(id.clone());
+        self.headings.push((level, id.clone(), html.to_string()));
+        id
+    }
+
+    /// The table of contents: nested lists of links to every heading of level 2 and below.
+    pub fn contents(&self) -> String {
+        let mut out = String::from("<nav class=\"toc\"><p><strong>Contents</strong></p>\n");
+        let mut open: Vec<usize> = Vec::new(); // the levels of the lists still open
+        for (level, id, html) in self.headings.iter().filter(|h| h.0 >= 2) {
+            while open.last().is_some_and(|&top| top > *level) {
+                out.push_str("</li>\n</ul>\n");
+                open.pop();
+            }
+            if open.last() == Some(level) {
+                out.push_str("</li>\n");
+            } else {
+                out.push_str("<ul>\n");
+                open.push(*level);
+            }
+            out.push_str(&format!("<li><a href=\"#{id}\">{html}</a>"));
+        }
+        out.push_str(&"</li>\n</ul>\n".repeat(open.len()));
+        out.push_str("</nav>\n");
+        out
+    }
+}
+
+/// Convert Markdown text to an HTML fragment (headings with ids unique within the fragment).
 pub fn markdown_to_html(md: &str) -> String {
+    markdown_to_html_in(md, &mut Anchors::default())
+}
+
+/// Convert Markdown text to an HTML fragment, its headings' ids drawn from `anchors` (unique
+/// across a page made of several fragments).
+pub fn markdown_to_html_in(md: &str, anchors: &mut Anchors) -> String {
     let lines: Vec<&str> = md.lines().collect();
     let mut out = String::new();
     let mut i = 0;
@@ -96,10 +161,10 @@ pub fn markdown_to_html(md: &str) -> String {
         }
         if let Some(level) = (1..=6).find(|&l| t.starts_with(&format!("{} ", "#".repeat(l)))) {
             flush(&mut para, &mut out);
-            out.push_str(&format!(
-                "<h{level}>{}</h{level}>\n",
-                inline(t[level + 1..].trim())
-            ));
+            let text = t[level + 1..].trim();
+            let html = inline(text);
+            let id = anchors.heading(level, text, &html);
+            out.push_str(&format!("<h{level} id=\"{id}\">{html}</h{level}>\n"));
         } else if t.starts_with('|') && lines.get(i + 1).is_some_and(|l| is_separator(l)) {
             flush(&mut para, &mut out);
             out.push_str("<table>\n");
