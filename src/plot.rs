@@ -301,7 +301,10 @@ pub fn save_grid(
     let scale = (size.0 as f64 / 900.0).clamp(0.6, 1.5);
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
-    let err = |p: &Path, e: String| Error::io(p, std::io::Error::other(e));
+    let err = |p: &Path, message: String| Error::Plot {
+        path: p.to_path_buf(),
+        message,
+    };
     {
         let root = BitMapBackend::new(&png, total).into_drawing_area();
         draw_all(&root, charts, rows, cols, title, scale).map_err(|e| err(&png, e))?;

@@ -288,3 +288,38 @@ fn directories_unwritable_outputs_and_unknown_formats() {
     );
     assert!(!d.join("r.csv").exists());
 }
+
+#[test]
+fn a_missing_file_is_named_with_its_reason_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out.csv");
+    let vtu = dir.path().join("good.csv");
+    write_csv(&vtu, &lattice(5, 5, 0.1), 0.1);
+    let missing = |name: &str| dir.path().join(name);
+    // the input in each format, a boundary file, a case file
+    let runs: Vec<(Vec<String>, std::path::PathBuf)> = ["a.csv", "a.vtu", "a.vtk"]
+        .iter()
+        .map(|n| (vec![], missing(n)))
+        .chain([(vec!["--boundary".to_string()], missing("wall.csv"))])
+        .collect();
+    for (extra, path) in &runs {
+        let (input, extra): (&Path, Vec<&str>) = if extra.is_empty() {
+            (path, vec![])
+        } else {
+            (&vtu, vec!["--boundary", s(path)])
+        };
+        let line = fails(input, &out, &extra);
+        assert!(line.contains(s(path)), "{line}");
+        assert_eq!(
+            line.matches("No such file or directory").count(),
+            1,
+            "{line}"
+        );
+    }
+    let case = missing("case.toml");
+    let o = run(&["run", s(&case)]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains(s(&case)), "{err}");
+    assert_eq!(err.matches("No such file or directory").count(), 1, "{err}");
+}

@@ -84,12 +84,17 @@ pub fn run(args: impl IntoIterator<Item = impl Into<OsString> + Clone>) -> ExitC
     }
 }
 
-/// The error and its causes on one line.
+/// The error and its causes on one line; a cause whose text the message before it already ends
+/// with (an `Error::Io` shows its `io::Error`, which is also its source) is said once.
 fn one_line(e: &anyhow::Error) -> String {
-    e.chain()
-        .map(|c| c.to_string())
-        .collect::<Vec<_>>()
-        .join(": ")
+    let mut parts: Vec<String> = Vec::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if !parts.last().is_some_and(|p| p.ends_with(&text)) {
+            parts.push(text);
+        }
+    }
+    parts.join(": ")
 }
 
 /// 2 for input errors, 1 for internal failures.
@@ -157,6 +162,18 @@ mod tests {
     }
 
     #[test]
+    fn an_io_error_is_said_once() {
+        let e = io(ErrorKind::NotFound);
+        let text = super::one_line(&e);
+        assert!(
+            text.starts_with("writing the summary: out/run/summary.json: "),
+            "{text}"
+        );
+        let reason = std::io::Error::from(ErrorKind::NotFound).to_string();
+        assert_eq!(text.matches(&reason).count(), 1, "{text}");
+    }
+
+    #[test]
     fn a_full_disk_exits_1() {
         assert_eq!(exit_code(&io(ErrorKind::StorageFull)), 1);
         assert_eq!(exit_code(&io(ErrorKind::QuotaExceeded)), 1);
@@ -171,6 +188,11 @@ mod tests {
         assert_eq!(exit_code(&encode.into()), 1);
         assert_eq!(exit_code(&Error::Distributed("truncated".into()).into()), 1);
         assert_eq!(exit_code(&Error::Simulation("NaN".into()).into()), 1);
+        let plot = Error::Plot {
+            path: "out/series.png".into(),
+            message: "the backend failed".into(),
+        };
+        assert_eq!(exit_code(&anyhow::Error::from(plot).context("drawing")), 1);
         assert_eq!(exit_code(&Error::InvalidInput("h <= 0".into()).into()), 2);
         assert_eq!(exit_code(&super::usage("--resume and a case")), 2);
     }

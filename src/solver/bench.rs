@@ -213,8 +213,10 @@ fn adaptivity_benchmark_in_pool(
         None,
         None,
     )?;
-    let ap = setup::adaptivity_params::<2>(&case)
-        .ok_or_else(|| Error::Simulation("no adaptivity".into()))?;
+    let ap = setup::adaptivity_params::<2>(&case).ok_or_else(|| Error::Config {
+        path: "dambreak_colagrossi_2d.toml".into(),
+        message: "the case has no [adaptivity]".into(),
+    })?;
     let mut solver = setup::solver::<2>(&case)?;
     let mut state = adaptivity::State::new(solver.particles.len() as u32);
     let n0 = solver.particles.n_fluid();

@@ -53,6 +53,14 @@ pub enum Error {
     /// The communication between processes failed or delivered inconsistent data (MPI).
     #[error("{0}")]
     Distributed(String),
+    /// A figure could not be drawn or written by the plotting backend (not the user's input).
+    #[error("{path}: drawing the figure failed: {message}")]
+    Plot {
+        /// The figure file.
+        path: PathBuf,
+        /// The plotting backend's message.
+        message: String,
+    },
 }
 
 fn location(path: &std::path::Path, line: usize, column: &str) -> String {
@@ -76,7 +84,8 @@ impl Error {
     }
 
     /// True when the error was caused by the user's input (CLI exit code 2), false for internal
-    /// failures (exit code 1): a failed simulation, an encoding or communication failure, and an
+    /// failures (exit code 1): a failed simulation, an encoding, plotting or communication
+    /// failure, and an
     /// I/O failure of the machine rather than of the path ([`is_resource_failure`]: a full disk,
     /// a quota, an interrupted or broken-off transfer). A missing, unreadable or malformed file,
     /// or a path that names a directory, is the user's input.
@@ -84,7 +93,10 @@ impl Error {
         match self {
             Error::InvalidInput(_) | Error::Parse { .. } | Error::Config { .. } => true,
             Error::Io { source, .. } => !is_resource_failure(source.kind()),
-            Error::Simulation(_) | Error::Encode { .. } | Error::Distributed(_) => false,
+            Error::Simulation(_)
+            | Error::Encode { .. }
+            | Error::Distributed(_)
+            | Error::Plot { .. } => false,
         }
     }
 }
@@ -160,6 +172,15 @@ mod tests {
         );
         assert!(!Error::Distributed("a received table is truncated".into()).is_user_error());
         assert!(!Error::Simulation("NaN".into()).is_user_error());
+        let plot = Error::Plot {
+            path: "out/fig.png".into(),
+            message: "font not found".into(),
+        };
+        assert!(!plot.is_user_error());
+        assert_eq!(
+            plot.to_string(),
+            "out/fig.png: drawing the figure failed: font not found"
+        );
         assert!(Error::InvalidInput("h <= 0".into()).is_user_error());
     }
 }
