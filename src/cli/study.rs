@@ -77,9 +77,11 @@ fn run_spheric2(args: Spheric2Args) -> anyhow::Result<()> {
 /// Arguments of `sphmoments study adaptivity`.
 #[derive(clap::Args, Debug)]
 struct AdaptivityArgs {
-    /// Output directory: one directory per run, figures, report.md.
-    #[arg(long, default_value = "out/study_adaptivity")]
-    out: PathBuf,
+    /// Output directory: one directory per run, figures, report.md (default
+    /// out/study_adaptivity, and out/study_adaptivity_koshizuka for --case koshizuka, so that
+    /// the two experiments' runs and figures do not overwrite each other).
+    #[arg(long)]
+    out: Option<PathBuf>,
     /// Reduced size: base H/dx = 10 (reference 40) instead of 25 (reference 100).
     #[arg(long)]
     quick: bool,
@@ -116,12 +118,16 @@ fn run_adaptivity(args: AdaptivityArgs) -> anyhow::Result<()> {
         }
         options.end_time = Some(t);
     }
-    let section = run_and_report(&args.out, &options)?;
+    let out = args.out.unwrap_or_else(|| match flow {
+        Flow::Colagrossi => PathBuf::from("out/study_adaptivity"),
+        Flow::Koshizuka => PathBuf::from("out/study_adaptivity_koshizuka"),
+    });
+    let section = run_and_report(&out, &options)?;
     println!("{}", section.markdown);
     println!(
         "wrote {} figures and {} ({:.1} s)",
         section.figures.len(),
-        args.out.join("report.md").display(),
+        out.join("report.md").display(),
         start.elapsed().as_secs_f64()
     );
     Ok(())
