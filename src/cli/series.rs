@@ -10,6 +10,7 @@ use crate::io;
 use anyhow::Context;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
 
 /// The flags of a series run, shared by `moments` and `classify`.
 #[derive(clap::Args, Debug, Clone)]
@@ -230,8 +231,14 @@ fn outputs(
     Ok(files)
 }
 
+/// How often series.csv and series.pvd are rewritten while a series runs (and always after
+/// the last snapshot, or the snapshots done when one fails): each rewrite is two synced files,
+/// which would otherwise cost small snapshots more than their own work.
+const REWRITE: Duration = Duration::from_secs(1);
+
 /// Run `snapshot(input, output)` on every snapshot of `series` in order, one at a time,
-/// writing `series.csv` and `series.pvd` after each, and the figure at the end.
+/// rewriting `series.csv` and `series.pvd` for the snapshots done at least every [`REWRITE`],
+/// at the end and when a snapshot fails, and drawing the figure at the end.
 pub fn run(
     series: &Series,
     input: &InputArgs,
@@ -263,28 +270,47 @@ pub fn run(
     }
     let times = series.times();
     let bar = progress(n as u64);
-    let mut done = Vec::with_capacity(n);
-    for (k, file) in series.files.iter().enumerate() {
-        let mut one = input.clone();
-        one.input = file.clone();
-        one.boundary = boundary[k].clone();
-        let summary = snapshot(&one, &outputs[k]).map_err(|e| {
-            let named = e
-                .chain()
-                .any(|c| c.to_string().contains(&*file.to_string_lossy()));
-            let place = format!("snapshot {} of {n}", k + 1);
-            if named {
-                e.context(place)
-            } else {
-                e.context(format!("{place}, {}", file.display()))
-            }
-        })?;
-        done.push((times[k], summary));
+    let mut done: Vec<(f64, Summary)> = Vec::with_capacity(n);
+    let index = |done: &[(f64, Summary)]| -> anyhow::Result<()> {
         let entries: Vec<(f64, PathBuf)> = (0..done.len())
             .map(|j| (times[j], outputs[j].clone()))
             .collect();
         io::vtk_xml::write_pvd(&out.join("series.pvd"), &entries)?;
-        series_table::write_csv(&out.join("series.csv"), &done, kind)?;
+        series_table::write_csv(&out.join("series.csv"), done, kind)
+    };
+    let mut written = Instant::now();
+    for (k, file) in series.files.iter().enumerate() {
+        let mut one = input.clone();
+        one.input = file.clone();
+        one.boundary = boundary[k].clone();
+        let summary = match snapshot(&one, &outputs[k]) {
+            Ok(s) => s,
+            Err(e) => {
+                bar.finish_and_clear();
+                if !done.is_empty()
+                    && let Err(w) = index(&done)
+                {
+                    eprintln!(
+                        "warning: series.csv and series.pvd: {}",
+                        super::one_line(&w)
+                    );
+                }
+                let named = e
+                    .chain()
+                    .any(|c| c.to_string().contains(&*file.to_string_lossy()));
+                let place = format!("snapshot {} of {n}", k + 1);
+                return Err(if named {
+                    e.context(place)
+                } else {
+                    e.context(format!("{place}, {}", file.display()))
+                });
+            }
+        };
+        done.push((times[k], summary));
+        if k + 1 == n || written.elapsed() >= REWRITE {
+            index(&done)?;
+            written = Instant::now();
+        }
         bar.inc(1);
         let line = series_table::line(file, &done[k].1, &outputs[k]);
         bar.suspend(|| eprintln!("{line}"));
