@@ -3,20 +3,13 @@
 //! elastic energy of the weakly compressible fluid) never grows while the released potential
 //! energy turns into motion, and the bottom-wall pressure starts hydrostatic.
 
-use sphmoments::case::Case;
+mod common;
+
 use sphmoments::solver::{Particles, Solver, probes, setup};
-use std::path::Path;
 
 #[test]
 fn dam_break_3d_collapses() {
-    let path = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/cases/dambreak_3d.toml"
-    ));
-    let case = Case::load(path)
-        .unwrap()
-        .with_overrides(Some(8.0), None, None)
-        .unwrap();
+    let case = common::shipped_case("dambreak_3d.toml", 8.0);
     let prm = setup::params::<3>(&case);
     let geometry = setup::geometry::<3>(&case);
     let particles = setup::build(&geometry, &prm.eos, case.file.fluid.gravity).unwrap();

@@ -2,6 +2,8 @@
 //! `study adaptivity`: short runs conserve mass and momentum at every adaptation, resume bitwise,
 //! and the controls refine what they promise.
 
+mod common;
+
 use sphmoments::case::{Case, Trigger};
 use sphmoments::solver::adaptivity::{self, State, controls};
 use sphmoments::solver::{Solver, setup};
@@ -15,10 +17,7 @@ fn case_path(name: &str) -> PathBuf {
 }
 
 fn load(name: &str, resolution: f64) -> Case {
-    Case::load(&case_path(name))
-        .unwrap()
-        .with_overrides(Some(resolution), None, None)
-        .unwrap()
+    common::shipped_case(name, resolution)
 }
 
 /// Σ m and Σ m v of the fluid.

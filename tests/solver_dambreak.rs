@@ -2,28 +2,11 @@
 //! Oka (1996) within 10 % for T ≥ 1, and the wall pressure P1 of Buchner (2002): first impact
 //! time within 5 %, mean of the quasi-hydrostatic plateau (3.2 ≤ T ≤ 5.3) within 15 %.
 
-use sphmoments::case::Case;
+mod common;
+
+use common::shipped_solver;
 use sphmoments::solver::validation::{self, BUCHNER, IMPACT_THRESHOLD, KOSHIZUKA_OKA, PLATEAU};
 use sphmoments::solver::{Solver, probes, setup};
-use std::path::Path;
-
-fn solver(file: &str, resolution: f64) -> (Case, Solver<2>) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("cases")
-        .join(file);
-    let case = Case::load(&path)
-        .unwrap()
-        .with_overrides(Some(resolution), None, None)
-        .unwrap();
-    let prm = setup::params::<2>(&case);
-    let particles = setup::build(
-        &setup::geometry::<2>(&case),
-        &prm.eos,
-        case.file.fluid.gravity,
-    )
-    .unwrap();
-    (case.clone(), Solver::new(prm, particles).unwrap())
-}
 
 /// Advance to `t_end`, calling `sample` every `every` seconds of simulated time.
 fn advance(s: &mut Solver<2>, t_end: f64, every: f64, mut sample: impl FnMut(&Solver<2>)) {
@@ -40,7 +23,7 @@ fn advance(s: &mut Solver<2>, t_end: f64, every: f64, mut sample: impl FnMut(&So
 
 #[test]
 fn koshizuka_oka_front_within_ten_percent() {
-    let (case, mut s) = solver("dambreak_koshizuka_2d.toml", 40.0);
+    let (case, mut s) = shipped_solver::<2>("dambreak_koshizuka_2d.toml", 40.0);
     let l = case.file.scaling.length;
     let t_scale = (2.0 * 9.81 / l).sqrt();
     let dx = s.params.spacing;
@@ -64,7 +47,7 @@ fn koshizuka_oka_front_within_ten_percent() {
 
 #[test]
 fn buchner_p1_impact_time_and_plateau() {
-    let (case, mut s) = solver("dambreak_colagrossi_2d.toml", 20.0);
+    let (case, mut s) = shipped_solver::<2>("dambreak_colagrossi_2d.toml", 20.0);
     let (hh, g, rho0): (f64, f64, f64) = (0.6, 9.81, 1000.0);
     let t_scale = (g / hh).sqrt();
     let probe = case.file.probe[0].position.clone();

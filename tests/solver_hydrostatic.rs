@@ -2,27 +2,12 @@
 //! ρ₀ g (H − y) within 2 %, no particle may drift more than 0.1 dx, mass is conserved exactly,
 //! and the result is bitwise the same on 1 and 2 threads.
 
-use sphmoments::case::Case;
-use sphmoments::solver::{Solver, setup};
-use std::path::Path;
+mod common;
+
+use sphmoments::solver::Solver;
 
 fn solver(resolution: f64) -> Solver<2> {
-    let path = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/cases/hydrostatic_tank_2d.toml"
-    ));
-    let case = Case::load(path)
-        .unwrap()
-        .with_overrides(Some(resolution), None, None)
-        .unwrap();
-    let prm = setup::params::<2>(&case);
-    let particles = setup::build(
-        &setup::geometry::<2>(&case),
-        &prm.eos,
-        case.file.fluid.gravity,
-    )
-    .unwrap();
-    Solver::new(prm, particles).unwrap()
+    common::shipped_solver::<2>("hydrostatic_tank_2d.toml", resolution).1
 }
 
 fn advance(s: &mut Solver<2>, t_end: f64) {

@@ -68,3 +68,24 @@ pub fn launch<const D: usize>(s: &mut sphmoments::solver::Solver<D>, v: [f64; D]
     }
     s.refresh().unwrap();
 }
+
+/// The shipped case `cases/<file>` at `resolution` (H/dx).
+pub fn shipped_case(file: &str, resolution: f64) -> sphmoments::case::Case {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("cases")
+        .join(file);
+    sphmoments::case::Case::load(&path)
+        .unwrap()
+        .with_overrides(Some(resolution), None, None)
+        .unwrap()
+}
+
+/// The shipped case `cases/<file>` at `resolution` and its solver at t = 0.
+pub fn shipped_solver<const D: usize>(
+    file: &str,
+    resolution: f64,
+) -> (sphmoments::case::Case, sphmoments::solver::Solver<D>) {
+    let case = shipped_case(file, resolution);
+    let solver = sphmoments::solver::setup::solver::<D>(&case).unwrap();
+    (case, solver)
+}
