@@ -251,6 +251,16 @@ fn directories_unwritable_outputs_and_unknown_formats() {
     assert!(fails(&input, &d.join("r.xlsx"), &[]).contains("unsupported output format"));
     std::fs::write(d.join("p.dat"), "1 2\n").unwrap();
     assert!(fails(&d.join("p.dat"), &d.join("r.csv"), &[]).contains("unknown input format"));
+    // PySPH's own dumps: the two routes that read them are named
+    for name in ["run_00026.hdf5", "run_00026.npz"] {
+        std::fs::write(d.join(name), b"not read").unwrap();
+        let e = fails(&d.join(name), &d.join("r.csv"), &[]);
+        assert!(
+            e.contains("unknown input format") && e.contains("sphmoments.read_pysph"),
+            "{e}"
+        );
+    }
+    assert!(!fails(&d.join("p.dat"), &d.join("r.csv"), &[]).contains("read_pysph"));
     // bad --smoothing-length / --support-factor
     let e = run(&[
         "moments",

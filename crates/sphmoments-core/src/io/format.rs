@@ -58,10 +58,10 @@ pub fn read_particles<const D: usize>(
         Some(Format::Vtu | Format::Vtp) => vtk_xml::read(path)?,
         Some(Format::LegacyVtk) => vtk_legacy::read(path)?,
         _ => {
-            return Err(Error::InvalidInput(format!(
-                "{}: unknown input format (use .csv, .vtu, .vtp, .vtk or .pvtu)",
-                path.display()
-            )));
+            return Err(super::unknown_input(
+                path,
+                ".csv, .vtu, .vtp, .vtk or .pvtu",
+            ));
         }
     };
     set.into_particles(path, source)

@@ -28,10 +28,10 @@ pub fn read_table(path: &Path) -> Result<Table, Error> {
         }
         Some(Format::Vtu | Format::Vtp) => point_table(vtk_xml::read(path)?, path),
         Some(Format::LegacyVtk) => point_table(vtk_legacy::read(path)?, path),
-        _ => Err(Error::InvalidInput(format!(
-            "{}: unknown input format (use .csv, .vtu, .vtp or .vtk)",
-            path.display()
-        ))),
+        _ => Err(super::super::unknown_input(
+            path,
+            ".csv, .vtu, .vtp or .vtk",
+        )),
     }
 }
 
