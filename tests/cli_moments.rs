@@ -361,3 +361,46 @@ fn kernels_prints_twelve_significant_digits() {
     assert!(poly.trim_end().ends_with(" 10"), "{poly}");
     assert!(!text.contains("99999"), "{text}");
 }
+
+#[test]
+fn an_npz_input_gives_the_bytes_of_the_same_particles_in_csv() {
+    // the same jittered lattice (one seed) written as CSV and as NPZ by `generate`, read back by
+    // `moments` and `classify`: the NPZ reader must hand over the same positions and volumes
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for ext in ["csv", "npz"] {
+        let status = bin()
+            .args([
+                "generate", "jittered", "--dim", "2", "--dx", "0.1", "--jitter", "0.2",
+            ])
+            .args(["--extent", "2,1", "--output"])
+            .arg(d.join(format!("g.{ext}")))
+            .status()
+            .unwrap();
+        assert!(status.success());
+        for cmd in ["moments", "classify"] {
+            let status = bin()
+                .args([cmd, "-i"])
+                .arg(d.join(format!("g.{ext}")))
+                .args(["--dim", "2", "--h", "0.3", "-o"])
+                .arg(d.join(format!("{cmd}_{ext}.csv")))
+                .status()
+                .unwrap();
+            assert!(status.success(), "{cmd} on g.{ext}");
+        }
+    }
+    for cmd in ["moments", "classify"] {
+        let a = std::fs::read(d.join(format!("{cmd}_csv.csv"))).unwrap();
+        let b = std::fs::read(d.join(format!("{cmd}_npz.csv"))).unwrap();
+        assert!(a.len() > 1000 && a == b, "{cmd}: the NPZ route differs");
+    }
+    // an NPZ without positions names the file and the PySPH route
+    expect_bad(
+        d,
+        &d.join("g.npz").with_file_name("nope.npz"),
+        &[],
+        &["No such file"],
+    );
+    std::fs::write(d.join("bad.npz"), b"PK not an archive").unwrap();
+    expect_bad(d, &d.join("bad.npz"), &[], &["bad.npz", "read_pysph"]);
+}

@@ -255,10 +255,7 @@ fn directories_unwritable_outputs_and_unknown_formats() {
     for name in ["run_00026.hdf5", "run_00026.npz"] {
         std::fs::write(d.join(name), b"not read").unwrap();
         let e = fails(&d.join(name), &d.join("r.csv"), &[]);
-        assert!(
-            e.contains("unknown input format") && e.contains("sphmoments.read_pysph"),
-            "{e}"
-        );
+        assert!(e.contains("sphmoments.read_pysph"), "{e}");
     }
     assert!(!fails(&d.join("p.dat"), &d.join("r.csv"), &[]).contains("read_pysph"));
     // bad --smoothing-length / --support-factor

@@ -25,7 +25,7 @@ pub struct SeriesArgs {
 }
 
 /// Extensions of the snapshot files a directory may hold.
-const SNAPSHOT_EXTENSIONS: [&str; 5] = ["csv", "vtu", "vtp", "vtk", "pvtu"];
+const SNAPSHOT_EXTENSIONS: [&str; 6] = ["csv", "vtu", "vtp", "vtk", "pvtu", "npz"];
 
 /// The files the series run writes beside the snapshots' outputs.
 const RESERVED: [&str; 4] = ["series.csv", "series.pvd", "series.png", "series.svg"];
@@ -114,7 +114,7 @@ fn directory(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
     }
     match by_ext.len() {
         0 => Err(usage(format!(
-            "{}: no snapshot files (.csv, .vtu, .vtp, .vtk, .pvtu) in this directory",
+            "{}: no snapshot files (.csv, .vtu, .vtp, .vtk, .pvtu, .npz) in this directory",
             dir.display()
         ))),
         1 => {

@@ -57,10 +57,11 @@ pub fn read_particles<const D: usize>(
         Some(Format::Csv) => return read_csv(path, source),
         Some(Format::Vtu | Format::Vtp) => vtk_xml::read(path)?,
         Some(Format::LegacyVtk) => vtk_legacy::read(path)?,
+        Some(Format::Npz) => npz::read_npz(path)?,
         _ => {
             return Err(super::unknown_input(
                 path,
-                ".csv, .vtu, .vtp, .vtk or .pvtu",
+                ".csv, .vtu, .vtp, .vtk, .pvtu or .npz",
             ));
         }
     };

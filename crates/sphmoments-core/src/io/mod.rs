@@ -34,14 +34,14 @@ pub use table::{Column, Table, read_table, retain_rows};
 pub use view::{ColumnView, TableView};
 
 /// The error for an input file of no known format (`formats` lists the known ones); PySPH's
-/// own `.npz` and `.hdf5` dumps are named with the two routes that read them.
+/// own `.hdf5` dumps are named with the two routes that read them (its `.npz` ones: `npz`).
 pub(crate) fn unknown_input(path: &std::path::Path, formats: &str) -> crate::error::Error {
     let ext = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
-    let pysph = matches!(ext.as_deref(), Some("npz" | "hdf5" | "h5"));
+    let pysph = matches!(ext.as_deref(), Some("hdf5" | "h5"));
     let hint = if pysph {
-        "; a PySPH dump (.npz, .hdf5) is read by the Python package's sphmoments.read_pysph, or converted to .vtu by `pysph dump_vtk`"
+        "; a PySPH dump (.hdf5, .npz) is read by the Python package's sphmoments.read_pysph, or converted to .vtu by `pysph dump_vtk`"
     } else {
         ""
     };

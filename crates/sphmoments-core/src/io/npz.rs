@@ -1,10 +1,17 @@
-//! NumPy `.npz` output: one 1-D array per column (`numpy.load(file)[name]`).
+//! NumPy `.npz` files: one 1-D array per column (`numpy.load(file)[name]`), written and read.
+//!
+//! Input ([`read_npz`]): arrays `x`, `y` (and `z`) of one value per particle are the positions;
+//! every other numeric array of that length, 1-D or 2-D (one row per particle), is point data as
+//! a VTU's (volumes, masses, densities by name). Floats, integers and booleans of either byte
+//! order are read as f64. PySPH's own `.npz` dumps (pickled dicts of particle arrays) are not
+//! this layout: they are refused with the route that reads them.
 //!
 //! Floats are `<f8`, counts `<u4`; text columns are written as `<f8` when every cell parses as a
 //! number and are left out otherwise. Arrays are stored uncompressed (as `numpy.savez`). Every
 //! zip entry carries the fixed modification time 1980-01-01 00:00 (the earliest a zip header can
 //! hold) instead of the time of writing, so that the same table gives the same bytes.
 
+use super::points::{Array, PointSet};
 use super::view::TableView;
 use super::{Table, atomic_write, progress};
 use crate::error::Error;
@@ -61,6 +68,153 @@ pub fn write_npz_view(path: &Path, table: &TableView) -> Result<(), Error> {
     })
 }
 
+/// The message of an `.npz` that is not one of 1-D arrays per particle.
+fn not_columns(path: &Path, why: &str) -> Error {
+    Error::Parse {
+        path: path.to_path_buf(),
+        line: 0,
+        column: String::new(),
+        message: format!(
+            "{why}: expected a NumPy .npz of numeric arrays, one value per particle, with `x` and `y` (a PySPH dump is read by the Python package's sphmoments.read_pysph, or converted to .vtu by `pysph dump_vtk`)"
+        ),
+    }
+}
+
+/// The values of one array as f64 (row-major), with its shape.
+fn values<R: std::io::Read>(file: npyz::NpyFile<R>) -> Result<(Vec<u64>, Vec<f64>), String> {
+    let shape = file.shape().to_vec();
+    let fortran = file.order() == npyz::Order::Fortran;
+    let npyz::DType::Plain(t) = file.dtype() else {
+        return Err("a structured array".into());
+    };
+    let code = t.to_string();
+    let kind = code.chars().nth(1).unwrap_or(' ');
+    let io = |e: std::io::Error| e.to_string();
+    let v: Vec<f64> = match (kind, t.size_field()) {
+        ('f', 8) => file.into_vec::<f64>().map_err(io)?,
+        ('f', 4) => file
+            .into_vec::<f32>()
+            .map_err(io)?
+            .into_iter()
+            .map(f64::from)
+            .collect(),
+        ('i', 8) => file
+            .into_vec::<i64>()
+            .map_err(io)?
+            .into_iter()
+            .map(|x| x as f64)
+            .collect(),
+        ('i', 4) => file
+            .into_vec::<i32>()
+            .map_err(io)?
+            .into_iter()
+            .map(f64::from)
+            .collect(),
+        ('u', 8) => file
+            .into_vec::<u64>()
+            .map_err(io)?
+            .into_iter()
+            .map(|x| x as f64)
+            .collect(),
+        ('u', 4) => file
+            .into_vec::<u32>()
+            .map_err(io)?
+            .into_iter()
+            .map(f64::from)
+            .collect(),
+        ('u', 1) => file
+            .into_vec::<u8>()
+            .map_err(io)?
+            .into_iter()
+            .map(f64::from)
+            .collect(),
+        ('b', 1) => file
+            .into_vec::<bool>()
+            .map_err(io)?
+            .into_iter()
+            .map(|b| f64::from(u8::from(b)))
+            .collect(),
+        _ => return Err(format!("dtype {code} is not numeric")),
+    };
+    if fortran && shape.len() == 2 {
+        let (n, k) = (shape[0] as usize, shape[1] as usize);
+        let mut row = vec![0.0; v.len()];
+        for p in 0..n {
+            for c in 0..k {
+                row[p * k + c] = v[c * n + p];
+            }
+        }
+        return Ok((shape, row));
+    }
+    Ok((shape, v))
+}
+
+/// Read a `.npz` of particle columns (module docs) as points and point data.
+pub fn read_npz(path: &Path) -> Result<PointSet, Error> {
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let mut archive = npyz::npz::NpzArchive::new(std::io::BufReader::new(file))
+        .map_err(|e| not_columns(path, &format!("not a readable .npz ({e})")))?;
+    // the arrays in the archive's order (npyz's `array_names` follows a hash map's)
+    let mut names = Vec::new();
+    let zip = archive.zip_archive();
+    for i in 0..zip.len() {
+        let entry = zip
+            .by_index(i)
+            .map_err(|e| not_columns(path, &format!("not a readable .npz ({e})")))?;
+        if let Some(name) = npyz::npz::array_name_from_file_name(entry.name()) {
+            names.push(name.to_owned());
+        }
+    }
+    let mut arrays: Vec<(String, Vec<u64>, Vec<f64>)> = Vec::with_capacity(names.len());
+    for name in names {
+        let file = archive
+            .by_name(&name)
+            .map_err(|e| not_columns(path, &format!("array `{name}` ({e})")))?
+            .ok_or_else(|| not_columns(path, &format!("array `{name}` missing")))?;
+        let (shape, v) =
+            values(file).map_err(|why| not_columns(path, &format!("array `{name}`: {why}")))?;
+        arrays.push((name, shape, v));
+    }
+    let column = |axis: &str| {
+        arrays
+            .iter()
+            .find(|a| a.0 == axis && a.1.len() == 1)
+            .map(|a| a.2.clone())
+    };
+    let (Some(x), Some(y)) = (column("x"), column("y")) else {
+        return Err(not_columns(path, "no 1-D arrays `x` and `y`"));
+    };
+    let n = x.len();
+    let z = column("z").unwrap_or_else(|| vec![0.0; n]);
+    if y.len() != n || z.len() != n {
+        return Err(not_columns(path, "`x`, `y` and `z` differ in length"));
+    }
+    let points = (0..n).map(|p| [x[p], y[p], z[p]]).collect();
+    let mut out = Vec::new();
+    for (name, shape, v) in arrays {
+        if ["x", "y", "z"].contains(&name.as_str()) && shape.len() == 1 {
+            continue;
+        }
+        let ok = shape.first() == Some(&(n as u64)) && shape.len() <= 2;
+        if !ok {
+            return Err(not_columns(
+                path,
+                &format!("array `{name}` has shape {shape:?} for {n} particles"),
+            ));
+        }
+        let components = shape.get(1).map_or(1, |&k| k as usize);
+        out.push(Array {
+            name,
+            components,
+            values: v,
+        });
+    }
+    Ok(PointSet {
+        points,
+        arrays: out,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -96,5 +250,50 @@ mod tests {
                 entry.name()
             );
         }
+    }
+
+    #[test]
+    fn a_written_table_reads_back_bit_for_bit() {
+        let mut table = Table::default();
+        table.push("x", Column::F64(vec![0.5, -1.25, 3.0]));
+        table.push("y", Column::F64(vec![1e-300, 2.0, -0.0]));
+        table.push("volume", Column::F64(vec![0.1, 0.2, 0.3]));
+        table.push("n_h", Column::U32(vec![3, 0, 7]));
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.npz");
+        write_npz(&path, &table).unwrap();
+        let set = read_npz(&path).unwrap();
+        assert_eq!(set.points.len(), 3);
+        for p in 0..3 {
+            assert_eq!(set.points[p][2], 0.0);
+        }
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let xs: Vec<f64> = set.points.iter().map(|p| p[0]).collect();
+        let ys: Vec<f64> = set.points.iter().map(|p| p[1]).collect();
+        assert_eq!(bits(&xs), bits(&[0.5, -1.25, 3.0]));
+        assert_eq!(bits(&ys), bits(&[1e-300, 2.0, -0.0]));
+        let names: Vec<&str> = set.arrays.iter().map(|a| a.name.as_str()).collect();
+        assert_eq!(names, ["volume", "n_h"]);
+        assert_eq!(set.arrays[1].values, [3.0, 0.0, 7.0]);
+    }
+
+    #[test]
+    fn a_file_without_positions_or_not_a_zip_is_refused_with_the_pysph_route() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.npz");
+        let mut table = Table::default();
+        table.push("rho", Column::F64(vec![1.0]));
+        write_npz(&path, &table).unwrap();
+        let m = read_npz(&path).unwrap_err().to_string();
+        assert!(
+            m.contains("no 1-D arrays `x` and `y`") && m.contains("read_pysph"),
+            "{m}"
+        );
+        std::fs::write(&path, b"not a zip").unwrap();
+        let m = read_npz(&path).unwrap_err().to_string();
+        assert!(
+            m.contains("not a readable .npz") && m.contains("read_pysph"),
+            "{m}"
+        );
     }
 }

@@ -28,9 +28,10 @@ pub fn read_table(path: &Path) -> Result<Table, Error> {
         }
         Some(Format::Vtu | Format::Vtp) => point_table(vtk_xml::read(path)?, path),
         Some(Format::LegacyVtk) => point_table(vtk_legacy::read(path)?, path),
+        Some(Format::Npz) => point_table(super::super::npz::read_npz(path)?, path),
         _ => Err(super::super::unknown_input(
             path,
-            ".csv, .vtu, .vtp or .vtk",
+            ".csv, .vtu, .vtp, .vtk or .npz",
         )),
     }
 }
