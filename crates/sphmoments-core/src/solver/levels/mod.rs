@@ -8,8 +8,8 @@
 //! and a [`Solver`] of its own: a fluid particle of level ℓ interacts only with particles of
 //! level ℓ, so no pair mixes two h and every level runs the uniform pair loops unchanged.
 //!
-//! The levels overlap: level 0 covers the whole fluid, level ℓ its zone (fixed boxes) and a
-//! buffer around it ([`zone`]). A particle is *active* on the finest level whose zone contains
+//! The levels overlap: level 0 covers the whole fluid, level ℓ its zone (fixed boxes, or boxes
+//! placed by the flow) and a buffer around it ([`zone`]). A particle is *active* on the finest level whose zone contains
 //! it and *passive* elsewhere: a passive particle takes ρ and v from the level its position
 //! belongs to ([`coupling`]) and only completes the supports of the active ones. Mothers in a
 //! zone's spawn region have daughters on the next level, and families are removed once they
@@ -20,7 +20,9 @@
 //! 2. the particles that left the tank or ended in a wall are excluded, level by level;
 //! 3. the passive particles take their fields from the other levels ([`coupling::couple`]:
 //!    all of them before an adaptation, else those an active particle sees);
-//! 4. every `every` steps, families are spawned and removed ([`Levels::adapt`]);
+//! 4. every `every` steps, families are spawned and removed ([`Levels::adapt`]); with zones
+//!    placed by the flow, every `update_interval` the zones are placed anew first
+//!    ([`placement`]) and each fine level's wall dummies follow them ([`walls`]);
 //! 5. the mass books record the particles that changed between active and passive.
 
 pub mod books;
@@ -294,6 +296,10 @@ impl<const D: usize> Levels<D> {
             Reach::SeenByActive
         })?;
         if placing {
+            // the flags read the roles by index: anew where the pass removed particles
+            if removed {
+                self.roles = Roles::of(&self.levels, &self.zones);
+            }
             self.place()?;
         } else if adapting {
             self.adapt()?;
