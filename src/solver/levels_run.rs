@@ -133,33 +133,8 @@ fn resumed<const D: usize>(case: &Case, out: &Path) -> Result<(Levels<D>, Run), 
             })
         })
         .collect::<Result<Vec<_>, Error>>()?;
-    let mut placer = build::placer::<D>(case, zones.n_levels())?;
-    if let Some(p) = placer.as_mut() {
-        let saved = ck.placement.ok_or_else(|| {
-            Error::InvalidInput(format!(
-                "{}: the checkpoint has fixed zones, the case places them; resume with the case it was written for",
-                path.display()
-            ))
-        })?;
-        if saved.blocks.len() != p.blocks.len() {
-            return Err(Error::InvalidInput(format!(
-                "{}: the checkpoint places {} levels, the case {}",
-                path.display(),
-                saved.blocks.len(),
-                p.blocks.len()
-            )));
-        }
-        p.next_update = saved.next_update;
-        p.blocks = saved.blocks;
-        p.history = saved.history;
-        for l in 1..zones.n_levels() {
-            let (h, dx) = (
-                levels[l].solver.params.support_radius,
-                levels[l - 1].spacing,
-            );
-            zones.zones[l - 1] = p.zone(l, h, dx).0;
-        }
-    }
+    let placer =
+        super::levels_zones::restored_placer(case, ck.placement, &levels, &mut zones, &path)?;
     let lv = Levels::restore(
         levels,
         zones,

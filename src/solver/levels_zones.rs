@@ -1,11 +1,15 @@
 //! The history of zones placed as the flow goes (`[adaptivity] trigger = "criterion"`, …):
 //! `zones.csv`, one row per placement and level (time, level, flagged particles of the level
 //! below, blocks, boxes, the blocks' measure in m^D), and `zones.{png,svg}`, each level's zone
-//! measure against time.
+//! measure against time; and the placer of a resumed run.
 
+use super::levels_checkpoint::SavedPlacement;
+use crate::case::Case;
 use crate::error::Error;
 use crate::plot::{Chart, Series, Style};
-use crate::solver::levels::placement::ZoneRecord;
+use crate::solver::levels::placement::{Placer, ZoneRecord};
+use crate::solver::levels::zone::Zones;
+use crate::solver::levels::{Level, build};
 use std::io::Write;
 use std::path::Path;
 
@@ -55,4 +59,44 @@ pub fn write_figure(
         );
     }
     chart.save(&out.join("zones"))
+}
+
+/// The placer of `case` continuing from the checkpoint's `saved` placement (at `path`), with
+/// each fine level's zone in `zones` rebuilt from its saved blocks; `None` for fixed boxes.
+/// Fails when the checkpoint and the case disagree on whether or how many levels are placed.
+pub(super) fn restored_placer<const D: usize>(
+    case: &Case,
+    saved: Option<SavedPlacement<D>>,
+    levels: &[Level<D>],
+    zones: &mut Zones<D>,
+    path: &Path,
+) -> Result<Option<Placer<D>>, Error> {
+    let Some(mut p) = build::placer::<D>(case, zones.n_levels())? else {
+        return Ok(None);
+    };
+    let saved = saved.ok_or_else(|| {
+        Error::InvalidInput(format!(
+            "{}: the checkpoint has fixed zones, the case places them; resume with the case it was written for",
+            path.display()
+        ))
+    })?;
+    if saved.blocks.len() != p.blocks.len() {
+        return Err(Error::InvalidInput(format!(
+            "{}: the checkpoint places {} levels, the case {}",
+            path.display(),
+            saved.blocks.len(),
+            p.blocks.len()
+        )));
+    }
+    p.next_update = saved.next_update;
+    p.blocks = saved.blocks;
+    p.history = saved.history;
+    for l in 1..zones.n_levels() {
+        let (h, dx) = (
+            levels[l].solver.params.support_radius,
+            levels[l - 1].spacing,
+        );
+        zones.zones[l - 1] = p.zone(l, h, dx).0;
+    }
+    Ok(Some(p))
 }
