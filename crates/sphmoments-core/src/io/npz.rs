@@ -90,44 +90,24 @@ fn values<R: std::io::Read>(file: npyz::NpyFile<R>) -> Result<(Vec<u64>, Vec<f64
     let code = t.to_string();
     let kind = code.chars().nth(1).unwrap_or(' ');
     let io = |e: std::io::Error| e.to_string();
+    // every numeric element type read as itself, then widened to f64
+    macro_rules! widened {
+        ($t:ty) => {
+            file.into_vec::<$t>()
+                .map_err(io)?
+                .into_iter()
+                .map(|x| x as f64)
+                .collect()
+        };
+    }
     let v: Vec<f64> = match (kind, t.size_field()) {
         ('f', 8) => file.into_vec::<f64>().map_err(io)?,
-        ('f', 4) => file
-            .into_vec::<f32>()
-            .map_err(io)?
-            .into_iter()
-            .map(f64::from)
-            .collect(),
-        ('i', 8) => file
-            .into_vec::<i64>()
-            .map_err(io)?
-            .into_iter()
-            .map(|x| x as f64)
-            .collect(),
-        ('i', 4) => file
-            .into_vec::<i32>()
-            .map_err(io)?
-            .into_iter()
-            .map(f64::from)
-            .collect(),
-        ('u', 8) => file
-            .into_vec::<u64>()
-            .map_err(io)?
-            .into_iter()
-            .map(|x| x as f64)
-            .collect(),
-        ('u', 4) => file
-            .into_vec::<u32>()
-            .map_err(io)?
-            .into_iter()
-            .map(f64::from)
-            .collect(),
-        ('u', 1) => file
-            .into_vec::<u8>()
-            .map_err(io)?
-            .into_iter()
-            .map(f64::from)
-            .collect(),
+        ('f', 4) => widened!(f32),
+        ('i', 8) => widened!(i64),
+        ('i', 4) => widened!(i32),
+        ('u', 8) => widened!(u64),
+        ('u', 4) => widened!(u32),
+        ('u', 1) => widened!(u8),
         ('b', 1) => file
             .into_vec::<bool>()
             .map_err(io)?

@@ -25,6 +25,7 @@
 //!    ([`placement`]) and each fine level's wall dummies follow them ([`walls`]);
 //! 5. the mass books record the particles that changed between active and passive.
 
+pub mod blocks;
 pub mod books;
 pub mod build;
 pub mod coupling;
@@ -311,73 +312,6 @@ impl<const D: usize> Levels<D> {
         books::book_transfers(&self.levels, &self.roles, &mut self.status, &mut self.books);
         self.machinery_time += spent + t0.elapsed().as_secs_f64();
         Ok(lost)
-    }
-
-    /// One placement of every level's zone ([`placement`]), each level's families spawned and
-    /// removed after its zone moved, so that the next level is placed from it as it stands.
-    fn place(&mut self) -> Result<(), Error> {
-        let t0 = Instant::now();
-        for l in 1..self.levels.len() {
-            self.place_level(l)?;
-        }
-        self.nest_and_wall()?;
-        let t = self.time();
-        if let Some(p) = self.placer.as_mut() {
-            p.placed(t);
-        }
-        self.placement_time += t0.elapsed().as_secs_f64();
-        self.adapt()
-    }
-
-    /// Place level `l`'s zone from level l − 1's flags and give level `l` the wall dummies
-    /// that the new zone reaches.
-    fn place_level(&mut self, l: usize) -> Result<(), Error> {
-        let Some(placer) = self.placer.as_mut() else {
-            return Ok(());
-        };
-        let t = self.levels[0].solver.time;
-        let (h, parent_dx) = (
-            self.levels[l].solver.params.support_radius,
-            self.levels[l - 1].spacing,
-        );
-        let roles = placement::roles_of(&self.roles, l - 1).to_vec();
-        let positions = placement::restricted(&self.levels, &self.roles, l - 1);
-        let zone = placer.place(
-            l,
-            &mut self.levels[l - 1].solver,
-            &roles,
-            &positions,
-            t,
-            (h, parent_dx),
-        )?;
-        self.zones.zones[l - 1] = zone;
-        Ok(())
-    }
-
-    /// Nest every zone about the next finer one ([`Placer::nest`]), finest first, and give
-    /// each level the wall dummies its zone now reaches.
-    fn nest_and_wall(&mut self) -> Result<(), Error> {
-        let Some(placer) = self.placer.as_mut() else {
-            return Ok(());
-        };
-        let n = self.levels.len();
-        for l in (1..n.saturating_sub(1)).rev() {
-            let inner = &self.zones.zones[l];
-            let margin = inner.removal_width + self.levels[l].spacing;
-            if placer.nest(l, inner, margin) {
-                let (h, parent_dx) = (
-                    self.levels[l].solver.params.support_radius,
-                    self.levels[l - 1].spacing,
-                );
-                self.zones.zones[l - 1] = placer.zone(l, h, parent_dx).0;
-            }
-        }
-        for l in 1..n {
-            if let Some(pool) = placer.pools.get(l - 1) {
-                walls::sync(&mut self.levels[l], l as u8, pool, &self.zones.zones[l - 1])?;
-            }
-        }
-        Ok(())
     }
 
     /// Exclude each level's lost particles, booking the active ones.

@@ -31,8 +31,12 @@
 //! [`crate::solver::levels::Levels`] then spawns and removes the families of the new zones and
 //! gives each fine level the wall dummies its new zone needs ([`super::walls`]).
 
+pub use super::blocks::Block;
+use super::blocks::{
+    block_box, box_distance, boxes_of, dilate, for_each_block, grow_to, hysteresis,
+};
 use super::roles::{Role, Roles};
-use super::walls::WallSite;
+use super::walls::{self, WallSite};
 use super::zone::{Aabb, Zone};
 use crate::case::Trigger;
 use crate::case::placement::Placement;
@@ -40,9 +44,7 @@ use crate::error::Error;
 use crate::solver::adaptivity::vorticity;
 use crate::solver::{Solver, output};
 use std::collections::{BTreeMap, BTreeSet};
-
-/// A block of the block grid: its integer coordinates.
-pub type Block<const D: usize> = [i64; D];
+use std::time::Instant;
 
 /// One placement of one level's zone, for the zone history (`zones.csv`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
@@ -279,224 +281,72 @@ pub fn roles_of(roles: &Roles, l: usize) -> &[Option<Role>] {
     roles.roles.get(l).map_or(&[], |r| &r[..])
 }
 
-/// The centre (m) of block `c` of side `b` (m).
-#[cfg(test)]
-fn centre<const D: usize>(c: &Block<D>, b: f64) -> [f64; D] {
-    std::array::from_fn(|k| (c[k] as f64 + 0.5) * b)
-}
-
-/// The box (m) of block `c` of side `b` (m).
-fn block_box<const D: usize>(c: &Block<D>, b: f64) -> Aabb<D> {
-    Aabb {
-        min: std::array::from_fn(|k| c[k] as f64 * b),
-        max: std::array::from_fn(|k| (c[k] + 1) as f64 * b),
-    }
-}
-
-/// Call `f` for every block of the inclusive range `lo ..= hi`, axis 0 fastest.
-fn for_each_block<const D: usize>(lo: Block<D>, hi: Block<D>, mut f: impl FnMut(Block<D>)) {
-    if (0..D).any(|k| lo[k] > hi[k]) {
-        return;
-    }
-    let mut c = lo;
-    loop {
-        f(c);
-        let mut k = 0;
-        while k < D {
-            if c[k] < hi[k] {
-                c[k] += 1;
-                break;
-            }
-            c[k] = lo[k];
-            k += 1;
+/// The placement as the levels' step calls it.
+impl<const D: usize> super::Levels<D> {
+    /// One placement of every level's zone ([`super::placement`]), each level's families spawned and
+    /// removed after its zone moved, so that the next level is placed from it as it stands.
+    pub(super) fn place(&mut self) -> Result<(), Error> {
+        let t0 = Instant::now();
+        for l in 1..self.levels.len() {
+            self.place_level(l)?;
         }
-        if k == D {
-            return;
+        self.nest_and_wall()?;
+        let t = self.time();
+        if let Some(p) = self.placer.as_mut() {
+            p.placed(t);
         }
+        self.placement_time += t0.elapsed().as_secs_f64();
+        self.adapt()
     }
-}
 
-/// Euclidean distance (m) between two boxes (0 when they touch or overlap).
-fn box_distance<const D: usize>(a: &Aabb<D>, b: &Aabb<D>) -> f64 {
-    let mut s = 0.0;
-    for k in 0..D {
-        let e = (a.min[k] - b.max[k]).max(b.min[k] - a.max[k]).max(0.0);
-        s += e * e;
-    }
-    s.sqrt()
-}
-
-/// Every block of side `b` (m) whose box lies within `radius` (m) of one of `points`.
-pub fn dilate<const D: usize>(points: &[[f64; D]], radius: f64, b: f64) -> BTreeSet<Block<D>> {
-    let mut out = BTreeSet::new();
-    for x in points {
-        let lo: [i64; D] = std::array::from_fn(|k| ((x[k] - radius) / b).floor() as i64);
-        let hi: [i64; D] = std::array::from_fn(|k| ((x[k] + radius) / b).floor() as i64);
-        for_each_block(lo, hi, |c| {
-            if block_box(&c, b).distance(x) <= radius {
-                out.insert(c);
-            }
-        });
-    }
-    out
-}
-
-/// The hysteresis of the blocks: flagged blocks (`now`) restart at 0, the others count their
-/// unflagged placements and leave once they reach `release_after`.
-pub fn hysteresis<const D: usize>(
-    map: &mut BTreeMap<Block<D>, u32>,
-    now: &BTreeSet<Block<D>>,
-    release_after: u32,
-) {
-    map.retain(|c, count| {
-        if now.contains(c) {
-            return true;
-        }
-        *count += 1;
-        *count < release_after
-    });
-    for c in now {
-        map.insert(*c, 0);
-    }
-}
-
-/// Boxes (m) whose union is exactly the blocks `cells` of side `b` (m): runs along axis 0,
-/// then runs of equal runs along axis 1, then axis 2.
-pub fn boxes_of<const D: usize>(cells: &BTreeSet<Block<D>>, b: f64) -> Vec<Aabb<D>> {
-    // boxes as inclusive block ranges (lo, hi)
-    let mut boxes: Vec<(Block<D>, Block<D>)> = cells.iter().map(|c| (*c, *c)).collect();
-    for axis in 0..D {
-        // order by the other axes' ranges, then along `axis`
-        let key = |e: &(Block<D>, Block<D>)| {
-            let mut k: Vec<i64> = Vec::with_capacity(2 * D);
-            for j in (0..D).rev().filter(|&j| j != axis) {
-                k.push(e.0[j]);
-                k.push(e.1[j]);
-            }
-            k.push(e.0[axis]);
-            k
+    /// Place level `l`'s zone from level l − 1's flags and give level `l` the wall dummies
+    /// that the new zone reaches.
+    pub(super) fn place_level(&mut self, l: usize) -> Result<(), Error> {
+        let Some(placer) = self.placer.as_mut() else {
+            return Ok(());
         };
-        boxes.sort_by_key(key);
-        let mut merged: Vec<(Block<D>, Block<D>)> = Vec::with_capacity(boxes.len());
-        for e in boxes {
-            if let Some(last) = merged.last_mut() {
-                let same = (0..D)
-                    .filter(|&j| j != axis)
-                    .all(|j| last.0[j] == e.0[j] && last.1[j] == e.1[j]);
-                if same && last.1[axis] + 1 == e.0[axis] {
-                    last.1[axis] = e.1[axis];
-                    continue;
-                }
-            }
-            merged.push(e);
-        }
-        boxes = merged;
-    }
-    boxes.sort();
-    boxes
-        .iter()
-        .map(|(lo, hi)| Aabb {
-            min: std::array::from_fn(|k| lo[k] as f64 * b),
-            max: std::array::from_fn(|k| (hi[k] + 1) as f64 * b),
-        })
-        .collect()
-}
-
-/// Grow `bx` about its centre to at least `side` (m) along every axis.
-pub fn grow_to<const D: usize>(bx: &mut Aabb<D>, side: f64) {
-    for k in 0..D {
-        let w = bx.max[k] - bx.min[k];
-        if w < side {
-            let e = 0.5 * (side - w);
-            bx.min[k] -= e;
-            bx.max[k] += e;
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use rand::{RngExt, SeedableRng};
-
-    fn random_cells(seed: u64, n: usize) -> BTreeSet<Block<3>> {
-        let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
-        (0..n)
-            .map(|_| std::array::from_fn(|_| rng.random_range(-3..4)))
-            .collect()
-    }
-
-    #[test]
-    fn the_boxes_cover_exactly_the_blocks() {
-        for seed in 0..20 {
-            let cells = random_cells(seed, 60);
-            let b = 0.25;
-            let boxes = boxes_of(&cells, b);
-            assert!(boxes.len() <= cells.len());
-            for x in -4..5 {
-                for y in -4..5 {
-                    for z in -4..5 {
-                        let c = [x, y, z];
-                        let inside = boxes
-                            .iter()
-                            .filter(|bx| bx.contains(&centre(&c, b)))
-                            .count();
-                        assert_eq!(inside, usize::from(cells.contains(&c)), "{c:?}");
-                    }
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn a_full_slab_of_blocks_is_one_box() {
-        let cells: BTreeSet<Block<2>> = (0..5).flat_map(|x| (2..4).map(move |y| [x, y])).collect();
-        let boxes = boxes_of(&cells, 0.5);
-        assert_eq!(boxes.len(), 1);
-        assert_eq!(boxes[0].min, [0.0, 1.0]);
-        assert_eq!(boxes[0].max, [2.5, 2.0]);
-    }
-
-    #[test]
-    fn dilation_takes_the_blocks_within_the_radius_and_no_other() {
-        let points = [[0.3, 0.7], [2.05, -1.1]];
-        let (r, b) = (0.45, 0.2);
-        let got = dilate(&points, r, b);
-        for x in -20..20 {
-            for y in -20..20 {
-                let c = [x, y];
-                let near = points.iter().any(|p| block_box(&c, b).distance(p) <= r);
-                assert_eq!(got.contains(&c), near, "{c:?}");
-            }
-        }
-    }
-
-    #[test]
-    fn a_block_leaves_after_release_after_unflagged_placements() {
-        let mut map = BTreeMap::new();
-        let flagged: BTreeSet<Block<2>> = [[0, 0]].into();
-        let none = BTreeSet::new();
-        hysteresis(&mut map, &flagged, 2);
-        hysteresis(&mut map, &none, 2);
-        assert!(map.contains_key(&[0, 0]), "one unflagged placement: kept");
-        hysteresis(&mut map, &flagged, 2);
-        hysteresis(&mut map, &none, 2);
-        assert!(map.contains_key(&[0, 0]), "a flag restarts the count");
-        hysteresis(&mut map, &none, 2);
-        assert!(
-            map.is_empty(),
-            "two unflagged placements in a row: released"
+        let t = self.levels[0].solver.time;
+        let (h, parent_dx) = (
+            self.levels[l].solver.params.support_radius,
+            self.levels[l - 1].spacing,
         );
+        let roles = roles_of(&self.roles, l - 1).to_vec();
+        let positions = restricted(&self.levels, &self.roles, l - 1);
+        let zone = placer.place(
+            l,
+            &mut self.levels[l - 1].solver,
+            &roles,
+            &positions,
+            t,
+            (h, parent_dx),
+        )?;
+        self.zones.zones[l - 1] = zone;
+        Ok(())
     }
 
-    #[test]
-    fn small_boxes_grow_about_their_centre() {
-        let mut bx = Aabb {
-            min: [0.0, 0.0],
-            max: [0.1, 1.0],
+    /// Nest every zone about the next finer one ([`Placer::nest`]), finest first, and give
+    /// each level the wall dummies its zone now reaches.
+    pub(super) fn nest_and_wall(&mut self) -> Result<(), Error> {
+        let Some(placer) = self.placer.as_mut() else {
+            return Ok(());
         };
-        grow_to(&mut bx, 0.5);
-        assert!((bx.min[0] + 0.2).abs() < 1e-15 && (bx.max[0] - 0.3).abs() < 1e-15);
-        assert_eq!((bx.min[1], bx.max[1]), (0.0, 1.0));
+        let n = self.levels.len();
+        for l in (1..n.saturating_sub(1)).rev() {
+            let inner = &self.zones.zones[l];
+            let margin = inner.removal_width + self.levels[l].spacing;
+            if placer.nest(l, inner, margin) {
+                let (h, parent_dx) = (
+                    self.levels[l].solver.params.support_radius,
+                    self.levels[l - 1].spacing,
+                );
+                self.zones.zones[l - 1] = placer.zone(l, h, parent_dx).0;
+            }
+        }
+        for l in 1..n {
+            if let Some(pool) = placer.pools.get(l - 1) {
+                walls::sync(&mut self.levels[l], l as u8, pool, &self.zones.zones[l - 1])?;
+            }
+        }
+        Ok(())
     }
 }
