@@ -69,6 +69,7 @@ fn block<const D: usize>(n: usize) -> Solver<D> {
         wall: sphmoments::case::WallCondition::FreeSlip,
         cfl: 1.0,
         max_density_deviation: 0.3,
+        no_penetration: None,
         pressure_gradient: Default::default(),
         tank: None,
     };

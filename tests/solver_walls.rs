@@ -5,6 +5,7 @@
 mod common;
 
 use sphmoments::case::Case;
+use sphmoments::solver::lost::{Cause, Face, place};
 use sphmoments::solver::{Solver, setup};
 use std::path::Path;
 
@@ -150,8 +151,21 @@ fn particles_leaving_the_tank_are_excluded_with_their_mass() {
     assert_eq!(lost.len(), 9, "all nine particles leave over the wall");
     assert_eq!(s.particles.n_fluid(), 0);
     let size = setup::geometry::<2>(&c).tank_size();
+    let walls = setup::geometry::<2>(&c).walls();
     for l in &lost {
         assert!(l.position[0] > size[0], "{l:?} left through the right side");
+        // summary.json's `excluded_by`: out of the tank over the right wall
+        assert_eq!(
+            place(&walls, &l.position),
+            (
+                Cause::OutOfTank,
+                Face::Side {
+                    axis: 0,
+                    high: true
+                }
+            ),
+            "{l:?}"
+        );
     }
     // exact accounting: the masses left and the masses excluded are the masses at the start
     let p = &s.particles;
@@ -187,5 +201,11 @@ fn hydrostatic_tank_excludes_nothing() {
     .unwrap();
     assert_eq!(s.excluded, 0);
     assert_eq!(s.excluded_mass, 0.0);
+    assert!(
+        s.excluded_by.cause.values().all(|&n| n == 0),
+        "{:?}",
+        s.excluded_by
+    );
+    assert!(s.excluded_by.face.is_empty());
     assert_eq!(s.mass[0], s.mass[1]);
 }

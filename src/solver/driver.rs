@@ -358,6 +358,10 @@ fn summarize<const D: usize>(
         particles_outside: outside,
         excluded: run.totals.excluded.len(),
         excluded_mass: run.totals.excluded_mass(),
+        excluded_by: super::exclusion::ExclusionTally::of(
+            &sphmoments_core::solver::setup::geometry::<D>(case).walls(),
+            &run.totals.excluded,
+        ),
         excluded_particles: run.totals.excluded.clone(),
         failure: ending.failure.as_ref().map(|f| f.0.clone()),
         validation,

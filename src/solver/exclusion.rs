@@ -7,6 +7,46 @@ use super::checkpoint::{Excluded, Totals};
 use super::{LostParticle, Solver};
 use crate::case::Case;
 use crate::error::Error;
+use serde::Serialize;
+use sphmoments_core::solver::lost::{Cause, place};
+use sphmoments_core::solver::tank::TankWalls;
+use std::collections::BTreeMap;
+
+/// The excluded particles counted by cause and by the wall face they went through
+/// (`summary.json`'s `excluded_by`; [`sphmoments_core::solver::lost::place`]).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct ExclusionTally {
+    /// Per cause (`through_wall`, `below_floor`, `in_obstacle`, `out_of_tank`; every cause
+    /// listed, zero included).
+    pub cause: BTreeMap<&'static str, u64>,
+    /// Per face (`floor`, `x_min`, …, `obstacle[i].z_max`; the faces with exclusions only).
+    pub face: BTreeMap<String, u64>,
+}
+
+impl ExclusionTally {
+    /// The tally of `excluded` in the tank `tank` (the base level's walls: every level's walls
+    /// have the same faces).
+    pub fn of<const D: usize>(tank: &TankWalls<D>, excluded: &[Excluded]) -> Self {
+        let mut t = Self::default();
+        for c in [
+            Cause::ThroughWall,
+            Cause::BelowFloor,
+            Cause::InObstacle,
+            Cause::OutOfTank,
+        ] {
+            t.cause.insert(c.name(), 0);
+        }
+        for e in excluded {
+            let Ok(x) = <[f64; D]>::try_from(e.position.as_slice()) else {
+                continue;
+            };
+            let (cause, face) = place(tank, &x);
+            *t.cause.entry(cause.name()).or_default() += 1;
+            *t.face.entry(face.to_string()).or_default() += 1;
+        }
+        t
+    }
+}
 
 impl<const D: usize> From<&LostParticle<D>> for Excluded {
     fn from(l: &LostParticle<D>) -> Self {

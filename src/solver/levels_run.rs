@@ -496,6 +496,10 @@ fn summarize<const D: usize>(
         particles_outside: 0,
         excluded: run.excluded.len(),
         excluded_mass,
+        excluded_by: super::exclusion::ExclusionTally::of(
+            &sphmoments_core::solver::setup::geometry::<D>(case).walls(),
+            &run.excluded,
+        ),
         excluded_particles: run.excluded.clone(),
         failure: ending.1.clone(),
         validation,

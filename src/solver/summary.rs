@@ -162,6 +162,8 @@ pub struct RunSummary {
     pub excluded: usize,
     /// Their mass (kg per m^{3−D}): `mass[0]` = `mass[1]` + `excluded_mass` up to rounding.
     pub excluded_mass: f64,
+    /// The excluded particles by cause and by face.
+    pub excluded_by: super::exclusion::ExclusionTally,
     /// Each excluded particle: id, time, position, velocity, mass.
     pub excluded_particles: Vec<super::checkpoint::Excluded>,
     /// Why the run failed (status `failed`).

@@ -28,6 +28,7 @@
 //! cfl = 1.0                             # factor on the time-step limits
 //! max_density_deviation = 0.3           # stop when |ρ/ρ₀ − 1| exceeds it
 //! max_excluded_fraction = 0.01          # stop when the fluid mass that left the tank exceeds it
+//! no_penetration = 0.25                 # no-penetration guard reach, in dx (0: off)
 //! [output]
 //! end_time = 1.978                      # s
 //! output_interval = 0.0989              # s between snapshots
@@ -45,12 +46,14 @@
 mod adaptivity;
 mod gauge;
 pub mod levels;
+mod numerics;
 mod obstacle;
 pub mod placement;
 
 pub use adaptivity::{AdaptivitySpec, PressureGradient, StencilPattern, SupportRule, Trigger};
 pub use gauge::GaugeSpec;
 pub use levels::{Method, ZoneSpec};
+pub use numerics::NumericsSpec;
 pub use obstacle::ObstacleSpec;
 
 use crate::error::Error;
@@ -195,35 +198,6 @@ fn default_support() -> f64 {
     3.0
 }
 
-/// `[numerics]`, with the documented defaults.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct NumericsSpec {
-    /// δ-SPH δ (0.1, Antuono et al. 2010).
-    pub delta: f64,
-    /// Monaghan α (0.1, the dam-break value of pysph and DualSPHysics).
-    pub artificial_viscosity: f64,
-    /// Factor on the time-step limits (1).
-    pub cfl: f64,
-    /// Stop when |ρ/ρ₀ − 1| exceeds it (0.3; weakly compressible flow stays near 0.01).
-    pub max_density_deviation: f64,
-    /// Stop when the fluid mass excluded from the run (particles that left the tank or ended
-    /// inside a wall) exceeds this fraction of the fluid mass at t = 0 (0.01).
-    pub max_excluded_fraction: f64,
-}
-
-impl Default for NumericsSpec {
-    fn default() -> Self {
-        Self {
-            delta: 0.1,
-            artificial_viscosity: 0.1,
-            cfl: 1.0,
-            max_density_deviation: 0.3,
-            max_excluded_fraction: 0.01,
-        }
-    }
-}
-
 /// `[output]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -347,7 +321,7 @@ impl Case {
         validate_geometry(&f.geometry, f.dimension)?;
         validate_fluid(f)?;
         validate_discretization(&f.discretization)?;
-        validate_numerics(&f.numerics)?;
+        f.numerics.validate()?;
         positive("output.end_time", f.output.end_time)?;
         positive("output.output_interval", f.output.output_interval)?;
         positive("output.probe_interval", f.output.probe_interval)?;
@@ -444,21 +418,6 @@ fn validate_discretization(disc: &DiscretizationSpec) -> Result<(), String> {
         return Err(format!(
             "`discretization.support_over_spacing` must lie in [1, 8], got {}",
             disc.support_over_spacing
-        ));
-    }
-    Ok(())
-}
-
-/// `[numerics]`.
-fn validate_numerics(n: &NumericsSpec) -> Result<(), String> {
-    nonneg("numerics.delta", n.delta)?;
-    nonneg("numerics.artificial_viscosity", n.artificial_viscosity)?;
-    positive("numerics.cfl", n.cfl)?;
-    positive("numerics.max_density_deviation", n.max_density_deviation)?;
-    if !(n.max_excluded_fraction >= 0.0 && n.max_excluded_fraction <= 1.0) {
-        return Err(format!(
-            "`numerics.max_excluded_fraction` must lie in [0, 1], got {}",
-            n.max_excluded_fraction
         ));
     }
     Ok(())

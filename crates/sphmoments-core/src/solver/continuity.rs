@@ -146,12 +146,16 @@ pub(crate) struct RateNeighbor<const D: usize> {
 
 /// The half kick v += τ a of the fluid particles (τ in s, see [`super::integrator`]) and then
 /// the continuity loop's [`RateNeighbor`] records of all particles, with the kicked velocity:
-/// one pass over the particles instead of two.
+/// one pass over the particles instead of two. With `guard`, the kicked velocity of a fluid
+/// particle near a wall face loses a slow approach into the face
+/// ([`super::tank::TankWalls::hold_off`], [`super::params::NoPenetration`]), so the continuity
+/// rate and the drift both use the guarded velocity.
 pub(crate) fn kick_and_pack<const D: usize>(
     p: &mut Particles<D>,
     acceleration: &[[f64; D]],
     tau: f64,
     gradient: &[[f64; D]],
+    guard: Option<(&super::tank::TankWalls<D>, super::params::NoPenetration)>,
     out: &mut Vec<RateNeighbor<D>>,
 ) {
     let Particles {
@@ -171,6 +175,9 @@ pub(crate) fn kick_and_pack<const D: usize>(
             let wall = is_wall[a];
             if !wall {
                 super::integrator::kick(v, &acceleration[a], tau);
+                if let Some((tank, g)) = guard {
+                    tank.hold_off(&position[a], g.reach, g.speed, v);
+                }
             }
             RateNeighbor {
                 x: position[a],

@@ -51,7 +51,7 @@ mod physics_tests;
 mod tests;
 
 pub use lost::LostParticle;
-pub use params::{Params, PressureGradient};
+pub use params::{NoPenetration, Params, PressureGradient};
 pub use particles::Particles;
 pub use pool::{busy_wait_enabled, in_pool};
 use timings::Phase;
@@ -305,11 +305,13 @@ impl<const D: usize> Solver<D> {
     /// Half kick v += τ a of the fluid particles (τ in s), packing the continuity loop's
     /// records with the kicked velocities in the same pass.
     fn half_kick(&mut self, tau: f64) {
+        let guard = self.params.tank.as_ref().zip(self.params.no_penetration);
         continuity::kick_and_pack(
             &mut self.particles,
             &self.acceleration,
             tau,
             &self.gradient,
+            guard,
             &mut self.rate_neighbors,
         );
     }

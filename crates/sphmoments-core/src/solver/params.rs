@@ -34,6 +34,8 @@ pub struct Params<const D: usize> {
     /// ([`super::momentum::wall_dissipation`]) and the exclusion of fluid particles that leave the tank
     /// or end inside a wall ([`super::Solver::exclude_lost`]); `None`: neither.
     pub tank: Option<tank::TankWalls<D>>,
+    /// The no-penetration guard ([`NoPenetration`]); `None`: no guard (it needs `tank`).
+    pub no_penetration: Option<NoPenetration>,
     /// The kernel support of the pressure term in a pair of mixed resolution (uniform runs:
     /// no difference).
     pub pressure_gradient: PressureGradient,
@@ -54,5 +56,28 @@ impl<const D: usize> Params<D> {
             dim: D,
             cfl: self.cfl,
         }
+    }
+}
+
+/// The no-penetration guard ([`super::tank::TankWalls::hold_off`]): after the first half kick
+/// of a step, a fluid particle within `reach` of a wall face (or beyond it) that approaches the
+/// face at a normal speed of at most `speed` loses that speed before it drifts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NoPenetration {
+    /// Distance from the wall face (m).
+    pub reach: f64,
+    /// The fastest approach held (m/s); faster ones are left to the wall's pressure and its
+    /// acoustic dissipation.
+    pub speed: f64,
+}
+
+impl NoPenetration {
+    /// The guard of a case: reach `fraction`·dx and speed √(2 g dx), the speed of a free fall
+    /// over one spacing (spacing `dx` in m, gravity `g` in m/s²); `None` for `fraction` = 0.
+    pub fn of_case(fraction: f64, dx: f64, g: f64) -> Option<Self> {
+        (fraction > 0.0).then(|| Self {
+            reach: fraction * dx,
+            speed: (2.0 * g * dx).sqrt(),
+        })
     }
 }

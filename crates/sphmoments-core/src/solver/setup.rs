@@ -193,6 +193,11 @@ pub fn params<const D: usize>(case: &Case) -> Params<D> {
         wall: f.geometry.walls,
         cfl: f.numerics.cfl,
         max_density_deviation: f.numerics.max_density_deviation,
+        no_penetration: super::params::NoPenetration::of_case(
+            f.numerics.no_penetration,
+            dx,
+            f.fluid.gravity,
+        ),
         tank: Some(geometry::<D>(case).walls()),
         pressure_gradient: f
             .adaptivity

@@ -137,6 +137,34 @@ impl<const D: usize> TankWalls<D> {
         });
     }
 
+    /// The no-penetration guard (after DualSPHysics' mDBC no-penetration, English et al. 2022,
+    /// Comput. Part. Mech. 9:911–925): remove from `v` (m/s) its component into every wall face
+    /// that `x` (m) lies within `reach` (m) of or beyond, v ← v + u_n n with n the face's unit
+    /// normal into the fluid and u_n = −v·n the speed into the face, when 0 < u_n ≤ `speed`
+    /// (m/s; `f64::INFINITY`: any speed). The walls are at rest, so this is the velocity
+    /// relative to the wall. A side wall's face counts only below the walls' top (the last
+    /// axis' size): a particle above it is over the wall, not at its face. Returns true when
+    /// `v` was changed. Nothing changes for a particle at rest or moving away from the walls.
+    pub fn hold_off(&self, x: &[f64; D], reach: f64, speed: f64, v: &mut [f64; D]) -> bool {
+        let below_top = x[D - 1] < self.size[D - 1];
+        let sides = 2 * (D - 1);
+        let (mut face, mut held) = (0usize, false);
+        self.for_each_face(x, |d, n| {
+            let side = (1..=sides).contains(&face);
+            face += 1;
+            if d < reach && (below_top || !side) {
+                let vn: f64 = (0..D).map(|k| v[k] * n[k]).sum();
+                if vn < 0.0 && -vn <= speed {
+                    for k in 0..D {
+                        v[k] -= vn * n[k];
+                    }
+                    held = true;
+                }
+            }
+        });
+        held
+    }
+
     /// True when `x` (m) lies inside an obstacle deeper than half a spacing below its surface
     /// (among its wall particles).
     pub fn is_in_obstacle(&self, x: &[f64; D]) -> bool {
@@ -234,6 +262,45 @@ mod tests {
         assert!(!t.is_inside_tank(&[2.01, 0.5]) && !t.is_inside_tank(&[1.0, -0.01]));
         // over the top of a wall, outside its outer face
         assert!(t.is_outside(&[2.4, 1.5]));
+    }
+
+    #[test]
+    fn the_guard_removes_only_the_velocity_into_near_faces() {
+        let t = TankWalls {
+            size: [1.0, 1.0],
+            thickness: 0.1,
+            spacing: 0.02,
+            obstacles: vec![Obstacle {
+                min: [0.5, 0.0],
+                max: [0.6, 0.2],
+            }],
+        };
+        let r = 0.01;
+        let cases = [
+            // (x, v before, v after)
+            ([0.3, 0.005], [0.7, -0.2], [0.7, 0.0]), // into the floor: normal part removed
+            ([0.3, 0.005], [0.7, 0.2], [0.7, 0.2]),  // away from the floor: kept
+            ([0.3, 0.05], [0.7, -0.2], [0.7, -0.2]), // beyond reach: kept
+            ([0.005, 0.005], [-1.0, -2.0], [0.0, 0.0]), // corner: both removed
+            ([0.995, 0.4], [3.0, 1.0], [0.0, 1.0]),  // right wall
+            ([0.495, 0.1], [0.5, 0.25], [0.0, 0.25]), // the obstacle's left face
+            ([0.55, 0.205], [0.1, -0.3], [0.1, 0.0]), // the obstacle's top
+            ([0.3, -0.004], [0.0, -0.1], [0.0, 0.0]), // beyond the floor's face
+            ([1.003, 0.5], [0.2, 0.0], [0.0, 0.0]),  // beyond the right face, below its top
+            ([1.003, 1.2], [0.2, -0.1], [0.2, -0.1]), // over the right wall's top: no face
+            ([0.0, 0.0], [0.0, 0.0], [0.0, 0.0]),    // at rest: nothing
+        ];
+        for (x, v0, want) in cases {
+            let mut v = v0;
+            let held = t.hold_off(&x, r, f64::INFINITY, &mut v);
+            assert_eq!(v, want, "x = {x:?}, v = {v0:?}");
+            assert_eq!(held, v != v0, "x = {x:?}, v = {v0:?}");
+        }
+        // a speed limit: only a slower approach is held
+        let (x, slow, fast) = ([0.3, 0.005], [0.7, -0.2], [0.7, -0.5]);
+        let (mut a, mut b) = (slow, fast);
+        assert!(t.hold_off(&x, r, 0.3, &mut a) && a == [0.7, 0.0]);
+        assert!(!t.hold_off(&x, r, 0.3, &mut b) && b == fast);
     }
 
     #[test]

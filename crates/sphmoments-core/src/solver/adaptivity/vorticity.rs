@@ -113,6 +113,7 @@ mod tests {
                 wall: crate::case::WallCondition::FreeSlip,
                 cfl: 1.0,
                 max_density_deviation: 0.3,
+                no_penetration: None,
                 tank: None,
                 pressure_gradient: Default::default(),
             };

@@ -127,6 +127,11 @@ pub fn level_params<const D: usize>(case: &Case, l: usize) -> Params<D> {
     let geometry = level_geometry::<D>(case, l);
     params.spacing = geometry.spacing;
     params.support_radius = geometry.support_radius;
+    params.no_penetration = crate::solver::params::NoPenetration::of_case(
+        case.file.numerics.no_penetration,
+        geometry.spacing,
+        case.file.fluid.gravity,
+    );
     params.tank = Some(geometry.walls());
     params
 }

@@ -18,7 +18,6 @@ use super::Level;
 use super::roles::Roles;
 use crate::error::Error;
 use crate::moments::interpolate::{Fallback, Interpolated, Method, interpolate};
-use crate::solver::tank::TankWalls;
 
 /// Fields carried across: ρ and the D ≤ 3 velocity components (zero-padded).
 pub const FIELDS: usize = 4;
@@ -163,7 +162,7 @@ pub fn couple<const D: usize>(
             p.pressure[a] = eos.pressure(v.values[0]);
             p.velocity[a].copy_from_slice(&v.values[1..=D]);
             if let Some(tank) = &tank {
-                guard(tank, reach, &p.position[a], &mut p.velocity[a]);
+                tank.hold_off(&p.position[a], reach, f64::INFINITY, &mut p.velocity[a]);
             }
             if let Some(x) = acc.get_mut(a) {
                 *x = [0.0; D];
@@ -171,57 +170,4 @@ pub fn couple<const D: usize>(
         }
     }
     Ok(remove)
-}
-
-/// The wall guard (module docs): remove from `v` (m/s) the component into every wall face of
-/// `tank` that `x` (m) lies within `reach` (m) of.
-fn guard<const D: usize>(tank: &TankWalls<D>, reach: f64, x: &[f64; D], v: &mut [f64; D]) {
-    tank.for_each_face_near(x, reach, |n| {
-        let vn: f64 = (0..D).map(|k| v[k] * n[k]).sum();
-        if vn < 0.0 {
-            for k in 0..D {
-                v[k] -= vn * n[k];
-            }
-        }
-    });
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::solver::tank::Obstacle;
-
-    fn tank() -> TankWalls<2> {
-        TankWalls {
-            size: [1.0, 1.0],
-            thickness: 0.1,
-            spacing: 0.02,
-            obstacles: vec![Obstacle {
-                min: [0.5, 0.0],
-                max: [0.6, 0.2],
-            }],
-        }
-    }
-
-    #[test]
-    fn the_guard_removes_only_the_velocity_into_near_faces() {
-        let t = tank();
-        let r = 0.01;
-        let cases = [
-            // (x, v before, v after)
-            ([0.3, 0.005], [0.7, -0.2], [0.7, 0.0]), // into the floor: normal part removed
-            ([0.3, 0.005], [0.7, 0.2], [0.7, 0.2]),  // away from the floor: kept
-            ([0.3, 0.05], [0.7, -0.2], [0.7, -0.2]), // beyond reach: kept
-            ([0.005, 0.005], [-1.0, -2.0], [0.0, 0.0]), // corner: both removed
-            ([0.995, 0.4], [3.0, 1.0], [0.0, 1.0]),  // right wall
-            ([0.495, 0.1], [0.5, 0.25], [0.0, 0.25]), // the obstacle's left face
-            ([0.55, 0.205], [0.1, -0.3], [0.1, 0.0]), // the obstacle's top
-            ([0.3, -0.004], [0.0, -0.1], [0.0, 0.0]), // beyond the floor's face
-        ];
-        for (x, v0, want) in cases {
-            let mut v = v0;
-            guard(&t, r, &x, &mut v);
-            assert_eq!(v, want, "x = {x:?}, v = {v0:?}");
-        }
-    }
 }
