@@ -166,7 +166,7 @@ fn each_checkpoint_loader_refuses_the_others_files() {
     let uniform = dir.path().join("uniform");
     std::fs::create_dir_all(&uniform).unwrap();
     std::fs::copy(
-        root().join("tests/data/checkpoint_v2_adaptive_2d.bin"),
+        root().join("tests/data/checkpoint_v3_adaptive_2d.bin"),
         checkpoint::path_in(&uniform),
     )
     .unwrap();
@@ -207,21 +207,39 @@ fn each_checkpoint_loader_refuses_the_others_files() {
         m.contains("a checkpoint of a run with resolution levels"),
         "{m}"
     );
-    // a cut levels checkpoint is refused by the levels loader, naming the part
+    // a cut levels checkpoint is refused as truncated (by the uniform loader where the cut
+    // leaves less than the magic, by the levels loader after it)
     let bytes = std::fs::read(&path).unwrap();
-    for cut in [4, 12, bytes.len() / 2, bytes.len() - 1] {
+    for cut in [4, 8, 12, 13, 14, bytes.len() / 2, bytes.len() - 1] {
         std::fs::write(&path, &bytes[..cut]).unwrap();
         let m = message(driver::resume(&levels, None, &options(&levels)));
-        assert!(m.contains("not a valid"), "{m}");
+        assert!(
+            m.contains("checkpoint (truncated: the file ends early, the checkpoint is incomplete)"),
+            "cut at {cut}: {m}"
+        );
     }
     let mut longer = bytes.clone();
     longer.push(0);
     std::fs::write(&path, &longer).unwrap();
     let m = message(driver::resume(&levels, None, &options(&levels)));
     assert!(
-        m.contains("not a valid levels checkpoint (trailing bytes)"),
+        m.contains("not a valid levels checkpoint (trailing bytes: 1 after the end of the state)"),
         "{m}"
     );
+    // a levels checkpoint of the hand-written layout (version 2) is refused, naming it
+    let mut old = bytes.clone();
+    old[..8].copy_from_slice(b"SPHMLVL2");
+    std::fs::write(&path, &old).unwrap();
+    let m = message(driver::resume(&levels, None, &options(&levels)));
+    assert!(
+        m.contains(
+            "not a valid levels checkpoint (format version 2, written by an earlier version"
+        ),
+        "{m}"
+    );
+    std::fs::write(&path, &bytes).unwrap();
+    let m = message(driver::resume(&levels, None, &options(&levels)));
+    assert_eq!(m, "accepted");
 }
 
 #[test]

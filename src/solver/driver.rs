@@ -14,6 +14,7 @@ use super::{Solver, output, probes};
 use crate::case::Case;
 use crate::error::Error;
 use crate::report::Section;
+use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -60,8 +61,8 @@ pub fn resume(
     let case_toml = match super::levels_checkpoint::header(&path)? {
         Some((case_toml, _)) => case_toml,
         None => match checkpoint::dimension(&path)? {
-            2 => Checkpoint::<2>::load(&path)?.case_toml,
-            _ => Checkpoint::<3>::load(&path)?.case_toml,
+            2 => Checkpoint::<2>::load(&path)?.case_toml.into_owned(),
+            _ => Checkpoint::<3>::load(&path)?.case_toml.into_owned(),
         },
     };
     let case = Case::parse(&case_toml, &path)?.with_overrides(None, end_time, None)?;
@@ -143,15 +144,21 @@ struct Ending {
 fn resumed<const D: usize>(case: &Case, out: &Path) -> Result<(Solver<D>, Run), Error> {
     let prm = setup::params::<D>(case);
     let ck = Checkpoint::<D>::load(&checkpoint::path_in(out))?;
-    let solver = Solver::from_state(prm, ck.particles, ck.acceleration, ck.time, ck.steps)?;
+    let solver = Solver::from_state(
+        prm,
+        ck.particles.into_owned(),
+        ck.acceleration.into_owned(),
+        ck.time,
+        ck.steps,
+    )?;
     let run = Run {
         next_output: ck.next_output,
         next_probe: ck.next_probe,
-        probe_rows: ck.probe_rows,
-        snapshots: ck.snapshots,
+        probe_rows: ck.probe_rows.into_owned(),
+        snapshots: ck.snapshots.into_owned(),
         phases: PhaseTimes::default(),
-        adaptivity: ck.adaptivity,
-        totals: ck.totals,
+        adaptivity: ck.adaptivity.into_owned(),
+        totals: ck.totals.into_owned(),
     };
     Ok((solver, run))
 }
@@ -410,17 +417,17 @@ fn save_checkpoint<const D: usize>(
     out: &Path,
 ) -> Result<(), Error> {
     Checkpoint {
-        case_toml: case.to_toml(),
+        case_toml: case.to_toml().into(),
         time: solver.time,
         steps: solver.steps,
         next_output: run.next_output,
         next_probe: run.next_probe,
-        particles: solver.particles.clone(),
-        acceleration: solver.acceleration().to_vec(),
-        probe_rows: run.probe_rows.clone(),
-        snapshots: run.snapshots.clone(),
-        adaptivity: run.adaptivity.clone(),
-        totals: run.totals.clone(),
+        particles: Cow::Borrowed(&solver.particles),
+        acceleration: Cow::Borrowed(solver.acceleration()),
+        probe_rows: Cow::Borrowed(&run.probe_rows),
+        snapshots: Cow::Borrowed(&run.snapshots),
+        adaptivity: Cow::Borrowed(&run.adaptivity),
+        totals: Cow::Borrowed(&run.totals),
     }
     .save(&checkpoint::path_in(out))
 }

@@ -27,6 +27,7 @@ use crate::error::Error;
 use crate::io::{Column, Table};
 use crate::moments::interpolate::Fallback;
 use crate::solver::levels::{Level, Levels, build};
+use std::borrow::Cow;
 use std::path::Path;
 use std::sync::atomic::Ordering;
 use std::time::Instant;
@@ -127,7 +128,13 @@ fn resumed<const D: usize>(case: &Case, out: &Path) -> Result<(Levels<D>, Run), 
             let params = build::level_params::<D>(case, l);
             Ok(Level {
                 spacing: params.spacing,
-                solver: Solver::from_state(params, s.particles, s.acceleration, s.time, s.steps)?,
+                solver: Solver::from_state(
+                    params,
+                    s.particles.into_owned(),
+                    s.acceleration.into_owned(),
+                    s.time,
+                    s.steps,
+                )?,
                 next_id: s.next_id,
                 stats: s.stats,
             })
@@ -147,10 +154,10 @@ fn resumed<const D: usize>(case: &Case, out: &Path) -> Result<(Levels<D>, Run), 
     let run = Run {
         next_output: ck.next_output,
         next_probe: ck.next_probe,
-        probe_rows: ck.probe_rows,
-        snapshots: ck.snapshots,
+        probe_rows: ck.probe_rows.into_owned(),
+        snapshots: ck.snapshots.into_owned(),
         phases: PhaseTimes::default(),
-        excluded: ck.excluded,
+        excluded: ck.excluded.into_owned(),
         mass_start: ck.mass_start,
         momentum_start: ck.momentum_start,
         fluid_start: ck.fluid_start,
@@ -167,15 +174,15 @@ fn save_checkpoint<const D: usize>(
     out: &Path,
 ) -> Result<(), Error> {
     LevelsCheckpoint {
-        case_toml: case.to_toml(),
+        case_toml: case.to_toml().into(),
         levels: lv
             .levels
             .iter()
             .map(|level| LevelState {
                 time: level.solver.time,
                 steps: level.solver.steps,
-                particles: level.solver.particles.clone(),
-                acceleration: level.solver.acceleration().to_vec(),
+                particles: Cow::Borrowed(&level.solver.particles),
+                acceleration: Cow::Borrowed(level.solver.acceleration()),
                 next_id: level.next_id,
                 stats: level.stats,
             })
@@ -184,14 +191,14 @@ fn save_checkpoint<const D: usize>(
         coupling: lv.coupling,
         placement: lv.placer.as_ref().map(|p| SavedPlacement {
             next_update: p.next_update,
-            blocks: p.blocks.clone(),
-            history: p.history.clone(),
+            blocks: Cow::Borrowed(&p.blocks),
+            history: Cow::Borrowed(&p.history),
         }),
         next_output: run.next_output,
         next_probe: run.next_probe,
-        probe_rows: run.probe_rows.clone(),
-        snapshots: run.snapshots.clone(),
-        excluded: run.excluded.clone(),
+        probe_rows: Cow::Borrowed(&run.probe_rows),
+        snapshots: Cow::Borrowed(&run.snapshots),
+        excluded: Cow::Borrowed(&run.excluded),
         mass_start: run.mass_start,
         momentum_start: run.momentum_start.clone(),
         fluid_start: run.fluid_start,

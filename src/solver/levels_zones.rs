@@ -66,7 +66,7 @@ pub fn write_figure(
 /// Fails when the checkpoint and the case disagree on whether or how many levels are placed.
 pub(super) fn restored_placer<const D: usize>(
     case: &Case,
-    saved: Option<SavedPlacement<D>>,
+    saved: Option<SavedPlacement<'_, D>>,
     levels: &[Level<D>],
     zones: &mut Zones<D>,
     path: &Path,
@@ -89,8 +89,8 @@ pub(super) fn restored_placer<const D: usize>(
         )));
     }
     p.next_update = saved.next_update;
-    p.blocks = saved.blocks;
-    p.history = saved.history;
+    p.blocks = saved.blocks.into_owned();
+    p.history = saved.history.into_owned();
     for l in 1..zones.n_levels() {
         let (h, dx) = (
             levels[l].solver.params.support_radius,

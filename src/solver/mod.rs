@@ -6,7 +6,7 @@
 //!   outputs, interruption and resume ([`run_case`]);
 //! * [`checkpoint`] — the state for a bitwise resume;
 //! * `levels_run` — the same for a case with resolution levels, with its checkpoints in
-//!   `levels_checkpoint`;
+//!   [`levels_checkpoint`] (both kinds in the file of `checkpoint_file`);
 //! * [`exclusion`] — the run's record of excluded (lost) particles;
 //! * [`probes`] — front, height and pressure probes;
 //! * [`summary`] — `summary.json`;
@@ -20,11 +20,13 @@ pub use sphmoments_core::solver::*;
 pub mod bench;
 pub mod bench_levels;
 pub mod checkpoint;
-mod checkpoint_codec;
+mod checkpoint_file;
+#[doc(hidden)]
+pub mod checkpoint_v2;
 pub mod driver;
 pub mod exclusion;
 pub mod figures;
-mod levels_checkpoint;
+pub mod levels_checkpoint;
 mod levels_figure;
 mod levels_run;
 mod levels_zones;

@@ -4,26 +4,39 @@
 ///
 /// The arrays are kept sorted by neighbour-search cell (see [`Particles::permute`]); `id` is
 /// the particle's index in the initial set-up, so outputs can be matched across time.
-#[derive(Debug, Default, PartialEq)]
+///
+/// The serde form (the application's checkpoints) is the arrays in this order, each one byte
+/// string of little-endian values (`super::serde_arrays`; the refinement bookkeeping as four
+/// such columns); a change of a field changes the checkpoint format.
+#[derive(Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Particles<const D: usize> {
     /// Position (m).
+    #[serde(with = "super::serde_arrays::points")]
     pub position: Vec<[f64; D]>,
     /// Velocity (m/s); zero on walls.
+    #[serde(with = "super::serde_arrays::points")]
     pub velocity: Vec<[f64; D]>,
     /// Density (kg/m^D); walls: from the inverse equation of state (Adami et al. 2012, Eq. 28).
+    #[serde(with = "super::serde_arrays::plain")]
     pub density: Vec<f64>,
     /// Pressure (Pa); walls: extrapolated from the fluid (Adami et al. 2012, Eq. 27).
+    #[serde(with = "super::serde_arrays::plain")]
     pub pressure: Vec<f64>,
     /// Mass (kg), constant in time.
+    #[serde(with = "super::serde_arrays::plain")]
     pub mass: Vec<f64>,
     /// True for wall (dummy) particles, false for fluid.
+    #[serde(with = "super::serde_arrays::flags")]
     pub is_wall: Vec<bool>,
     /// Particle id: the index in the initial set-up; particles created by splitting or
     /// merging take fresh ids above every earlier one (see [`crate::solver::adaptivity`]).
+    #[serde(with = "super::serde_arrays::plain")]
     pub id: Vec<u32>,
     /// Kernel support radius h_a (m); walls keep the base value.
+    #[serde(with = "super::serde_arrays::plain")]
     pub support_radius: Vec<f64>,
     /// Refinement bookkeeping (level, family, age, calm count).
+    #[serde(with = "refinement_columns")]
     pub refinement: Vec<Refinement>,
 }
 
@@ -57,7 +70,7 @@ impl<const D: usize> Clone for Particles<D> {
 }
 
 /// Refinement bookkeeping of one particle (no effect on the physics).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Refinement {
     /// Split generations: 0 at the base resolution, parent + 1 for a daughter.
     pub level: u8,
@@ -176,5 +189,41 @@ impl<const D: usize> Particles<D> {
             .collect();
         by_id.sort_unstable_by_key(|e| e.0);
         by_id.iter().map(|e| e.1).sum()
+    }
+}
+
+/// The refinement bookkeeping as four columns of little-endian values (level, family, born,
+/// calm), each one byte string (`super::serde_arrays`).
+mod refinement_columns {
+    use super::Refinement;
+    use crate::solver::serde_arrays::{Le, LeVec};
+    use serde::de::Error as _;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub(super) fn serialize<S: Serializer>(r: &[Refinement], s: S) -> Result<S::Ok, S::Error> {
+        let level: Vec<u8> = r.iter().map(|x| x.level).collect();
+        let family: Vec<u32> = r.iter().map(|x| x.family).collect();
+        let born: Vec<u64> = r.iter().map(|x| x.born).collect();
+        let calm: Vec<u32> = r.iter().map(|x| x.calm).collect();
+        (Le(&level), Le(&family), Le(&born), Le(&calm)).serialize(s)
+    }
+
+    pub(super) fn deserialize<'de, De: Deserializer<'de>>(
+        d: De,
+    ) -> Result<Vec<Refinement>, De::Error> {
+        let (LeVec(level), LeVec(family), LeVec(born), LeVec(calm)) =
+            <(LeVec<u8>, LeVec<u32>, LeVec<u64>, LeVec<u32>)>::deserialize(d)?;
+        let n = level.len();
+        if [family.len(), born.len(), calm.len()] != [n; 3] {
+            return Err(De::Error::custom("refinement columns of different lengths"));
+        }
+        Ok((0..n)
+            .map(|a| Refinement {
+                level: level[a],
+                family: family[a],
+                born: born[a],
+                calm: calm[a],
+            })
+            .collect())
     }
 }

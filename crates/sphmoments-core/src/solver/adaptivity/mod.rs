@@ -115,7 +115,7 @@ impl<const D: usize> Params<D> {
 }
 
 /// Adaptivity state carried through a run (and its checkpoints).
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct State {
     /// Particles split so far.
     pub splits: u64,

@@ -16,7 +16,7 @@ use super::Level;
 use super::roles::Roles;
 
 /// The active fluid mass and the terms that changed it (kg per m^{3−D}).
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MassBooks {
     /// Active fluid mass at t = 0.
     pub initial: f64,

@@ -24,7 +24,7 @@ use crate::solver::tank::TankWalls;
 pub const FIELDS: usize = 4;
 
 /// What one coupling pass did.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct CouplingCounts {
     /// Passive particles given corrected values.
     pub corrected: u64,

@@ -47,7 +47,7 @@ use std::time::Instant;
 use zone::Zones;
 
 /// Counters of one level.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct LevelStats {
     /// Σ over steps of the level's particles (fluid and wall).
     pub particle_steps: u64,

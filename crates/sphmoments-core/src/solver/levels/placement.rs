@@ -47,7 +47,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::time::Instant;
 
 /// One placement of one level's zone, for the zone history (`zones.csv`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ZoneRecord {
     /// Simulated time (s).
     pub time: f64,
