@@ -21,8 +21,6 @@ pub mod bench;
 pub mod bench_levels;
 pub mod checkpoint;
 mod checkpoint_file;
-#[doc(hidden)]
-pub mod checkpoint_v2;
 pub mod driver;
 pub mod exclusion;
 pub mod figures;
