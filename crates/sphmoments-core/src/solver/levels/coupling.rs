@@ -23,7 +23,7 @@ use crate::moments::interpolate::{Fallback, Interpolated, Method, interpolate};
 pub const FIELDS: usize = 4;
 
 /// What one coupling pass did.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct CouplingCounts {
     /// Passive particles given corrected values.
     pub corrected: u64,
