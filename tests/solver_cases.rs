@@ -35,6 +35,12 @@ fn bad_cases_are_rejected_with_the_expected_message() {
         "gauge_outside",
         "gauge_wrong_length",
         "gauge_duplicate_name",
+        "probe_diameter_negative",
+        "probe_disc_off_face",
+        "probe_disc_beyond_edge",
+        "probe_disc_on_edge",
+        "probe_sample_rate_zero",
+        "probe_sample_rate_mismatch",
     ] {
         assert!(bad.iter().any(|p| p.ends_with(format!("{gauge}.toml"))));
     }

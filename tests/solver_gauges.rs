@@ -1,6 +1,7 @@
 //! Water-height gauges and wall-face pressure probes on tanks at rest (t = 0, hydrostatic set-up):
 //! a gauge reads the fill height within dx/2 and a dry gauge 0, in 2D and 3D, through the
-//! `h_NAME` columns of probes.csv; a probe on a side wall at depth d reads ρ₀ g d.
+//! `h_NAME` columns of probes.csv, and the wire reading `hw_NAME` the fill height within 0.5 %;
+//! a probe on a side wall at depth d reads ρ₀ g d, and so does a disc sensor centred there.
 
 use sphmoments::case::Case;
 use sphmoments::solver::{Solver, probes, setup};
@@ -28,6 +29,10 @@ fn column<const D: usize>(case: &Case, solver: &Solver<D>, name: &str) -> f64 {
     probes::row(case, solver)[k]
 }
 
+/// Tolerance of the wire reading relative to the fill height: the lattice's partition-of-unity
+/// deficit (the kernel sums of a lattice of Wendland C2 at h = 3 dx fall short of 1 by 0.2–0.3 %).
+const WIRE: f64 = 0.005;
+
 /// The column top of the set-up: column_max rounded to whole spacings (m).
 fn fill_height(case: &Case) -> f64 {
     let top = *case.file.geometry.column_max.last().unwrap();
@@ -47,6 +52,10 @@ fn a_gauge_in_a_tank_at_rest_reads_the_fill_height_in_2d() {
         let h = column(&c, &s, name);
         assert!((h - fill).abs() <= 0.5 * dx, "{name} = {h}, fill {fill}");
     }
+    for name in ["hw_mid", "hw_H1"] {
+        let h = column(&c, &s, name);
+        assert!((h - fill).abs() <= WIRE * fill, "{name} = {h}, fill {fill}");
+    }
     // the gauges survive the case text that checkpoints and summaries store
     let again = Case::parse(&c.to_toml(), Path::new("stored.toml")).unwrap();
     assert_eq!(again.file.gauge, c.file.gauge);
@@ -64,6 +73,12 @@ fn a_gauge_beside_a_column_is_dry_and_one_through_it_reads_its_height() {
     let wet = column(&c, &s, "h_wet");
     assert!((wet - fill).abs() <= 0.5 * dx, "wet = {wet}, fill {fill}");
     assert_eq!(column(&c, &s, "h_dry"), 0.0);
+    assert_eq!(column(&c, &s, "hw_dry"), 0.0);
+    let wire = column(&c, &s, "hw_wet");
+    assert!(
+        (wire - fill).abs() <= WIRE * fill,
+        "wire {wire}, fill {fill}"
+    );
 }
 
 #[test]
@@ -78,6 +93,10 @@ fn a_gauge_in_a_tank_at_rest_reads_the_fill_height_in_3d() {
     for name in ["h_centre", "h_off"] {
         let h = column(&c, &s, name);
         assert!((h - fill).abs() <= 0.5 * dx, "{name} = {h}, fill {fill}");
+    }
+    for name in ["hw_centre", "hw_off"] {
+        let h = column(&c, &s, name);
+        assert!((h - fill).abs() <= WIRE * fill, "{name} = {h}, fill {fill}");
     }
 }
 
@@ -162,4 +181,35 @@ fn a_probe_on_a_3d_wall_face_reads_the_hydrostatic_pressure_of_its_depth() {
         (side - exact).abs() < 1e-3 * rho_g * dx,
         "{side} vs {exact}"
     );
+}
+
+/// A disc sensor on a side wall of a tank at rest, centred at depth d: the disc average of the
+/// linear hydrostatic field is its centre value, ρ₀ g d, and the Shepard readings at the disc's
+/// points follow the field within the particle rows' asymmetry, so the reading is within 1 %
+/// of ρ₀ g d (2D: a segment of 0.2 m on the wall x = 0 at z = 0.25 m; 3D: a disc of 0.1 m on
+/// the wall y = 0 at z = 0.1 m).
+#[test]
+fn a_disc_sensor_on_a_side_wall_reads_the_hydrostatic_pressure_of_its_centre() {
+    let c = case(
+        "hydrostatic_tank_2d.toml",
+        20.0,
+        "[[probe]]\nname = \"disc\"\nposition = [0.0, 0.25]\ndiameter = 0.2\n",
+    );
+    let s = setup::solver::<2>(&c).unwrap();
+    let rho_g = c.file.fluid.rest_density * c.file.fluid.gravity;
+    let exact = rho_g * (fill_height(&c) - 0.25);
+    let disc = column(&c, &s, "p_disc");
+    assert!((disc - exact).abs() < 0.01 * exact, "{disc} vs {exact}");
+    let c = case(
+        "hydrostatic_tank_3d_refined.toml",
+        8.0,
+        "[[probe]]\nname = \"disc\"\nposition = [0.2, 0.0, 0.1]\ndiameter = 0.1\n",
+    );
+    let s = setup::solver::<3>(&c).unwrap();
+    let exact = rho_g * (fill_height(&c) - 0.1);
+    let disc = column(&c, &s, "p_disc");
+    assert!((disc - exact).abs() < 0.01 * exact, "{disc} vs {exact}");
+    // the keys survive the case text that checkpoints and summaries store
+    let again = Case::parse(&c.to_toml(), Path::new("stored.toml")).unwrap();
+    assert_eq!(again.file.probe, c.file.probe);
 }

@@ -1,6 +1,7 @@
 //! Hydrostatic tank (Adami et al. 2012 type test): after settling, the pressure must follow
-//! ρ₀ g (H − y) within 2 %, no particle may drift more than 0.1 dx, mass is conserved exactly,
-//! and the result is bitwise the same on 1 and 2 threads.
+//! ρ₀ g (H − y) within 2 %, a disc sensor on a side wall must read ρ₀ g (H − z) of its centre
+//! within 1 %, no particle may drift more than 0.1 dx, mass is conserved exactly, and the result
+//! is bitwise the same on 1 and 2 threads.
 
 mod common;
 
@@ -58,6 +59,24 @@ fn hydrostatic_tank_settles_to_the_hydrostatic_profile() {
         "fluid mass must be conserved exactly"
     );
     assert_eq!(s.particles.n_fluid(), p0.n_fluid());
+    // a 0.2 m disc sensor (a segment in 2D) on the right wall, centred at z = 0.25 m: the
+    // average of the linear field over it is the centre value
+    let (case, _) = common::shipped_solver::<2>("hydrostatic_tank_2d.toml", 20.0);
+    let mut case = case;
+    case.file.probe.push(sphmoments::case::ProbeSpec {
+        name: "disc".into(),
+        position: vec![1.0, 0.25],
+        diameter: Some(0.2),
+        sample_rate: None,
+    });
+    let tank = sphmoments::solver::setup::geometry::<2>(&case).tank_size();
+    let i = case.file.probe.len() - 1;
+    let disc = sphmoments::solver::sensors::read(&case, i, &tank, &s.particles, s.kernel(), dx);
+    let exact = rho0 * g * (h_col - 0.25);
+    assert!(
+        (disc - exact).abs() < 0.01 * exact,
+        "disc sensor {disc} Pa vs {exact} Pa"
+    );
 }
 
 #[test]

@@ -5,7 +5,9 @@
 //! its current (cell-sorted) order (with h_a and the refinement bookkeeping), the accelerations of
 //! the last evaluation, the probe history, the snapshot list, the adaptivity state (counters,
 //! next id, lineage), the run totals (particle-steps, fluid counts, start mass and momentum) and
-//! the excluded particles (a trailer, absent in files written before there were exclusions).
+//! the excluded particles (a trailer, absent in files written before there were exclusions),
+//! then the running sums of the sensors with a sample rate (a trailer, written only when the
+//! case has such sensors).
 //! Version 2 (`SPHMCKP2`); older checkpoints are refused with a message. Restoring all of it
 //! makes a resumed run bitwise identical to an uninterrupted one.
 //!
@@ -56,6 +58,9 @@ pub struct Checkpoint<const D: usize> {
     pub adaptivity: super::adaptivity::State,
     /// Run totals since t = 0.
     pub totals: Totals,
+    /// The running sums of the sensors with a sample rate since the last probe row
+    /// (`solver::sensors::Acquisition`); empty without such sensors.
+    pub acquisition: Vec<f64>,
 }
 
 /// Totals of a run since t = 0, kept across `--resume`.
@@ -146,6 +151,7 @@ impl<const D: usize> Checkpoint<D> {
             snapshots: Vec::new(),
             adaptivity: Default::default(),
             totals: Totals::default(),
+            acquisition: Vec::new(),
         };
         walk(&mut r, &mut ck).map_err(|fault| match fault {
             Fault::Io(e) => Error::io(path, e),
@@ -187,7 +193,18 @@ fn walk<C: Codec, const D: usize>(c: &mut C, ck: &mut Checkpoint<D>) -> Result<(
         "array lengths",
     )?;
     adaptivity(c, &mut ck.adaptivity)?;
-    totals::<C, D>(c, &mut ck.totals)
+    totals::<C, D>(c, &mut ck.totals)?;
+    // the sensors' sums: absent in the files of cases without a sample rate
+    let absent = if c.reading() {
+        c.at_end()
+    } else {
+        ck.acquisition.is_empty()
+    };
+    if absent {
+        return Ok(());
+    }
+    // bytes after the totals that are no sensor-sums record are trailing bytes
+    c.f64s(&mut ck.acquisition, "trailing bytes")
 }
 
 /// The particle arrays in their stored order (the refinement columns come later, after the

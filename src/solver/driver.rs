@@ -79,6 +79,8 @@ struct Run {
     next_output: u64,
     next_probe: u64,
     probe_rows: Vec<Vec<f64>>,
+    /// The running sums of the sensors with a sample rate since the last probe row.
+    acquisition: super::sensors::Acquisition,
     snapshots: Vec<(f64, String)>,
     phases: PhaseTimes,
     adaptivity: adaptivity::State,
@@ -148,6 +150,9 @@ fn resumed<const D: usize>(case: &Case, out: &Path) -> Result<(Solver<D>, Run), 
         next_output: ck.next_output,
         next_probe: ck.next_probe,
         probe_rows: ck.probe_rows,
+        acquisition: super::sensors::Acquisition {
+            sums: ck.acquisition,
+        },
         snapshots: ck.snapshots,
         phases: PhaseTimes::default(),
         adaptivity: ck.adaptivity,
@@ -173,6 +178,7 @@ fn fresh<const D: usize>(case: &Case) -> Result<(Solver<D>, Run), Error> {
         next_output: 0,
         next_probe: 0,
         probe_rows: Vec::new(),
+        acquisition: Default::default(),
         snapshots: Vec::new(),
         phases: PhaseTimes::default(),
         adaptivity: adaptivity::State::new(max_id),
@@ -206,7 +212,9 @@ fn time_loop<const D: usize>(
     loop {
         let t = solver.time;
         if t >= run.next_probe as f64 * o.probe_interval - 1e-9 * o.probe_interval {
-            run.probe_rows.push(probes::row(case, solver));
+            let mut row = probes::row(case, solver);
+            run.acquisition.fill(case, &mut row);
+            run.probe_rows.push(row);
             run.next_probe = (t / o.probe_interval + 1e-9).floor() as u64 + 1;
         }
         let t_out = run.next_output as f64 * o.output_interval;
@@ -238,6 +246,7 @@ fn time_loop<const D: usize>(
             };
             break;
         }
+        run.acquisition.add(case, solver, solver.time - t);
         if let Some(ap) = &adapt
             && solver.steps.is_multiple_of(ap.every)
         {
@@ -421,6 +430,7 @@ fn save_checkpoint<const D: usize>(
         snapshots: run.snapshots.clone(),
         adaptivity: run.adaptivity.clone(),
         totals: run.totals.clone(),
+        acquisition: run.acquisition.sums.clone(),
     }
     .save(&checkpoint::path_in(out))
 }

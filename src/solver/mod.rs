@@ -9,6 +9,7 @@
 //!   `levels_checkpoint`;
 //! * [`exclusion`] — the run's record of excluded (lost) particles;
 //! * [`probes`] — front, height and pressure probes;
+//! * [`sensors`] — pressure sensors on a disc and at a sample rate;
 //! * [`summary`] — `summary.json`;
 //! * [`validation`] — the experiments' data and the measures a run is compared by;
 //! * [`figures`] — the run's figures;
@@ -30,6 +31,7 @@ mod levels_run;
 mod levels_zones;
 pub mod probes;
 mod progress;
+pub mod sensors;
 pub mod summary;
 pub mod validation;
 

@@ -10,9 +10,13 @@
 //! * pressure at a point x: Shepard interpolation over fluid particles,
 //!   p(x) = Σ_b p_b V_b W(x − x_b) / Σ_b V_b W(x − x_b) (0 when no fluid particle is within h),
 //!   as the probes of pysph's `db_2d_buchner.py` (the wall half of the support is left out);
+//!   a probe with a `diameter` reads the area-mean over its disc, one with a `sample_rate` the
+//!   time mean over the sample interval ([`super::sensors`]);
 //! * water height at a gauge (`[[gauge]]`, column `h_NAME`): the highest z on the vertical line
 //!   where the kernel-interpolated fluid fraction reaches ½ ([`super::gauge::water_height`]);
-//!   the columns exist only in cases with gauges.
+//!   the wire reading (column `hw_NAME`): the solid's top under the line (0, or an obstacle's
+//!   top) plus the wetted length ∫ φ dz ([`super::gauge::wetted_length`]); the columns exist
+//!   only in cases with gauges.
 
 use super::Solver;
 use super::particles::Particles;
@@ -102,12 +106,16 @@ pub fn header(case: &crate::case::Case) -> Vec<String> {
     for g in &case.file.gauge {
         h.push(format!("h_{}", g.name));
     }
+    for g in &case.file.gauge {
+        h.push(format!("hw_{}", g.name));
+    }
     h
 }
 
-/// One probes.csv row: t, T, front, Z, height, height/L, then p and P per probe, then the
-/// water height per gauge (NaN where a gauge's position does not fit the dimension, which
-/// case validation rules out).
+/// One probes.csv row: t, T, front, Z, height, height/L, then p and P per probe (at the row's
+/// time; the driver puts the means of the probes with a sample rate in), then the water height
+/// per gauge, then the wire reading per gauge (NaN where a gauge's position does not fit the
+/// dimension, which case validation rules out).
 pub fn row<const D: usize>(case: &Case, solver: &Solver<D>) -> Vec<f64> {
     let set = (&solver.particles, solver.kernel());
     let dx = case.spacing();
@@ -119,7 +127,8 @@ pub fn row<const D: usize>(case: &Case, solver: &Solver<D>) -> Vec<f64> {
 /// finest level whose zone holds x, with that level's spacing); each gauge reads `base` first,
 /// and when the surface point found there lies where `at` gives a finer set, reads that set
 /// (its own spacing sets the sampling step) at the same column. A finer set that finds the
-/// gauge dry there (its zone ends below the surface) leaves the base's height.
+/// gauge dry there (its zone ends below the surface) leaves the base's height. The wire reading
+/// integrates along the whole line, so it reads `base` alone.
 pub fn row_from<'a, const D: usize>(
     case: &Case,
     t: f64,
@@ -141,20 +150,37 @@ pub fn row_from<'a, const D: usize>(
         height / l,
     ];
     let tank = super::setup::geometry::<D>(case).tank_size();
-    for probe in &f.probe {
-        let x: [f64; D] = std::array::from_fn(|k| probe.position[k].clamp(0.0, tank[k]));
-        let (set, k, _) = at(&x);
-        let pr = pressure_at(set, k, x);
+    for i in 0..f.probe.len() {
+        let (set, k, spacing) = at(&super::sensors::point(case, i, &tank));
+        let pr = super::sensors::read(case, i, &tank, set, k, spacing);
         row.push(pr);
         row.push(pr / (rho0 * g * l));
     }
-    for gauge in &f.gauge {
-        let column: Vec<f64> = (gauge.position.iter().zip(tank))
-            .map(|(&x, t)| x.clamp(0.0, t))
-            .collect();
-        row.push(gauge_height(p, kernel, &column, dx, &at).unwrap_or(f64::NAN));
+    let columns: Vec<Vec<f64>> = (f.gauge.iter())
+        .map(|gauge| {
+            (gauge.position.iter().zip(tank))
+                .map(|(&x, t)| x.clamp(0.0, t))
+                .collect()
+        })
+        .collect();
+    for column in &columns {
+        row.push(gauge_height(p, kernel, column, dx, &at).unwrap_or(f64::NAN));
+    }
+    for column in &columns {
+        let wet = super::gauge::wetted_length(p, kernel, column);
+        row.push(wet.map_or(f64::NAN, |w| solid_top(case, column) + w));
     }
     row
+}
+
+/// The top (m) of the solid under the vertical line through `column` (m, the horizontal
+/// coordinates): the highest obstacle whose horizontal extent holds the line, else the floor.
+fn solid_top(case: &Case, column: &[f64]) -> f64 {
+    let d = column.len();
+    (case.file.obstacle.iter())
+        .filter(|o| (0..d).all(|k| (o.min[k]..=o.max[k]).contains(&column[k])))
+        .map(|o| o.max[d])
+        .fold(0.0, f64::max)
 }
 
 /// The water height of one gauge (see [`row_from`]): the base set's, or the finer set's that

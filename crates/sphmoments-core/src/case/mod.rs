@@ -39,6 +39,7 @@
 //! [[probe]]
 //! name = "P1"
 //! position = [3.2196, 0.12]             # m; clamped into the discretised tank
+//! # diameter = 0.04, sample_rate = 1000.0: a disc sensor (m) read at a rate (Hz), case::probe
 //! # [[gauge]] name = "H1", position = [1.5]: water height, m; [x] in 2D, [x, y] in 3D
 //! ```
 
@@ -47,11 +48,13 @@ mod gauge;
 pub mod levels;
 mod obstacle;
 pub mod placement;
+pub mod probe;
 
 pub use adaptivity::{AdaptivitySpec, PressureGradient, StencilPattern, SupportRule, Trigger};
 pub use gauge::GaugeSpec;
 pub use levels::{Method, ZoneSpec};
 pub use obstacle::ObstacleSpec;
+pub use probe::ProbeSpec;
 
 use crate::error::Error;
 use crate::kernel::KernelKind;
@@ -253,16 +256,6 @@ pub struct ScalingSpec {
     pub time_factor: f64,
 }
 
-/// `[[probe]]`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ProbeSpec {
-    /// Name (column `p_NAME` in probes.csv).
-    pub name: String,
-    /// Position (m).
-    pub position: Vec<f64>,
-}
-
 /// A validated case with its source.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Case {
@@ -357,8 +350,18 @@ impl Case {
             a.validate(f.dimension)?;
             placement::validate(a, f.dimension)?;
         }
-        validate_probes(&f.probe, f.dimension)?;
         obstacle::validate(&f.obstacle, &f.geometry, f.dimension, self.spacing())?;
+        let levels = f
+            .adaptivity
+            .as_ref()
+            .is_some_and(|a| a.method == Method::Levels);
+        probe::validate(
+            &f.probe,
+            &f.geometry,
+            &f.obstacle,
+            f.output.probe_interval,
+            levels,
+        )?;
         gauge::validate(&f.gauge, &f.geometry.tank, f.dimension)?;
         if let Some(e) = f.experiment
             && f.scaling.time_factor != e.time_factor()
@@ -460,27 +463,6 @@ fn validate_numerics(n: &NumericsSpec) -> Result<(), String> {
             "`numerics.max_excluded_fraction` must lie in [0, 1], got {}",
             n.max_excluded_fraction
         ));
-    }
-    Ok(())
-}
-
-/// `[[probe]]`: d finite coordinates, a name of letters, digits or _.
-fn validate_probes(probes: &[ProbeSpec], d: usize) -> Result<(), String> {
-    for (i, p) in probes.iter().enumerate() {
-        if p.position.len() != d || p.position.iter().any(|x| !x.is_finite()) {
-            return Err(format!("`probe[{i}].position` needs {d} finite values"));
-        }
-        if p.name.is_empty()
-            || !p
-                .name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '_')
-        {
-            return Err(format!(
-                "`probe[{i}].name` must be letters, digits or _, got \"{}\"",
-                p.name
-            ));
-        }
     }
     Ok(())
 }

@@ -12,6 +12,16 @@
 //!
 //! The height is the z coordinate of the crossing (m above the tank floor z = 0), so a gauge
 //! over an obstacle gives the surface's elevation, not the water depth above the obstacle.
+//!
+//! The wire reading ([`wetted_length`]) models a resistance or capacitance wave probe, which
+//! measures how much of its wire is wet: L_w = ∫ φ dz along the whole vertical line,
+//! = Σ_b V_b ∫ W(√(r_b² + s²); h_b) ds over the fluid particles within reach (r_b their
+//! horizontal distance to the line), each chord integral taken by Gauss–Legendre quadrature
+//! ([`CHORD_POINTS`] points on each half of the chord). For a layer of fluid the integral gives
+//! its thickness: across a flat free surface φ(s) + φ(−s) = 1 about the level where φ = ½, and
+//! the same holds at the floor, where the fluid half of the support lies above z = 0 and its
+//! tail below, so L_w of a still tank is its depth; a sheet above a dry gap counts with its
+//! own thickness, not its top (the crossing height's reading).
 
 use super::particles::Particles;
 use crate::error::Error;
@@ -79,6 +89,45 @@ pub fn water_height<const D: usize>(
         above = (z, phi);
     }
     Ok(0.0)
+}
+
+/// Gauss–Legendre points on each half of a particle's chord in [`wetted_length`].
+pub const CHORD_POINTS: usize = 16;
+
+/// Wetted length (m) of a vertical wire through the horizontal position `at` (m, D − 1 values):
+/// L_w = ∫ φ dz over the whole line (see the module docs); 0 where no fluid particle is within
+/// reach. Errors when `at` does not hold D − 1 finite values.
+pub fn wetted_length<const D: usize>(
+    p: &Particles<D>,
+    kernel: &Kernel<D>,
+    at: &[f64],
+) -> Result<f64, Error> {
+    if at.len() + 1 != D || at.iter().any(|x| !x.is_finite()) {
+        return Err(Error::InvalidInput(format!(
+            "a gauge position needs {} finite value(s) in {D}D, got {at:?}",
+            D - 1
+        )));
+    }
+    let (near, kernels) = select(p, kernel, at)?;
+    let (nodes, weights) = crate::kernel::quadrature::gauss_legendre(CHORD_POINTS);
+    let mut total = 0.0;
+    for n in &near {
+        let k = &kernels[n.kernel];
+        let h = k.support_radius();
+        // ∫ over the chord |s| < c = 2 ∫_0^c, mapped onto [−1, 1]
+        let half = 0.5 * (h * h - n.r2).max(0.0).sqrt();
+        let chord: f64 = nodes
+            .iter()
+            .zip(&weights)
+            .map(|(x, w)| {
+                let s = half * (1.0 + x);
+                let r = (n.r2 + s * s).sqrt();
+                if r < h { w * k.value(r) } else { 0.0 }
+            })
+            .sum();
+        total += n.volume * 2.0 * half * chord;
+    }
+    Ok(total)
 }
 
 /// The fluid particles within their own support radius of the vertical line through `at`,
@@ -159,6 +208,32 @@ mod tests {
         let z = water_height(&p, &k, &[0.5], dx).unwrap();
         assert!((z - 0.4).abs() < 0.25 * dx, "height {z}");
         assert_eq!(water_height(&p, &k, &[1.5], dx).unwrap(), 0.0);
+    }
+
+    /// A still layer of depth 0.4 m reads 0.4 m on the wire within 0.5 %, the bound of the
+    /// lattice's partition-of-unity deficit (Σ V_b W = 0.997 inside a lattice of Wendland C2
+    /// at h = 3 dx; the line sums to 0.998); a 0.1 m sheet over a 0.3 m dry gap reads 0.1 m on
+    /// the wire and its top (0.4 m) as the crossing height.
+    #[test]
+    fn the_wire_reads_the_layer_thickness_and_the_crossing_its_top() {
+        let (dx, h) = (0.01, 0.03);
+        let k = Kernel::new(KernelKind::WendlandC2, h).unwrap();
+        let p = block(1.0, 0.4, dx, h);
+        let w = wetted_length(&p, &k, &[0.5]).unwrap();
+        assert!((w - 0.4).abs() < 0.005 * 0.4, "wire {w}");
+        let mut sheet = Particles::default();
+        for i in 0..100 {
+            for j in 0..10 {
+                let x = [(i as f64 + 0.5) * dx, 0.3 + (j as f64 + 0.5) * dx];
+                sheet.push(x, 1.0, dx * dx, h, false);
+            }
+        }
+        let w = wetted_length(&sheet, &k, &[0.5]).unwrap();
+        assert!((w - 0.1).abs() < 0.005 * 0.1, "wire {w}");
+        let top = water_height(&sheet, &k, &[0.5], dx).unwrap();
+        assert!((top - 0.4).abs() < 0.25 * dx, "crossing {top}");
+        assert_eq!(wetted_length(&sheet, &k, &[1.5]).unwrap(), 0.0);
+        assert!(wetted_length(&sheet, &k, &[0.5, 0.5]).is_err());
     }
 
     #[test]

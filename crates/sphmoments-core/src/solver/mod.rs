@@ -37,6 +37,7 @@ pub mod params;
 pub mod particles;
 pub mod pool;
 pub(crate) mod rows;
+pub mod sensor;
 pub mod setup;
 pub mod tank;
 pub mod time_step;
