@@ -8,7 +8,10 @@
 //! * [`compare_windows`]: the mean absolute difference of the series' [`WINDOW`] window means,
 //!   over [`HEIGHT_SPAN`] for heights and [`PRESSURE_SPAN`] for pressures (after the first
 //!   impact), with the experiment's mean over the same windows (for a relative measure);
-//! * [`peak`]: the maximum and its time, of the raw series or of its [`moving_average`].
+//! * [`peak`]: the maximum and its time, of the raw series or of its [`moving_average`];
+//! * the impact ([`impact`]): the first impact's peak (the maximum within [`IMPACT_WINDOW`] of
+//!   the arrival), its rise time ([`rise`], 10–90 % of that peak on its rising flank) and the
+//!   impulse ∫ p dt over [`IMPULSE_SPAN`] ([`impulse`]).
 
 use std::fmt;
 
@@ -26,6 +29,11 @@ pub const WINDOW: f64 = 0.25;
 pub const HEIGHT_SPAN: (f64, f64) = (0.0, 6.0);
 /// Span (s) over which pressures are compared (from just after the first impact).
 pub const PRESSURE_SPAN: (f64, f64) = (0.5, 6.0);
+
+/// How long after the arrival (s) the first impact's peak is looked for.
+pub const IMPACT_WINDOW: f64 = 0.05;
+/// Span (s) of the impulse ∫ p dt: the first impact on the box face.
+pub const IMPULSE_SPAN: (f64, f64) = (0.39, 0.50);
 
 /// A malformed data text.
 #[derive(Clone, Debug, PartialEq)]
@@ -180,6 +188,112 @@ pub fn peak(series: &[(f64, f64)]) -> Option<(f64, f64)> {
         .iter()
         .copied()
         .reduce(|best, p| if p.1 > best.1 { p } else { best })
+}
+
+/// The rising flank of a peak: the times (s) where it crosses 10 % and 90 % of the peak value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rise {
+    /// The last crossing of 10 % of the peak before the peak (s), linearly interpolated.
+    pub t10: f64,
+    /// The first crossing of 90 % of the peak after `t10` (s), linearly interpolated.
+    pub t90: f64,
+}
+
+impl Rise {
+    /// The rise time t90 − t10 (s).
+    pub fn time(&self) -> f64 {
+        self.t90 - self.t10
+    }
+}
+
+/// The rise of `series` to its sample `at` (the peak, value > 0): from the last sample before
+/// it below 10 % of the peak, the crossing of 10 %, then the first crossing of 90 % after it,
+/// each placed by linear interpolation between two samples; `None` when no sample before
+/// the peak lies below 10 % or `at` is out of range or not positive.
+pub fn rise(series: &[(f64, f64)], at: usize) -> Option<Rise> {
+    let peak = series.get(at)?.1;
+    if !(peak > 0.0) {
+        return None;
+    }
+    let (low, high) = (0.1 * peak, 0.9 * peak);
+    let below = (0..at).rev().find(|&i| series[i].1 < low)?;
+    let cross = |i: usize, level: f64| {
+        let ((t0, v0), (t1, v1)) = (series[i], series[i + 1]);
+        t0 + (level - v0) / (v1 - v0) * (t1 - t0)
+    };
+    let t10 = cross(below, low);
+    let up = (below..at).find(|&i| series[i + 1].1 >= high)?;
+    Some(Rise {
+        t10,
+        t90: cross(up, high),
+    })
+}
+
+/// ∫ value dt (the series' unit × s) over `span` = (a, b) by the trapezoidal rule on the
+/// samples, the series linearly interpolated at a and b; `None` when the samples do not cover
+/// the span.
+pub fn impulse(series: &[(f64, f64)], (a, b): (f64, f64)) -> Option<f64> {
+    let first = series.first()?;
+    let last = series.last()?;
+    if first.0 > a || last.0 < b || b <= a {
+        return None;
+    }
+    let at = |t: f64| {
+        let i = series
+            .partition_point(|p| p.0 <= t)
+            .clamp(1, series.len() - 1);
+        let ((t0, v0), (t1, v1)) = (series[i - 1], series[i]);
+        if t1 == t0 {
+            v1
+        } else {
+            v0 + (t - t0) / (t1 - t0) * (v1 - v0)
+        }
+    };
+    let mut points = vec![(a, at(a))];
+    points.extend(series.iter().copied().filter(|p| p.0 > a && p.0 < b));
+    points.push((b, at(b)));
+    Some(
+        points
+            .windows(2)
+            .map(|w| 0.5 * (w[0].1 + w[1].1) * (w[1].0 - w[0].0))
+            .sum(),
+    )
+}
+
+/// The first impact of a pressure series (Pa over s) as the experiment's sensors show it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Impact {
+    /// First t with p > [`PRESSURE_ARRIVAL`] (s).
+    pub arrival: Option<f64>,
+    /// The first impact's peak (t s, p Pa): the maximum within [`IMPACT_WINDOW`] of the
+    /// arrival.
+    pub peak: Option<(f64, f64)>,
+    /// Rise time (s) of that peak, 10–90 % ([`rise`]).
+    pub rise_time: Option<f64>,
+    /// ∫ p dt over [`IMPULSE_SPAN`] (Pa s).
+    pub impulse: Option<f64>,
+}
+
+/// The [`Impact`] measures of a pressure series (t s, p Pa).
+pub fn impact(series: &[(f64, f64)]) -> Impact {
+    let arrival = arrival_time(series, PRESSURE_ARRIVAL);
+    let at = arrival.and_then(|a| {
+        (0..series.len())
+            .filter(|&i| series[i].0 >= a && series[i].0 <= a + IMPACT_WINDOW)
+            .reduce(|best, i| {
+                if series[i].1 > series[best].1 {
+                    i
+                } else {
+                    best
+                }
+            })
+    });
+    Impact {
+        arrival,
+        peak: at.map(|i| series[i]),
+        rise_time: at.and_then(|i| rise(series, i)).map(|r| r.time()),
+        impulse: impulse(series, IMPULSE_SPAN),
+    }
 }
 
 #[cfg(test)]

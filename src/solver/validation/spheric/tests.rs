@@ -111,3 +111,82 @@ fn the_measured_series_show_the_documented_landmarks() {
     );
     assert!(kleefsman("H1_m").is_err());
 }
+
+/// A ramp 0 → P over [t0, t0 + T], then P: the rise 10–90 % is 0.8 T wherever the samples
+/// fall (linear interpolation of a linear flank is exact), the impulse over the plateau P times
+/// its length.
+#[test]
+fn the_rise_of_a_ramp_is_four_fifths_of_its_duration() {
+    let (p, t0, dur) = (1.0e4, 0.4, 0.013);
+    let ramp = |t: f64| p * ((t - t0) / dur).clamp(0.0, 1.0);
+    for dt in [1e-3, 3.7e-4, 1e-4] {
+        let s = sampled((0.6 / dt) as usize, dt, ramp);
+        let top = s.iter().position(|q| q.1 == p).unwrap();
+        let r = rise(&s, top).unwrap();
+        assert!((r.t10 - (t0 + 0.1 * dur)).abs() < 1e-12, "{r:?}");
+        assert!((r.time() - 0.8 * dur).abs() < 1e-12, "dt = {dt}: {r:?}");
+        // from two samples past the corner, where the samples interpolate the plateau exactly
+        let a = t0 + dur + 2.0 * dt;
+        let i = impulse(&s, (a, 0.5)).unwrap();
+        let exact = p * (0.5 - a);
+        assert!(
+            (i - exact).abs() < 1e-9 * exact,
+            "dt = {dt}: {i} vs {exact}"
+        );
+    }
+}
+
+/// A triangle pulse of height P rising over [a, a + r] and falling over [a + r, a + r + f],
+/// sampled with its corners on samples: arrival at the first sample above 500 Pa, peak P at
+/// a + r, rise 0.8 r, impulse ½ P (r + f) (exact for the trapezoidal rule).
+#[test]
+fn a_triangle_pulse_has_its_known_peak_rise_and_impulse() {
+    let (p, a, r, f) = (1.1e4, 0.40, 0.016, 0.05);
+    let dt = 1e-3;
+    let s: Vec<(f64, f64)> = (0..700)
+        .map(|i| {
+            let t = i as f64 * dt;
+            let v = if t <= a || t >= a + r + f {
+                0.0
+            } else if t <= a + r {
+                p * (t - a) / r
+            } else {
+                p * (a + r + f - t) / f
+            };
+            (t, v)
+        })
+        .collect();
+    let m = impact(&s);
+    let (tp, vp) = m.peak.unwrap();
+    assert!(
+        (tp - (a + r)).abs() < 1e-9 && (vp - p).abs() < 1e-6 * p,
+        "{m:?}"
+    );
+    assert!((m.rise_time.unwrap() - 0.8 * r).abs() < 1e-9, "{m:?}");
+    let first = s.iter().find(|q| q.1 > PRESSURE_ARRIVAL).unwrap().0;
+    assert_eq!(m.arrival, Some(first));
+    let exact = 0.5 * p * (r + f);
+    assert!((m.impulse.unwrap() - exact).abs() < 1e-9 * exact, "{m:?}");
+    // the pulse lies inside the impulse span: half of it when the span is cut at its peak
+    let half = impulse(&s, (0.39, a + r)).unwrap();
+    assert!((half - 0.5 * p * r).abs() < 1e-9 * p * r);
+    // a series that does not cover the span has no impulse; a peak without a quiet sample
+    // before it has no rise
+    assert_eq!(impulse(&s[..450], IMPULSE_SPAN), None);
+    assert_eq!(rise(&[(0.0, 5.0), (1.0, 6.0)], 1), None);
+}
+
+/// The measured P1: it rises at 0.393 s to 11.2 kPa at 0.415 s.
+#[test]
+fn the_measured_p1_impact() {
+    let m = impact(&kleefsman("P1_Pa").unwrap());
+    let (t, p) = m.peak.unwrap();
+    assert!(
+        (t - 0.415).abs() < 1e-3 && (p - 11239.4).abs() < 1.0,
+        "{m:?}"
+    );
+    assert!((m.arrival.unwrap() - 0.393).abs() < 1e-3, "{m:?}");
+    let rise = m.rise_time.unwrap();
+    assert!(rise > 0.005 && rise < 0.02, "{m:?}");
+    assert!(m.impulse.unwrap() > 0.0);
+}

@@ -4,17 +4,18 @@
 //!
 //! Each resolution runs `cases/spheric_test2.toml` into `out/H<r>` (reused when that directory
 //! holds the same completed case, so an interrupted study continues). The comparison reads each
-//! run's `probes.csv` (`h_H2`, `h_H4`, `p_P1`, `p_P3`) and gives, against the experiment:
+//! run's `probes.csv` (`hw_H2`, `hw_H4`, `p_P1`, `p_P3`) and gives, against the experiment:
 //! arrival times (H2 > 0.01 m, P1 and P3 > 500 Pa), the mean absolute difference of 0.25 s
 //! window means (heights over 0–6 s; pressures over 0.5–6 s, also relative to the experiment's
-//! mean), and the P1 peak, raw and after a centred 5 ms moving average (reported, not gated).
+//! mean), and the P1 peak, raw and after a centred 5 ms moving average (reported, not gated);
+//! then ([`impact`]) the impact on the box face, P1–P4 (arrival, first peak, rise time,
+//! impulse), and H2 and H4 read both ways (crossing height and wire), beside the experiment.
 //! Figures: the four series over the experiment's, and side views (x–z) of the finest run at
 //! t = 0.4, 1 and 2 s coloured by the paper's criterion flags.
 
 use crate::case::Case;
 use crate::error::Error;
 use crate::io::{Column, Table};
-use crate::plot::{Chart, Series, Style, save_grid};
 use crate::report::Section;
 use crate::solver::summary::Outcome;
 use crate::solver::validation::spheric::{
@@ -25,8 +26,11 @@ use crate::solver::{RunOptions, RunStatus, run_case};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+mod figures;
+pub mod impact;
+
 /// The case, as shipped.
-pub const CASE: &str = include_str!("../../cases/spheric_test2.toml");
+pub const CASE: &str = include_str!("../../../cases/spheric_test2.toml");
 
 /// Arrival-time tolerance of the goals (s).
 pub const ARRIVAL_TOLERANCE: f64 = 0.03;
@@ -78,8 +82,10 @@ type Quantities = [Vec<(f64, f64)>; 4];
 /// A run: its directory, measures and series.
 type Run = (PathBuf, Measures, Quantities);
 
-/// The probes.csv columns of the four quantities.
-const COLUMNS: [&str; 4] = ["h_H2", "h_H4", "p_P1", "p_P3"];
+/// The probes.csv columns of the four quantities: the gauges' wire readings (closer to the
+/// experiment's wave probes than the crossing heights `h_`, see [`impact::gauge_table`]) and
+/// the box sensors (40 mm discs read at 1 kHz in the shipped case).
+const COLUMNS: [&str; 4] = ["hw_H2", "hw_H4", "p_P1", "p_P3"];
 /// Their labels.
 const LABELS: [&str; 4] = ["H2", "H4", "P1", "P3"];
 
@@ -170,6 +176,7 @@ pub fn measure(resolution: f64, sim: &Quantities, exp: &Quantities) -> Measures 
 pub fn run_and_report(out: &Path, options: &Options) -> Result<Section, Error> {
     let exp = experiment()?;
     let mut runs = Vec::new();
+    let mut tables = Vec::new();
     for &r in &options.resolutions {
         let dir = out.join(format!("H{r}"));
         let failure = run_one(&dir, &case(r, options.end_time)?, options.progress)?;
@@ -183,12 +190,20 @@ pub fn run_and_report(out: &Path, options: &Options) -> Result<Section, Error> {
         let mut m = measure(r, &sim, &exp);
         m.failure = failure;
         runs.push((dir, m, sim));
+        tables.push((r, table));
     }
-    let mut section =
-        Section::with_markdown("SPHERIC Test 2: 3D dam break on a box", table(&runs, &exp));
-    section.figures.push(series_figure(out, &runs, &exp)?);
+    let md = format!(
+        "{}\n{}\n{}",
+        table(&runs, &exp),
+        impact::impact_table(&tables)?,
+        impact::gauge_table(&tables)?
+    );
+    let mut section = Section::with_markdown("SPHERIC Test 2: 3D dam break on a box", md);
+    section
+        .figures
+        .push(figures::series_figure(out, &runs, &exp)?);
     if let Some((dir, _, _)) = runs.last()
-        && let Some(fig) = snapshot_figure(out, dir)?
+        && let Some(fig) = figures::snapshot_figure(out, dir)?
     {
         section.figures.push(fig);
     }
@@ -299,121 +314,6 @@ fn goals(m: &Measures, e_arr: &[Option<f64>; 3]) -> String {
     md
 }
 
-/// H2, H4, P1 and P3 of every run over the experiment's, one panel each.
-fn series_figure(out: &Path, runs: &[Run], exp: &Quantities) -> Result<(PathBuf, String), Error> {
-    let mut charts = Vec::new();
-    for k in 0..4 {
-        let unit = if k < 2 { "height (m)" } else { "pressure (Pa)" };
-        let mut c = Chart::new(LABELS[k], "t (s)", unit);
-        c.series.push(
-            Series::line("Kleefsman et al. 2005", exp[k].clone())
-                .with_color(7)
-                .with_style(Style::Points(1)),
-        );
-        for (i, (_, m, sim)) in runs.iter().enumerate() {
-            c.series.push(
-                Series::line(format!("SPH, H/dx = {}", m.resolution), sim[k].clone()).with_color(i),
-            );
-        }
-        charts.push(c);
-    }
-    let stem = out.join("spheric2_series");
-    save_grid(
-        &charts,
-        2,
-        "SPHERIC Test 2 against the experiment",
-        &stem,
-        (1400, 1000),
-    )?;
-    Ok((
-        stem.with_extension("png"),
-        "H2, H4 (water heights) and P1, P3 (box pressures) against Kleefsman et al. (2005)".into(),
-    ))
-}
-
-/// Side views (x–z) of the fluid at [`SNAPSHOT_TIMES`], coloured by the criterion's flags
-/// (surface, refine, neither); `None` without snapshots.
-fn snapshot_figure(out: &Path, dir: &Path) -> Result<Option<(PathBuf, String)>, Error> {
-    let mut charts = Vec::new();
-    for t in SNAPSHOT_TIMES {
-        let Some(path) = snapshot_at(dir, t)? else {
-            continue;
-        };
-        let set = crate::io::vtk_xml::read(&path)?;
-        let get = |name: &str| set.arrays.iter().find(|a| a.name == name);
-        let (Some(wall), Some(surface), Some(refine)) =
-            (get("wall"), get("surface"), get("refine"))
-        else {
-            continue;
-        };
-        let mut groups: [Vec<(f64, f64)>; 3] = Default::default();
-        for a in 0..set.points.len() {
-            if wall.values[a] != 0.0 {
-                continue;
-            }
-            let g = if surface.values[a] != 0.0 {
-                0
-            } else if refine.values[a] != 0.0 {
-                1
-            } else {
-                2
-            };
-            groups[g].push((set.points[a][0], set.points[a][2]));
-        }
-        let mut c = Chart::new(format!("t = {t} s"), "x (m)", "z (m)");
-        c.equal_aspect = true;
-        c.x_range = Some((0.0, 3.22));
-        c.y_range = Some((0.0, 1.0));
-        for (g, label) in [(2, "neither"), (0, "free surface"), (1, "refine")] {
-            c.series.push(
-                Series::points(
-                    format!("{label} ({})", groups[g].len()),
-                    std::mem::take(&mut groups[g]),
-                )
-                .with_color(g)
-                .with_style(Style::Points(1)),
-            );
-        }
-        charts.push(c);
-    }
-    if charts.is_empty() {
-        return Ok(None);
-    }
-    let stem = out.join("spheric2_criterion");
-    save_grid(
-        &charts,
-        1,
-        "The paper's criterion in 3D (side view)",
-        &stem,
-        (1800, 650),
-    )?;
-    Ok(Some((
-        stem.with_extension("png"),
-        "Side view of the finest run, fluid particles coloured by the criterion's flags".into(),
-    )))
-}
-
-/// The snapshot file of `dir` at time `t` (s) by its `snapshots.pvd` entry; `None` without one
-/// within half a millisecond.
-fn snapshot_at(dir: &Path, t: f64) -> Result<Option<PathBuf>, Error> {
-    let Ok(text) = std::fs::read_to_string(dir.join("snapshots.pvd")) else {
-        return Ok(None);
-    };
-    for l in text.lines() {
-        let attr = |name: &str| {
-            let start = l.find(&format!("{name}=\""))? + name.len() + 2;
-            let end = start + l[start..].find('"')?;
-            Some(l[start..end].to_string())
-        };
-        if let (Some(ts), Some(file)) = (attr("timestep"), attr("file"))
-            && ts.parse::<f64>().is_ok_and(|x| (x - t).abs() < 5e-4)
-        {
-            return Ok(Some(dir.join(file)));
-        }
-    }
-    Ok(None)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -483,5 +383,10 @@ mod tests {
                 .all(|p| p.position[2] == 0.161 && p.position[1] == 0.5)
         );
         assert_eq!(f.output.end_time, 6.0);
+        // the experiment's sensors: 40 mm discs read at 1 kHz, the probes' rate
+        assert!(
+            f.probe.iter().all(|p| p.diameter == Some(0.04)
+                && p.sample_rate == Some(1.0 / f.output.probe_interval))
+        );
     }
 }
