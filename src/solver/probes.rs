@@ -50,42 +50,7 @@ pub fn height_at_left_wall<const D: usize>(p: &Particles<D>, dx: f64) -> f64 {
     if y.is_finite() { y + 0.5 * dx } else { 0.0 }
 }
 
-/// Shepard-interpolated fluid pressure (Pa) at `x` (m); each particle contributes with its own
-/// support radius h_b (the run's kernel where h_b is the base value).
-pub fn pressure_at<const D: usize>(p: &Particles<D>, kernel: &Kernel<D>, x: [f64; D]) -> f64 {
-    let h0 = kernel.support_radius();
-    let (mut num, mut den) = (0.0, 0.0);
-    for a in 0..p.len() {
-        if p.is_wall[a] {
-            continue;
-        }
-        let own;
-        let kernel = if p.support_radius[a] == h0 {
-            kernel
-        } else {
-            match Kernel::new(kernel.kind(), p.support_radius[a]) {
-                Ok(k) => {
-                    own = k;
-                    &own
-                }
-                Err(_) => continue,
-            }
-        };
-        let h2 = kernel.support_radius().powi(2);
-        let mut r = [0.0; D];
-        let mut r2 = 0.0;
-        for d in 0..D {
-            r[d] = x[d] - p.position[a][d];
-            r2 += r[d] * r[d];
-        }
-        if r2 < h2 {
-            let w = kernel.value(r2.sqrt()) * p.mass[a] / p.density[a];
-            num += p.pressure[a] * w;
-            den += w;
-        }
-    }
-    if den > 0.0 { num / den } else { 0.0 }
-}
+pub use super::sensors::pressure_at;
 
 /// Column names of probes.csv.
 pub fn header(case: &crate::case::Case) -> Vec<String> {

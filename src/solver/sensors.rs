@@ -3,7 +3,7 @@
 //! interval (`[[probe]] sample_rate`).
 //!
 //! * A point probe is read as before the keys existed: the Shepard interpolation at its
-//!   position clamped into the discretised tank ([`super::probes::pressure_at`]).
+//!   position clamped into the discretised tank ([`pressure_at`]).
 //! * A disc lies in the face its position is on (`case::probe::face_at`, on the case's
 //!   geometry); on the discretised tank a tank face keeps its side and moves with the rounded
 //!   tank size, and the disc's points are clamped into the tank like a point probe. The
@@ -24,6 +24,43 @@ use crate::kernel::Kernel;
 use crate::solver::particles::Particles;
 use crate::solver::sensor::{disc_points, disc_pressure};
 
+/// Shepard-interpolated fluid pressure (Pa) at `x` (m); each particle contributes with its own
+/// support radius h_b (the run's kernel where h_b is the base value).
+pub fn pressure_at<const D: usize>(p: &Particles<D>, kernel: &Kernel<D>, x: [f64; D]) -> f64 {
+    let h0 = kernel.support_radius();
+    let (mut num, mut den) = (0.0, 0.0);
+    for a in 0..p.len() {
+        if p.is_wall[a] {
+            continue;
+        }
+        let own;
+        let kernel = if p.support_radius[a] == h0 {
+            kernel
+        } else {
+            match Kernel::new(kernel.kind(), p.support_radius[a]) {
+                Ok(k) => {
+                    own = k;
+                    &own
+                }
+                Err(_) => continue,
+            }
+        };
+        let h2 = kernel.support_radius().powi(2);
+        let mut r = [0.0; D];
+        let mut r2 = 0.0;
+        for d in 0..D {
+            r[d] = x[d] - p.position[a][d];
+            r2 += r[d] * r[d];
+        }
+        if r2 < h2 {
+            let w = kernel.value(r2.sqrt()) * p.mass[a] / p.density[a];
+            num += p.pressure[a] * w;
+            den += w;
+        }
+    }
+    if den > 0.0 { num / den } else { 0.0 }
+}
+
 /// The first probes.csv column of the probes (`p_NAME`, `P_NAME` per probe after it).
 pub const FIRST_PROBE_COLUMN: usize = 6;
 
@@ -39,7 +76,7 @@ pub fn read<const D: usize>(
 ) -> f64 {
     match disc::<D>(case, i, tank, dx) {
         Some(points) => disc_pressure(p, kernel, &points),
-        None => super::probes::pressure_at(p, kernel, point::<D>(case, i, tank)),
+        None => pressure_at(p, kernel, point::<D>(case, i, tank)),
     }
 }
 

@@ -212,7 +212,7 @@ impl Rise {
 /// the peak lies below 10 % or `at` is out of range or not positive.
 pub fn rise(series: &[(f64, f64)], at: usize) -> Option<Rise> {
     let peak = series.get(at)?.1;
-    if !(peak > 0.0) {
+    if peak.is_nan() || peak <= 0.0 {
         return None;
     }
     let (low, high) = (0.1 * peak, 0.9 * peak);
