@@ -125,6 +125,7 @@ fn every_field_of_a_uniform_checkpoint_round_trips() {
         snapshots: Cow::Owned(vec![(0.0, "snapshot_0000.vtu".into()), (0.1, "ü".into())]),
         adaptivity: Cow::Borrowed(&adaptivity),
         totals: Cow::Borrowed(&totals),
+        acquisition: Cow::Owned(vec![1.5e-3, -2.0, 0.0]),
     };
     let (back, bytes) = round_trip(|p| ck.save(p), Checkpoint::<3>::load);
     assert_eq!(back, ck);

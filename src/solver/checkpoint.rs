@@ -6,7 +6,8 @@
 //! (cell-sorted) order (with h_a and the refinement bookkeeping: the serde form of
 //! [`Particles`]), the accelerations of the last evaluation, the probe history, the snapshot
 //! list, the adaptivity state (counters, next id, lineage) and the run totals (particle-steps,
-//! fluid counts, start mass and momentum, the excluded particles). Restoring all of it makes a
+//! fluid counts, start mass and momentum, the excluded particles), and the running sums of the
+//! sensors with a sample rate (empty without such sensors). Restoring all of it makes a
 //! resumed run bitwise identical to an uninterrupted one. The parts a run holds are borrowed
 //! (`Cow`) when it saves, so a save copies none of them.
 //!
@@ -47,6 +48,9 @@ pub struct Checkpoint<'a, const D: usize> {
     pub adaptivity: Cow<'a, adaptivity::State>,
     /// Run totals since t = 0.
     pub totals: Cow<'a, Totals>,
+    /// The running sums of the sensors with a sample rate since the last probe row
+    /// (`super::sensors::Acquisition`); empty without such sensors.
+    pub acquisition: Cow<'a, [f64]>,
 }
 
 /// Totals of a run since t = 0, kept across `--resume`.

@@ -80,6 +80,8 @@ struct Run {
     next_output: u64,
     next_probe: u64,
     probe_rows: Vec<Vec<f64>>,
+    /// The running sums of the sensors with a sample rate since the last probe row.
+    acquisition: super::sensors::Acquisition,
     snapshots: Vec<(f64, String)>,
     phases: PhaseTimes,
     adaptivity: adaptivity::State,
@@ -155,6 +157,9 @@ fn resumed<const D: usize>(case: &Case, out: &Path) -> Result<(Solver<D>, Run), 
         next_output: ck.next_output,
         next_probe: ck.next_probe,
         probe_rows: ck.probe_rows.into_owned(),
+        acquisition: super::sensors::Acquisition {
+            sums: ck.acquisition.into_owned(),
+        },
         snapshots: ck.snapshots.into_owned(),
         phases: PhaseTimes::default(),
         adaptivity: ck.adaptivity.into_owned(),
@@ -180,6 +185,7 @@ fn fresh<const D: usize>(case: &Case) -> Result<(Solver<D>, Run), Error> {
         next_output: 0,
         next_probe: 0,
         probe_rows: Vec::new(),
+        acquisition: Default::default(),
         snapshots: Vec::new(),
         phases: PhaseTimes::default(),
         adaptivity: adaptivity::State::new(max_id),
@@ -213,7 +219,9 @@ fn time_loop<const D: usize>(
     loop {
         let t = solver.time;
         if t >= run.next_probe as f64 * o.probe_interval - 1e-9 * o.probe_interval {
-            run.probe_rows.push(probes::row(case, solver));
+            let mut row = probes::row(case, solver);
+            run.acquisition.fill(case, &mut row);
+            run.probe_rows.push(row);
             run.next_probe = (t / o.probe_interval + 1e-9).floor() as u64 + 1;
         }
         let t_out = run.next_output as f64 * o.output_interval;
@@ -245,6 +253,7 @@ fn time_loop<const D: usize>(
             };
             break;
         }
+        run.acquisition.add(case, solver, solver.time - t);
         if let Some(ap) = &adapt
             && solver.steps.is_multiple_of(ap.every)
         {
@@ -432,6 +441,7 @@ fn save_checkpoint<const D: usize>(
         snapshots: Cow::Borrowed(&run.snapshots),
         adaptivity: Cow::Borrowed(&run.adaptivity),
         totals: Cow::Borrowed(&run.totals),
+        acquisition: Cow::Borrowed(&run.acquisition.sums),
     }
     .save(&checkpoint::path_in(out))
 }
