@@ -18,9 +18,10 @@
 //!   from an output's checkpoint is bitwise the uninterrupted one.
 //! * A failed step ends the run without `snapshot_last_good.vtu`.
 
-use super::checkpoint::{self, Excluded};
+use super::checkpoint;
 use super::levels_checkpoint::{LevelState, LevelsCheckpoint, SavedPlacement};
-use super::summary::{FluidCount, LevelSummary, LevelsSummary, PhaseTimes, RunStatus, RunSummary};
+use super::levels_summary::{Before, Run, active_count, active_momentum, particle_steps, summarize};
+use super::summary::{PhaseTimes, RunStatus, RunSummary};
 use super::{RunOptions, Solver, output, probes};
 use crate::case::Case;
 use crate::error::Error;
@@ -81,30 +82,6 @@ pub(super) fn run_dim<const D: usize>(
         Some(message) => Err(Error::Simulation(message)),
         None => Ok(summary),
     }
-}
-
-/// The run's bookkeeping besides the levels.
-#[derive(Default)]
-struct Run {
-    next_output: u64,
-    next_probe: u64,
-    probe_rows: Vec<Vec<f64>>,
-    snapshots: Vec<(f64, String)>,
-    phases: PhaseTimes,
-    excluded: Vec<Excluded>,
-    mass_start: f64,
-    momentum_start: Vec<f64>,
-    fluid_start: u64,
-    fluid_max: u64,
-}
-
-/// The state at the start of this invocation, for the summary's per-invocation figures.
-struct Before {
-    start: Instant,
-    /// Active fluid mass (kg per m^{3−D}).
-    mass: f64,
-    steps: u64,
-    particle_steps: u64,
 }
 
 /// The levels and the run's bookkeeping from the checkpoint in `out`.
@@ -205,33 +182,6 @@ fn save_checkpoint<const D: usize>(
         fluid_max: run.fluid_max,
     }
     .save(&checkpoint::path_in(out))
-}
-
-fn particle_steps<const D: usize>(lv: &Levels<D>) -> u64 {
-    lv.levels.iter().map(|l| l.stats.particle_steps).sum()
-}
-
-fn active_count<const D: usize>(lv: &Levels<D>) -> u64 {
-    (0..lv.levels.len()).map(|l| lv.n_active(l) as u64).sum()
-}
-
-/// Σ m v over the active fluid, per level in id order.
-fn active_momentum<const D: usize>(lv: &Levels<D>) -> Vec<f64> {
-    let mut total = vec![0.0; D];
-    for l in 0..lv.levels.len() {
-        let p = &lv.levels[l].solver.particles;
-        let mut rows: Vec<(u32, usize)> = (0..p.len())
-            .filter(|&a| lv.is_active(l, a))
-            .map(|a| (p.id[a], a))
-            .collect();
-        rows.sort_unstable_by_key(|e| e.0);
-        for (_, a) in rows {
-            for d in 0..D {
-                total[d] += p.mass[a] * p.velocity[a][d];
-            }
-        }
-    }
-    total
 }
 
 /// Step to the end time with probes and outputs when due; (status, failure message).
@@ -412,104 +362,4 @@ fn append_rows(mut a: Table, b: Table) -> Table {
         }
     }
     a
-}
-
-fn summarize<const D: usize>(
-    case: &Case,
-    lv: &Levels<D>,
-    run: &Run,
-    before: &Before,
-    loop_time: f64,
-    ending: &(RunStatus, Option<String>),
-    validation: super::validation::Validation,
-) -> RunSummary {
-    let base = &lv.levels[0].solver;
-    let n_fluid = active_count(lv);
-    let n_wall: usize = lv
-        .levels
-        .iter()
-        .map(|l| l.solver.particles.len() - l.solver.particles.n_fluid())
-        .sum();
-    let particle_steps = particle_steps(lv);
-    let active_steps: u64 = lv
-        .levels
-        .iter()
-        .map(|l| l.stats.active_particle_steps)
-        .sum();
-    let active_mass = lv.active_mass();
-    let levels = LevelsSummary {
-        levels: lv
-            .levels
-            .iter()
-            .enumerate()
-            .map(|(l, level)| LevelSummary {
-                level: l,
-                spacing: level.spacing,
-                support_radius: level.solver.params.support_radius,
-                fluid: level.solver.particles.n_fluid(),
-                active: lv.n_active(l),
-                walls: level.solver.particles.len() - level.solver.particles.n_fluid(),
-                stats: level.stats,
-            })
-            .collect(),
-        active_mass,
-        books: lv.books.clone(),
-        books_residual: lv.books.residual(active_mass),
-        corrected: lv.coupling.corrected,
-        shepard: lv.coupling.shepard,
-        no_support: lv.coupling.no_support,
-        placements: lv.placer.as_ref().map_or(0, |p| {
-            p.history.iter().filter(|r| r.level == 1).count() as u64
-        }),
-        placement_time: lv.placement_time,
-        machinery_time: lv.machinery_time,
-    };
-    let excluded_mass = run.excluded.iter().fold(0.0, |s, e| s + e.mass);
-    RunSummary {
-        case: case.file.name.clone(),
-        status: ending.0,
-        dimension: D,
-        spacing: base.params.spacing,
-        support_radius: base.params.support_radius,
-        kernel: base.params.kernel.name().into(),
-        n_fluid: n_fluid as usize,
-        n_wall,
-        steps: lv.steps(),
-        steps_this_run: lv.steps() - before.steps,
-        neighbor_rebuilds: lv.levels.iter().map(|l| l.solver.rebuilds).sum(),
-        time: lv.time(),
-        wall_time: before.start.elapsed().as_secs_f64(),
-        particle_steps_per_second: (particle_steps - before.particle_steps) as f64
-            / loop_time.max(1e-12),
-        phases: PhaseTimes {
-            neighbors: lv.levels.iter().map(|l| l.solver.timings.neighbors).sum(),
-            forces: lv.levels.iter().map(|l| l.solver.timings.forces).sum(),
-            integration: lv.levels.iter().map(|l| l.solver.timings.integration).sum(),
-            adaptivity: lv.machinery_time,
-            ..run.phases
-        },
-        fluid_mass: [before.mass, active_mass],
-        splits: lv.levels.iter().map(|l| l.stats.created).sum(),
-        merges: 0,
-        fluid_count: FluidCount {
-            start: run.fluid_start,
-            end: n_fluid,
-            max: run.fluid_max.max(n_fluid),
-        },
-        particle_steps,
-        fluid_particle_steps: active_steps,
-        mass: [run.mass_start, active_mass],
-        momentum: [run.momentum_start.clone(), active_momentum(lv)],
-        particles_outside: 0,
-        excluded: run.excluded.len(),
-        excluded_mass,
-        excluded_by: super::exclusion::ExclusionTally::of(
-            &sphmoments_core::solver::setup::geometry::<D>(case).walls(),
-            &run.excluded,
-        ),
-        excluded_particles: run.excluded.clone(),
-        failure: ending.1.clone(),
-        validation,
-        levels: Some(levels),
-    }
 }

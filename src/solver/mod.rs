@@ -28,6 +28,7 @@ pub mod figures;
 pub mod levels_checkpoint;
 mod levels_figure;
 mod levels_run;
+mod levels_summary;
 mod levels_zones;
 pub mod probes;
 mod progress;

@@ -149,13 +149,15 @@ pub(crate) struct RateNeighbor<const D: usize> {
 /// one pass over the particles instead of two. With `guard`, the kicked velocity of a fluid
 /// particle near a wall face loses a slow approach into the face
 /// ([`super::tank::TankWalls::hold_off`], [`super::params::NoPenetration`]), so the continuity
-/// rate and the drift both use the guarded velocity.
+/// rate and the drift both use the guarded velocity; with `mixed` (a set of mixed resolution)
+/// the guard takes each particle's own spacing (m_a/ρ_a)^{1/D}.
 pub(crate) fn kick_and_pack<const D: usize>(
     p: &mut Particles<D>,
     acceleration: &[[f64; D]],
     tau: f64,
     gradient: &[[f64; D]],
     guard: Option<(&super::tank::TankWalls<D>, super::params::NoPenetration)>,
+    mixed: bool,
     out: &mut Vec<RateNeighbor<D>>,
 ) {
     let Particles {
@@ -176,7 +178,12 @@ pub(crate) fn kick_and_pack<const D: usize>(
             if !wall {
                 super::integrator::kick(v, &acceleration[a], tau);
                 if let Some((tank, g)) = guard {
-                    tank.hold_off(&position[a], g.reach, g.speed, v);
+                    let (reach, speed) = if mixed {
+                        g.at_spacing((mass[a] / density[a]).powf(1.0 / D as f64))
+                    } else {
+                        (g.reach, g.speed)
+                    };
+                    tank.hold_off(&position[a], reach, speed, v);
                 }
             }
             RateNeighbor {

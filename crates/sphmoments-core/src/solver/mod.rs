@@ -308,12 +308,14 @@ impl<const D: usize> Solver<D> {
     /// records with the kicked velocities in the same pass.
     fn half_kick(&mut self, tau: f64) {
         let guard = self.params.tank.as_ref().zip(self.params.no_penetration);
+        let mixed = self.is_mixed();
         continuity::kick_and_pack(
             &mut self.particles,
             &self.acceleration,
             tau,
             &self.gradient,
             guard,
+            mixed,
             &mut self.rate_neighbors,
         );
     }

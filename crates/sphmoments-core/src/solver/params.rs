@@ -61,23 +61,38 @@ impl<const D: usize> Params<D> {
 
 /// The no-penetration guard ([`super::tank::TankWalls::hold_off`]): after the first half kick
 /// of a step, a fluid particle within `reach` of a wall face (or beyond it) that approaches the
-/// face at a normal speed of at most `speed` loses that speed before it drifts.
+/// face at a normal speed of at most `speed` loses that speed before it drifts. Both scale with
+/// the particle's own spacing ℓ: reach = `fraction`·ℓ, speed = √(2 g ℓ), the speed of a free
+/// fall over one spacing; ℓ = dx in a uniform set, (m_a/ρ_a)^{1/D} in a set of mixed
+/// resolution ([`NoPenetration::at_spacing`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NoPenetration {
-    /// Distance from the wall face (m).
+    /// Distance from the wall face at the case's spacing dx (m).
     pub reach: f64,
-    /// The fastest approach held (m/s); faster ones are left to the wall's pressure and its
-    /// acoustic dissipation.
+    /// The fastest approach held at dx (m/s); faster ones are left to the wall's pressure and
+    /// its acoustic dissipation.
     pub speed: f64,
+    /// The reach as a fraction of the spacing (dimensionless).
+    pub fraction: f64,
+    /// |g| (m/s²).
+    pub gravity: f64,
 }
 
 impl NoPenetration {
-    /// The guard of a case: reach `fraction`·dx and speed √(2 g dx), the speed of a free fall
-    /// over one spacing (spacing `dx` in m, gravity `g` in m/s²); `None` for `fraction` = 0.
+    /// The guard of a case: reach `fraction`·dx and speed √(2 g dx) (spacing `dx` in m,
+    /// gravity `g` in m/s²); `None` for `fraction` = 0.
     pub fn of_case(fraction: f64, dx: f64, g: f64) -> Option<Self> {
         (fraction > 0.0).then(|| Self {
             reach: fraction * dx,
             speed: (2.0 * g * dx).sqrt(),
+            fraction,
+            gravity: g,
         })
+    }
+
+    /// (reach in m, speed in m/s) for a particle of spacing `l` (m).
+    #[inline]
+    pub fn at_spacing(&self, l: f64) -> (f64, f64) {
+        (self.fraction * l, (2.0 * self.gravity * l).sqrt())
     }
 }
