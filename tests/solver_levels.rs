@@ -460,7 +460,8 @@ fn a_gauge_in_a_zone_reads_the_finest_level_there() {
                 level.spacing,
             )
         });
-    let (inside, outside) = (row[row.len() - 2], row[row.len() - 1]);
+    // the two gauges' crossing heights (h_in, h_out), then their wire readings (hw_in, hw_out)
+    let (inside, outside) = (row[row.len() - 4], row[row.len() - 3]);
     let height = |l: usize, x: f64| {
         let s = &lv.levels[l];
         sphmoments::solver::gauge::water_height(

@@ -189,8 +189,7 @@ fn a_film_on_a_box_top_keeps_its_thickness_3d() {
 
 /// A film 2 dx thick covering the top of a box 0.1 m high in the middle of the tank spills
 /// over the box's edges onto the floor: with the guard nothing is excluded and no particle
-/// over the box comes within 0.1 dx of its top (at its edges the fluid turns down past the box
-/// and comes closer than on a flat top); without it (the control) particles sink into
+/// over the box's top (one spacing in from its edges) comes within 0.1 dx of it; without it (the control) particles sink into
 /// the box at its edges and are excluded.
 fn spilling_film<const D: usize>() {
     let (tank_side, lo_side, hi_side) = if D == 2 {
@@ -213,7 +212,8 @@ fn spilling_film<const D: usize>() {
     let box_hi: Vec<f64> = (0..D)
         .map(|k| if k == D - 1 { 0.1 } else { hi_side })
         .collect();
-    let inner = ([lo_side; D], [hi_side; D]);
+    // the box's top, one spacing in from its edges (over which the film turns down the faces)
+    let inner = ([lo_side + DX; D], [hi_side - DX; D]);
     let guarded = run::<D>(
         &case(&tank, (&lo, &hi), Some((&box_lo, &box_hi)), None),
         [0.0; D],

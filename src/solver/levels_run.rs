@@ -20,7 +20,9 @@
 
 use super::checkpoint;
 use super::levels_checkpoint::{LevelState, LevelsCheckpoint, SavedPlacement};
-use super::levels_summary::{Before, Run, active_count, active_momentum, particle_steps, summarize};
+use super::levels_summary::{
+    Before, Run, active_count, active_momentum, particle_steps, summarize,
+};
 use super::summary::{PhaseTimes, RunStatus, RunSummary};
 use super::{RunOptions, Solver, output, probes};
 use crate::case::Case;

@@ -53,7 +53,7 @@ pub enum FaceOwner {
     Obstacle(usize),
 }
 
-/// A plane wall face: the points x with x[axis] = plane and lo ≤ x ≤ hi on the other axes.
+/// A plane wall face: the points x with x_axis = plane and lo ≤ x ≤ hi on the other axes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Face {
     /// The axis normal to the face.

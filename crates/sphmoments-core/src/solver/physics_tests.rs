@@ -16,12 +16,14 @@ use std::path::Path;
 pub(super) const RHO0: f64 = 1000.0;
 pub(super) const G: f64 = 9.81;
 
-/// The Colagrossi case's parameters with spacing `dx` and support radius 3 dx.
+/// The Colagrossi case's parameters with spacing `dx` and support radius 3 dx, without the
+/// no-penetration guard (these blocks of particles lie at the tank's faces without walls).
 pub(super) fn params(dx: f64) -> Params<2> {
     let case = Case::parse(COLAGROSSI, Path::new("dambreak_colagrossi_2d.toml")).unwrap();
     Params {
         spacing: dx,
         support_radius: 3.0 * dx,
+        no_penetration: None,
         ..setup::params::<2>(&case)
     }
 }
