@@ -6,7 +6,6 @@ mod common;
 
 use sphmoments::case::Case;
 use sphmoments::solver::{Solver, setup};
-use std::path::Path;
 
 const SPEED: f64 = 20.0; // m/s
 const DX: f64 = 0.01; // m
@@ -15,12 +14,6 @@ const DX: f64 = 0.01; // m
 /// x ∈ [0.35, 0.45], z ∈ [0, 0.1] (y ∈ [0.1, 0.2] in 3D), and a 3^D block of fluid whose lower
 /// corner is `corner` (m); c₀ = 200 m/s (10 × the shot's speed).
 fn case<const D: usize>(corner: [f64; D]) -> Case {
-    let v = |x: &[f64]| {
-        x.iter()
-            .map(|c| format!("{c}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
     let top: Vec<f64> = corner.iter().map(|c| c + 3.0 * DX).collect();
     let (tank, min, max) = if D == 2 {
         (vec![0.6, 1.0], vec![0.35, 0.0], vec![0.45, 0.1])
@@ -31,43 +24,13 @@ fn case<const D: usize>(corner: [f64; D]) -> Case {
             vec![0.45, 0.2, 0.1],
         )
     };
-    let toml = format!(
-        r#"version = 1
-name = "obstacle shot"
-dimension = {D}
-[geometry]
-tank = [{tank}]
-column_min = [{lo}]
-column_max = [{hi}]
-walls = "free-slip"
-[fluid]
-rest_density = 1000.0
-gravity = 9.81
-speed_of_sound = 200.0
-[discretization]
-reference_length = 0.1
-resolution = 10
-kernel = "wendland-c2"
-support_over_spacing = 3.0
-[output]
-end_time = 0.1
-output_interval = 0.1
-probe_interval = 0.1
-moments = false
-[scaling]
-length = 0.1
-time_factor = 1.0
-[[obstacle]]
-min = [{min}]
-max = [{max}]
-"#,
-        tank = v(&tank),
-        lo = v(&corner),
-        hi = v(&top),
-        min = v(&min),
-        max = v(&max),
-    );
-    Case::parse(&toml, Path::new("obstacle.toml")).unwrap()
+    common::box_case(
+        &tank,
+        (&corner, &top),
+        200.0,
+        0.1,
+        &common::obstacle(&min, &max),
+    )
 }
 
 #[test]

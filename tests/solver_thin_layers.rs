@@ -7,68 +7,30 @@
 //! The films have dx = 0.01 m and c₀ = 10 m/s (weakly compressible for the speeds of a 2-dx
 //! film: √(2 g · 0.1 m) = 1.4 m/s when it falls off a 0.1 m box).
 
+mod common;
+
 use sphmoments::case::Case;
 use sphmoments::solver::{Solver, setup};
-use std::path::Path;
 
 const DX: f64 = 0.01;
 const T_END: f64 = 5.0;
-
-fn list(x: &[f64]) -> String {
-    x.iter()
-        .map(|c| format!("{c}"))
-        .collect::<Vec<_>>()
-        .join(", ")
-}
 
 /// A tank `tank` (m) with the fluid box [lo, hi] (m) at dx = 0.01 m, c₀ = 10 m/s, free-slip
 /// walls, an optional obstacle (min, max in m), and the guard's reach `guard` (in dx; `None`:
 /// the default).
 fn case(
     tank: &[f64],
-    (lo, hi): (&[f64], &[f64]),
+    box_: (&[f64], &[f64]),
     obstacle: Option<(&[f64], &[f64])>,
     guard: Option<f64>,
 ) -> Case {
-    let numerics = guard.map_or(String::new(), |g| {
+    let mut extra = guard.map_or(String::new(), |g| {
         format!("[numerics]\nno_penetration = {g}\n")
     });
-    let mut toml = format!(
-        r#"version = 1
-name = "film"
-dimension = {dim}
-[geometry]
-tank = [{tank}]
-column_min = [{lo}]
-column_max = [{hi}]
-walls = "free-slip"
-[fluid]
-rest_density = 1000.0
-gravity = 9.81
-speed_of_sound = 10.0
-[discretization]
-reference_length = 0.1
-resolution = 10
-kernel = "wendland-c2"
-support_over_spacing = 3.0
-{numerics}[output]
-end_time = 5
-output_interval = 5
-probe_interval = 5
-moments = false
-[scaling]
-length = 0.1
-time_factor = 1.0
-"#,
-        dim = tank.len(),
-        tank = list(tank),
-        lo = list(lo),
-        hi = list(hi),
-    );
     if let Some((a, b)) = obstacle {
-        toml += &format!("[[obstacle]]\nmin = [{}]\nmax = [{}]\n", list(a), list(b));
+        extra += &common::obstacle(a, b);
     }
-    Case::parse(&toml, Path::new("film.toml")).unwrap()
+    common::box_case(tank, box_, 10.0, T_END, &extra)
 }
 
 /// What a run saw: particles excluded, and over all steps the least height of a fluid particle

@@ -16,45 +16,9 @@ const SPEED: f64 = 20.0; // m/s
 /// corner is `corner` (m), speed of sound `c0` (m/s).
 fn case<const D: usize>(corner: [f64; D], n: usize, c0: f64) -> Case {
     let dx = 0.01;
-    let v = |x: [f64; D]| {
-        x.iter()
-            .map(|c| format!("{c}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
     let top: [f64; D] = std::array::from_fn(|k| corner[k] + n as f64 * dx);
-    let toml = format!(
-        r#"version = 1
-name = "shot"
-dimension = {D}
-[geometry]
-tank = [{tank}]
-column_min = [{lo}]
-column_max = [{hi}]
-walls = "free-slip"
-[fluid]
-rest_density = 1000.0
-gravity = 9.81
-speed_of_sound = {c0}
-[discretization]
-reference_length = 0.1
-resolution = 10
-kernel = "wendland-c2"
-support_over_spacing = 3.0
-[output]
-end_time = 0.1
-output_interval = 0.1
-probe_interval = 0.1
-moments = false
-[scaling]
-length = 0.1
-time_factor = 1.0
-"#,
-        tank = v(std::array::from_fn(|k| if k == D - 1 { 1.0 } else { 0.3 })),
-        lo = v(corner),
-        hi = v(top),
-    );
-    Case::parse(&toml, Path::new("shot.toml")).unwrap()
+    let tank: [f64; D] = std::array::from_fn(|k| if k == D - 1 { 1.0 } else { 0.3 });
+    common::box_case(&tank, (&corner, &top), c0, 0.1, "")
 }
 
 /// Shoot the block of `case` with velocity `v` (m/s) for `t_end` (s) and return the largest

@@ -89,3 +89,67 @@ pub fn shipped_solver<const D: usize>(
     let solver = sphmoments::solver::setup::solver::<D>(&case).unwrap();
     (case, solver)
 }
+
+/// A case of fluid box [`lo`, `hi`] (m) in a tank of inner size `tank` (m; its length gives the
+/// dimension) at dx = 0.01 m (reference length 0.1 m, resolution 10), free-slip walls,
+/// ρ₀ = 1000 kg/m³, g = 9.81 m/s², speed of sound `c0` (m/s), to `end_time` (s) with one output
+/// and one probe sample at the end, no moments; `extra` is appended (whole tables:
+/// `[numerics]`, `[[obstacle]]`, …).
+pub fn box_case(
+    tank: &[f64],
+    (lo, hi): (&[f64], &[f64]),
+    c0: f64,
+    end_time: f64,
+    extra: &str,
+) -> sphmoments::case::Case {
+    let toml = format!(
+        r#"version = 1
+name = "box"
+dimension = {dim}
+[geometry]
+tank = [{tank}]
+column_min = [{lo}]
+column_max = [{hi}]
+walls = "free-slip"
+[fluid]
+rest_density = 1000.0
+gravity = 9.81
+speed_of_sound = {c0}
+[discretization]
+reference_length = 0.1
+resolution = 10
+kernel = "wendland-c2"
+support_over_spacing = 3.0
+[output]
+end_time = {end_time}
+output_interval = {end_time}
+probe_interval = {end_time}
+moments = false
+[scaling]
+length = 0.1
+time_factor = 1.0
+{extra}"#,
+        dim = tank.len(),
+        tank = list(tank),
+        lo = list(lo),
+        hi = list(hi),
+    );
+    sphmoments::case::Case::parse(&toml, std::path::Path::new("box.toml")).unwrap()
+}
+
+/// `[[obstacle]]` with the corners `min`, `max` (m), for [`box_case`]'s `extra`.
+pub fn obstacle(min: &[f64], max: &[f64]) -> String {
+    format!(
+        "[[obstacle]]\nmin = [{}]\nmax = [{}]\n",
+        list(min),
+        list(max)
+    )
+}
+
+/// Values as a TOML array's body: `0.1, 0.2`.
+fn list(x: &[f64]) -> String {
+    x.iter()
+        .map(|c| format!("{c}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
