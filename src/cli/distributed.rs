@@ -50,7 +50,7 @@ pub fn run(input: &InputArgs, job: Job, output: &Path) -> Option<anyhow::Result<
 /// Errors are the same on every rank ([`distributed::Comm::agree`]): rank 0 prints the error
 /// and exits with its code; the other ranks wait for it and exit quietly with 0, so that no
 /// other rank's exit ends the job before the message is out (mpirun returns rank 0's code).
-fn reported(comm: &distributed::Comm, r: anyhow::Result<()>) -> anyhow::Result<()> {
+pub(super) fn reported(comm: &distributed::Comm, r: anyhow::Result<()>) -> anyhow::Result<()> {
     let Err(e) = r else { return Ok(()) };
     if comm.is_root() {
         eprintln!("error: {}", super::one_line(&e));

@@ -6,6 +6,8 @@ mod bench;
 mod classify;
 #[cfg(feature = "mpi")]
 mod distributed;
+#[cfg(feature = "mpi")]
+mod distributed_run;
 mod generate;
 mod input;
 mod kernels;

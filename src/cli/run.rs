@@ -44,13 +44,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         figures: !args.no_figures,
         ..Default::default()
     };
-    let summary = if let Some(dir) = &args.resume {
+    let case = if let Some(dir) = &args.resume {
         if args.resolution.is_some() || args.output_interval.is_some() {
             return Err(super::usage(
                 "--resume continues the stored case: only --end-time may change",
             ));
         }
         options.out = args.out.clone().unwrap_or_else(|| dir.clone());
+        options.resume = true;
         if options.out != *dir {
             std::fs::create_dir_all(&options.out)
                 .with_context(|| format!("creating {}", options.out.display()))?;
@@ -61,7 +62,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 }
             }
         }
-        solver::driver::resume(&options.out, args.end_time, &options)?
+        solver::driver::resumed_case(&options.out, args.end_time)?
     } else {
         let path = args
             .case
@@ -76,8 +77,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .out
             .clone()
             .unwrap_or_else(|| PathBuf::from("out").join(&case.file.name));
-        solver::run_case(&case, &options)?
+        case
     };
+    #[cfg(feature = "mpi")]
+    if let Some(r) = super::distributed_run::run(&case, &options) {
+        return r;
+    }
+    let summary = solver::run_case(&case, &options)?;
+    print_summary(&summary, &options);
+    Ok(())
+}
+
+/// The run's last lines on stdout.
+pub(super) fn print_summary(summary: &solver::summary::RunSummary, options: &RunOptions) {
     println!(
         "{}: {} at t = {:.6} s after {} steps ({} fluid + {} wall particles), {:.1} s wall time, {:.3e} particle-steps/s; output in {}",
         summary.case,
@@ -96,5 +108,4 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             options.out.display()
         );
     }
-    Ok(())
 }

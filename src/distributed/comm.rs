@@ -207,6 +207,32 @@ impl Comm {
         }
     }
 
+    /// Point-to-point exchange with a few peers: `sends[j]` = (rank, words) goes to that rank
+    /// by a non-blocking send, and `recvs[j]` = (rank, buffer) is filled from that rank (the
+    /// buffer's length is the count expected). Every send must be matched by the receiving
+    /// rank's buffer of the same length.
+    pub fn exchange_f64(&self, sends: &[(usize, Vec<f64>)], recvs: &mut [(usize, &mut [f64])]) {
+        mpi::request::scope(|scope| {
+            let requests: Vec<_> = sends
+                .iter()
+                .map(|(q, words)| {
+                    self.note(8 * words.len());
+                    self.world
+                        .process_at_rank(*q as i32)
+                        .immediate_send(scope, &words[..])
+                })
+                .collect();
+            for (q, buffer) in recvs.iter_mut() {
+                self.world
+                    .process_at_rank(*q as i32)
+                    .receive_into(&mut buffer[..]);
+            }
+            for r in requests {
+                r.wait();
+            }
+        });
+    }
+
     /// Wait for every rank.
     pub fn barrier(&self) {
         self.world.barrier();

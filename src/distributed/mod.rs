@@ -26,6 +26,7 @@ pub mod grid;
 mod home;
 pub mod input;
 pub mod output;
+pub mod run;
 pub mod select;
 
 pub use comm::{Comm, Session};

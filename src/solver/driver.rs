@@ -7,14 +7,14 @@
 //! time and particle, after writing the last good state as `snapshot_last_good.vtu`.
 
 use super::adaptivity;
-use super::checkpoint::{self, Checkpoint, Totals};
+use super::checkpoint::{self, Checkpoint};
+use super::run_files::{Before, Ending, Run, View, save_checkpoint, summarize, write_output};
 use super::setup;
-use super::summary::{FluidCount, PhaseTimes, RunStatus, RunSummary};
+use super::summary::{RunStatus, RunSummary};
 use super::{Solver, output, probes};
 use crate::case::Case;
 use crate::error::Error;
 use crate::report::Section;
-use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -57,15 +57,7 @@ pub fn resume(
     end_time: Option<f64>,
     options: &RunOptions,
 ) -> Result<RunSummary, Error> {
-    let path = checkpoint::path_in(dir);
-    let case_toml = match super::levels_checkpoint::header(&path)? {
-        Some((case_toml, _)) => case_toml,
-        None => match checkpoint::dimension(&path)? {
-            2 => Checkpoint::<2>::load(&path)?.case_toml.into_owned(),
-            _ => Checkpoint::<3>::load(&path)?.case_toml.into_owned(),
-        },
-    };
-    let case = Case::parse(&case_toml, &path)?.with_overrides(None, end_time, None)?;
+    let case = resumed_case(dir, end_time)?;
     run_case(
         &case,
         &RunOptions {
@@ -75,17 +67,18 @@ pub fn resume(
     )
 }
 
-/// The run's mutable bookkeeping besides the solver.
-struct Run {
-    next_output: u64,
-    next_probe: u64,
-    probe_rows: Vec<Vec<f64>>,
-    /// The running sums of the sensors with a sample rate since the last probe row.
-    acquisition: super::sensors::Acquisition,
-    snapshots: Vec<(f64, String)>,
-    phases: PhaseTimes,
-    adaptivity: adaptivity::State,
-    totals: Totals,
+/// The case stored in `dir/checkpoint.bin` (a uniform run's or a levels run's), with an
+/// optional new end time (s).
+pub fn resumed_case(dir: &Path, end_time: Option<f64>) -> Result<Case, Error> {
+    let path = checkpoint::path_in(dir);
+    let case_toml = match super::levels_checkpoint::header(&path)? {
+        Some((case_toml, _)) => case_toml,
+        None => match checkpoint::dimension(&path)? {
+            2 => Checkpoint::<2>::load(&path)?.case_toml.into_owned(),
+            _ => Checkpoint::<3>::load(&path)?.case_toml.into_owned(),
+        },
+    };
+    Case::parse(&case_toml, &path)?.with_overrides(None, end_time, None)
 }
 
 fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSummary, Error> {
@@ -117,7 +110,15 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
     } else {
         super::validation::Validation::default()
     };
-    let summary = summarize(case, &solver, &run, &before, loop_time, &ending, validation);
+    let summary = summarize(
+        case,
+        &View::of(&solver),
+        &run,
+        &before,
+        loop_time,
+        &ending,
+        validation,
+    );
     super::summary::write(&summary, out)?;
     match ending.failure {
         Some((message, _)) => Err(Error::Simulation(message)),
@@ -125,72 +126,25 @@ fn run_dim<const D: usize>(case: &Case, options: &RunOptions) -> Result<RunSumma
     }
 }
 
-/// The state at the start of this invocation, for the summary's per-invocation figures.
-struct Before {
-    start: Instant,
-    mass: f64,
-    steps: u64,
-    rebuilds: u64,
-    particle_steps: u64,
-    timings: super::Timings,
-}
-
-/// How the time loop ended: the status and, for a failed run, the message and the time of the
-/// last good state.
-struct Ending {
-    status: RunStatus,
-    failure: Option<(String, f64)>,
-}
-
 /// The solver and the run's bookkeeping from the checkpoint in `out`.
 fn resumed<const D: usize>(case: &Case, out: &Path) -> Result<(Solver<D>, Run), Error> {
     let prm = setup::params::<D>(case);
-    let ck = Checkpoint::<D>::load(&checkpoint::path_in(out))?;
+    let mut ck = Checkpoint::<D>::load(&checkpoint::path_in(out))?;
     let solver = Solver::from_state(
         prm,
-        ck.particles.into_owned(),
-        ck.acceleration.into_owned(),
+        std::mem::take(&mut ck.particles).into_owned(),
+        std::mem::take(&mut ck.acceleration).into_owned(),
         ck.time,
         ck.steps,
     )?;
-    let run = Run {
-        next_output: ck.next_output,
-        next_probe: ck.next_probe,
-        probe_rows: ck.probe_rows.into_owned(),
-        acquisition: super::sensors::Acquisition {
-            sums: ck.acquisition.into_owned(),
-        },
-        snapshots: ck.snapshots.into_owned(),
-        phases: PhaseTimes::default(),
-        adaptivity: ck.adaptivity.into_owned(),
-        totals: ck.totals.into_owned(),
-    };
+    let run = Run::resumed(ck);
     Ok((solver, run))
 }
 
 /// The solver set up from the case at t = 0, with empty bookkeeping.
 fn fresh<const D: usize>(case: &Case) -> Result<(Solver<D>, Run), Error> {
     let solver = setup::solver::<D>(case)?;
-    let p = &solver.particles;
-    let n_fluid = p.n_fluid() as u64;
-    let totals = Totals {
-        fluid_start: n_fluid,
-        fluid_max: n_fluid,
-        mass_start: p.fluid_mass(),
-        momentum_start: p.fluid_momentum().to_vec(),
-        ..Default::default()
-    };
-    let max_id = p.id.iter().copied().max().unwrap_or(0);
-    let run = Run {
-        next_output: 0,
-        next_probe: 0,
-        probe_rows: Vec::new(),
-        acquisition: Default::default(),
-        snapshots: Vec::new(),
-        phases: PhaseTimes::default(),
-        adaptivity: adaptivity::State::new(max_id),
-        totals,
-    };
+    let run = Run::fresh(&solver.particles);
     Ok((solver, run))
 }
 
@@ -226,7 +180,7 @@ fn time_loop<const D: usize>(
         }
         let t_out = run.next_output as f64 * o.output_interval;
         if t >= t_out - 1e-9 * o.output_interval {
-            write_output(case, solver, run, out)?;
+            write_output(case, &View::of(solver), run, out)?;
             // the state a resumed run starts from: cell order and neighbour lists rebuilt
             // from the checkpoint just written, so that the continuation is bitwise the same
             solver.refresh()?;
@@ -240,7 +194,7 @@ fn time_loop<const D: usize>(
             .is_some_and(|s| s.load(Ordering::SeqCst))
         {
             let t0 = Instant::now();
-            save_checkpoint(case, solver, run, out)?;
+            save_checkpoint(case, &View::of(solver), run, out)?;
             run.phases.output += t0.elapsed().as_secs_f64();
             ending.status = RunStatus::Interrupted;
             break;
@@ -319,134 +273,6 @@ fn advance<const D: usize>(
     run.totals.fluid_particle_steps += *fluid_now;
     let excluded = super::exclusion::exclude_and_record(case, solver, &mut run.totals, fluid_now)?;
     Ok(excluded.map(|message| (message, solver.time)))
-}
-
-/// The summary of the run as it ended.
-fn summarize<const D: usize>(
-    case: &Case,
-    solver: &Solver<D>,
-    run: &Run,
-    before: &Before,
-    loop_time: f64,
-    ending: &Ending,
-    validation: super::validation::Validation,
-) -> RunSummary {
-    let prm = setup::params::<D>(case);
-    let p = &solver.particles;
-    let n_fluid = p.n_fluid();
-    let tank = setup::geometry::<D>(case).tank_size();
-    let outside_tank =
-        |x: &[f64; D]| (0..D - 1).any(|k| x[k] < 0.0 || x[k] > tank[k]) || x[D - 1] < 0.0;
-    let outside = (0..p.len())
-        .filter(|&a| !p.is_wall[a] && outside_tank(&p.position[a]))
-        .count();
-    RunSummary {
-        case: case.file.name.clone(),
-        status: ending.status,
-        dimension: D,
-        spacing: prm.spacing,
-        support_radius: prm.support_radius,
-        kernel: prm.kernel.name().into(),
-        n_fluid,
-        n_wall: p.len() - n_fluid,
-        steps: solver.steps,
-        steps_this_run: solver.steps - before.steps,
-        neighbor_rebuilds: solver.rebuilds - before.rebuilds,
-        time: ending.failure.as_ref().map_or(solver.time, |f| f.1),
-        wall_time: before.start.elapsed().as_secs_f64(),
-        particle_steps_per_second: (run.totals.particle_steps - before.particle_steps) as f64
-            / loop_time.max(1e-12),
-        phases: run.phases,
-        fluid_mass: [before.mass, p.fluid_mass()],
-        splits: run.adaptivity.splits,
-        merges: run.adaptivity.merges,
-        fluid_count: FluidCount {
-            start: run.totals.fluid_start,
-            end: n_fluid as u64,
-            max: run.totals.fluid_max.max(n_fluid as u64),
-        },
-        particle_steps: run.totals.particle_steps,
-        fluid_particle_steps: run.totals.fluid_particle_steps,
-        mass: [run.totals.mass_start, p.fluid_mass()],
-        momentum: [
-            run.totals.momentum_start.clone(),
-            p.fluid_momentum().to_vec(),
-        ],
-        particles_outside: outside,
-        excluded: run.totals.excluded.len(),
-        excluded_mass: run.totals.excluded_mass(),
-        excluded_by: super::exclusion::ExclusionTally::of(
-            &sphmoments_core::solver::setup::geometry::<D>(case).walls(),
-            &run.totals.excluded,
-        ),
-        excluded_particles: run.totals.excluded.clone(),
-        failure: ending.failure.as_ref().map(|f| f.0.clone()),
-        validation,
-        levels: None,
-    }
-}
-
-fn write_output<const D: usize>(
-    case: &Case,
-    solver: &Solver<D>,
-    run: &mut Run,
-    out: &Path,
-) -> Result<(), Error> {
-    let t0 = Instant::now();
-    // rows in id order, the moments of that copy: the file does not depend on the order in
-    // which the solver holds its particles
-    let p = &output::in_id_order(&solver.particles);
-    let moments = if case.file.output.moments {
-        let diag = output::diagnostics(p, solver.kernel())?;
-        let flags = output::criterion_flags(p, &diag, solver.kernel().support_radius())?;
-        Some((diag, flags))
-    } else {
-        None
-    };
-    let t1 = Instant::now();
-    let table = output::snapshot_table(p, moments.as_ref().map(|(d, f)| (d, f)));
-    let stem = out.join(format!("snapshot_{:04}", run.next_output));
-    let path = output::write_snapshot(&stem, &p.position, &table)?;
-    let name = path
-        .file_name()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    run.snapshots.push((solver.time, name));
-    if let Some((diag, flags)) = &moments {
-        let o = &case.file.output;
-        if run.next_output == (0.25 * o.end_time / o.output_interval).round() as u64 {
-            super::figures::write_moments_data(p, diag, flags, &out.join("fig_moments.csv"))?;
-        }
-    }
-    run.next_output += 1;
-    probes::write_with_series(case, &run.probe_rows, &run.snapshots, out)?;
-    save_checkpoint(case, solver, run, out)?;
-    run.phases.criterion += (t1 - t0).as_secs_f64();
-    run.phases.output += t1.elapsed().as_secs_f64();
-    Ok(())
-}
-
-fn save_checkpoint<const D: usize>(
-    case: &Case,
-    solver: &Solver<D>,
-    run: &Run,
-    out: &Path,
-) -> Result<(), Error> {
-    Checkpoint {
-        case_toml: case.to_toml().into(),
-        time: solver.time,
-        steps: solver.steps,
-        next_output: run.next_output,
-        next_probe: run.next_probe,
-        particles: Cow::Borrowed(&solver.particles),
-        acceleration: Cow::Borrowed(solver.acceleration()),
-        probe_rows: Cow::Borrowed(&run.probe_rows),
-        snapshots: Cow::Borrowed(&run.snapshots),
-        adaptivity: Cow::Borrowed(&run.adaptivity),
-        totals: Cow::Borrowed(&run.totals),
-        acquisition: Cow::Borrowed(&run.acquisition.sums),
-    }
-    .save(&checkpoint::path_in(out))
 }
 
 /// Run the Colagrossi dam break (the paper's Sec. III-D case, compiled in) at H/dx =

@@ -76,7 +76,19 @@ pub(super) fn exclude_and_record<const D: usize>(
         return Ok(None);
     }
     *fluid_now = solver.particles.n_fluid() as u64;
-    for l in &lost {
+    Ok(record(case, &lost, totals, solver.steps, solver.time))
+}
+
+/// Name the particles `lost` at step `steps`, time `time` (s) on stderr and record them in
+/// `totals`; the message of [`exclude_and_record`] when the excluded mass is above the limit.
+pub(crate) fn record<const D: usize>(
+    case: &Case,
+    lost: &[LostParticle<D>],
+    totals: &mut Totals,
+    steps: u64,
+    time: f64,
+) -> Option<String> {
+    for l in lost {
         eprintln!(
             "excluded particle {} at t = {:.6} s: position {:?} m, velocity {:?} m/s (left the tank or inside a wall)",
             l.id, l.time, l.position, l.velocity
@@ -85,15 +97,12 @@ pub(super) fn exclude_and_record<const D: usize>(
     }
     let limit = case.file.numerics.max_excluded_fraction;
     let fraction = totals.excluded_mass() / totals.mass_start;
-    if fraction > limit {
-        return Ok(Some(format!(
-            "step {}, t = {:.6e} s: {} fluid particles excluded so far, {:.4} % of the fluid mass, above `numerics.max_excluded_fraction` = {} %",
-            solver.steps,
-            solver.time,
+    (fraction > limit).then(|| {
+        format!(
+            "step {steps}, t = {time:.6e} s: {} fluid particles excluded so far, {:.4} % of the fluid mass, above `numerics.max_excluded_fraction` = {} %",
             totals.excluded.len(),
             100.0 * fraction,
             100.0 * limit
-        )));
-    }
-    Ok(None)
+        )
+    })
 }

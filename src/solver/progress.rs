@@ -2,7 +2,7 @@
 
 /// A bar over the run's end time `end` (s), at time `t`, shown when `show` and stderr is a
 /// terminal.
-pub(super) fn bar(show: bool, end: f64, t: f64) -> indicatif::ProgressBar {
+pub(crate) fn bar(show: bool, end: f64, t: f64) -> indicatif::ProgressBar {
     use std::io::IsTerminal;
     if !show || !std::io::stderr().is_terminal() {
         return indicatif::ProgressBar::hidden();

@@ -125,6 +125,18 @@ pub struct Acquisition {
 impl Acquisition {
     /// Add the readings after a step of `dt` (s) to the sums of the probes with a rate.
     pub fn add<const D: usize>(&mut self, case: &Case, solver: &Solver<D>, dt: f64) {
+        self.add_set(case, &solver.particles, solver.kernel(), dt);
+    }
+
+    /// [`Acquisition::add`] reading the particle set `p` with its kernel (a distributed run's
+    /// particles near the sensors, gathered in the single-process order).
+    pub fn add_set<const D: usize>(
+        &mut self,
+        case: &Case,
+        p: &Particles<D>,
+        kernel: &Kernel<D>,
+        dt: f64,
+    ) {
         let probes = &case.file.probe;
         if !probes.iter().any(|p| p.sample_rate.is_some()) {
             return;
@@ -134,7 +146,7 @@ impl Acquisition {
         let dx = case.spacing();
         for (i, probe) in probes.iter().enumerate() {
             if probe.sample_rate.is_some() {
-                let p = read(case, i, &tank, &solver.particles, solver.kernel(), dx);
+                let p = read(case, i, &tank, p, kernel, dx);
                 self.sums[2 * i] += p * dt;
                 self.sums[2 * i + 1] += dt;
             }

@@ -42,7 +42,7 @@ impl<const D: usize> CellList<D> {
     /// cells is kept ≤ max(4N, 64): for very sparse or spread-out sets the cells grow beyond h
     /// (still exact, just more candidates per cell).
     pub fn new(positions: &[[f64; D]], h: f64) -> Result<Self, Error> {
-        Self::build(positions, h, None)
+        Self::build(positions, h, None, None)
     }
 
     /// As [`CellList::new`], with the particles of a cell in ascending `keys` (one distinct
@@ -57,10 +57,43 @@ impl<const D: usize> CellList<D> {
                 positions.len()
             )));
         }
-        Self::build(positions, h, Some(keys))
+        Self::build(positions, h, Some(keys), None)
     }
 
-    fn build(positions: &[[f64; D]], h: f64, keys: Option<&[u32]>) -> Result<Self, Error> {
+    /// As [`CellList::with_keys`], on a given grid instead of the one of the positions'
+    /// bounding box: the grid of a larger set that these positions are part of (a distributed
+    /// run's rank holds its own and its halo particles on the grid of all particles), so that
+    /// every particle lies in the cell it has in the larger set and its neighbours are visited
+    /// in the same order. Every position must lie in the grid's box; errors otherwise, and as
+    /// [`CellList::with_keys`].
+    pub fn on_grid(
+        positions: &[[f64; D]],
+        h: f64,
+        keys: &[u32],
+        grid: GridShape<D>,
+    ) -> Result<Self, Error> {
+        if keys.len() != positions.len() {
+            return Err(Error::InvalidInput(format!(
+                "{} keys for {} particles",
+                keys.len(),
+                positions.len()
+            )));
+        }
+        if grid.cell < h {
+            return Err(Error::InvalidInput(format!(
+                "grid cells of {} are smaller than the search radius {h}",
+                grid.cell
+            )));
+        }
+        Self::build(positions, h, Some(keys), Some(grid))
+    }
+
+    fn build(
+        positions: &[[f64; D]],
+        h: f64,
+        keys: Option<&[u32]>,
+        given: Option<GridShape<D>>,
+    ) -> Result<Self, Error> {
         const { assert!(D == 2 || D == 3, "particles live in 2 or 3 dimensions") };
         super::grid::check_radius(h)?;
         let n = positions.len();
@@ -80,9 +113,22 @@ impl<const D: usize> CellList<D> {
                 hi[k] = hi[k].max(p[k]);
             }
         }
-        let grid = GridShape::new(lo, hi, n, h)?;
-        let (lo, hi) = if n == 0 {
-            ([0.0; D], [0.0; D])
+        let grid = match given {
+            Some(grid) => {
+                let top = |k: usize| grid.origin[k] + grid.dims[k] as f64 * grid.cell;
+                if n > 0 && (0..D).any(|k| lo[k] < grid.origin[k] || hi[k] >= top(k)) {
+                    return Err(Error::InvalidInput(
+                        "a particle lies outside the given cell grid".into(),
+                    ));
+                }
+                grid
+            }
+            None => GridShape::new(lo, hi, n, h)?,
+        };
+        let (lo, hi) = if n == 0 || given.is_some() {
+            let top: [f64; D] =
+                std::array::from_fn(|k| grid.origin[k] + grid.dims[k] as f64 * grid.cell);
+            (grid.origin, top)
         } else {
             (lo, hi)
         };
@@ -141,7 +187,7 @@ impl<const D: usize> CellList<D> {
             h2: h * h,
             cell,
             slack: 1e-9 * h + 16.0 * f64::EPSILON * magnitude,
-            origin: lo,
+            origin: grid.origin,
             inv_cell,
             dims,
             bounds,

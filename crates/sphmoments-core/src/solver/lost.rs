@@ -29,23 +29,41 @@ impl<const D: usize> Solver<D> {
     /// order). Nothing is removed without [`super::Params::tank`]. After a removal the cell order and
     /// the pairs are rebuilt ([`Solver::refresh`]).
     pub fn exclude_lost(&mut self) -> Result<Vec<LostParticle<D>>, Error> {
-        let Some(tank) = &self.params.tank else {
-            return Ok(Vec::new());
-        };
-        let p = &self.particles;
-        let lost = |a: usize| {
-            let x = &p.position[a];
-            !p.is_wall[a]
-                && if tank.is_inside_tank(x) {
-                    tank.is_in_obstacle(x)
-                } else {
-                    tank.is_outside(x) || tank.is_in_wall(x)
-                }
-        };
-        if !(0..p.len()).any(lost) {
+        let lost = self.lost_where(None);
+        if !lost.iter().any(|&l| l) {
             return Ok(Vec::new());
         }
-        let keep: Vec<bool> = (0..p.len()).map(|a| !lost(a)).collect();
+        let keep: Vec<bool> = lost.iter().map(|&l| !l).collect();
+        let out = self.lost_particles(&keep);
+        self.retain(&keep);
+        self.refresh()?;
+        Ok(out)
+    }
+
+    /// Per particle: true for a fluid particle that is lost (and, with `among`, marked there);
+    /// all false without [`super::Params::tank`].
+    pub(super) fn lost_where(&self, among: Option<&[bool]>) -> Vec<bool> {
+        let p = &self.particles;
+        let Some(tank) = &self.params.tank else {
+            return vec![false; p.len()];
+        };
+        (0..p.len())
+            .map(|a| {
+                let x = &p.position[a];
+                among.is_none_or(|m| m[a])
+                    && !p.is_wall[a]
+                    && if tank.is_inside_tank(x) {
+                        tank.is_in_obstacle(x)
+                    } else {
+                        tank.is_outside(x) || tank.is_in_wall(x)
+                    }
+            })
+            .collect()
+    }
+
+    /// The particles whose `keep` entry is false, in id order.
+    pub(super) fn lost_particles(&self, keep: &[bool]) -> Vec<LostParticle<D>> {
+        let p = &self.particles;
         let mut out: Vec<LostParticle<D>> = (0..p.len())
             .filter(|&a| !keep[a])
             .map(|a| LostParticle {
@@ -57,9 +75,7 @@ impl<const D: usize> Solver<D> {
             })
             .collect();
         out.sort_unstable_by_key(|l| l.id);
-        self.retain(&keep);
-        self.refresh()?;
-        Ok(out)
+        out
     }
 }
 

@@ -28,6 +28,7 @@ pub mod adaptivity;
 pub mod continuity;
 pub mod eos;
 pub mod gauge;
+pub mod halo;
 pub mod integrator;
 pub mod levels;
 pub mod lost;
@@ -127,8 +128,21 @@ impl<const D: usize> Solver<D> {
         time: f64,
         steps: u64,
     ) -> Result<Self, Error> {
+        let mut s = Self::unsorted(params, particles, acceleration, time, steps)?;
+        s.refresh()?;
+        Ok(s)
+    }
+
+    /// The state before its first sort and neighbour search.
+    fn unsorted(
+        params: Params<D>,
+        particles: Particles<D>,
+        acceleration: Vec<[f64; D]>,
+        time: f64,
+        steps: u64,
+    ) -> Result<Self, Error> {
         let kernel = Kernel::new(params.kernel, params.support_radius)?;
-        let mut s = Self {
+        Ok(Self {
             params,
             particles,
             time,
@@ -148,9 +162,7 @@ impl<const D: usize> Solver<D> {
             walls: Vec::new(),
             maxima: None,
             h_range: (0.0, 0.0),
-        };
-        s.refresh()?;
-        Ok(s)
+        })
     }
 
     /// After particles were added, removed or moved outside [`Solver::step`] (adaptivity):
@@ -458,6 +470,13 @@ impl<const D: usize> Solver<D> {
             self.h_range.1 + skin,
             &self.particles.id,
         )?;
+        self.apply_cell_order(&cells, carry_acceleration);
+        Ok(cells)
+    }
+
+    /// Reorder the particles into the order of `cells` (built on their current positions),
+    /// with the accelerations when `carry_acceleration`.
+    fn apply_cell_order(&mut self, cells: &CellList<D>, carry_acceleration: bool) {
         if cells
             .order()
             .iter()
@@ -475,7 +494,6 @@ impl<const D: usize> Solver<D> {
                 self.acceleration = acc;
             }
         }
-        Ok(cells)
     }
 
     /// The error that stops the run at fluid particle `a`, which has a NaN or a density

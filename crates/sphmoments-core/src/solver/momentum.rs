@@ -86,29 +86,50 @@ pub(crate) fn pack_with_walls<const D: usize>(
             .with_min_len(CHUNK)
             .with_max_len(CHUNK)
             .for_each(|(a, (state, record))| {
-                let is_wall = p.is_wall[a];
-                let (rho, pressure, v) = if is_wall {
+                *record = if p.is_wall[a] {
                     *state = stage.wall_state(&k, list, support, h0, a);
-                    let v = match wall {
-                        WallCondition::NoSlip => state.velocity.map(|v| -v),
-                        _ => [0.0; D],
-                    };
-                    (state.density, state.pressure, v)
+                    wall_record(p, a, state, wall)
                 } else {
                     *state = WallState::default();
-                    (p.density[a], p.pressure[a], p.velocity[a])
-                };
-                *record = Neighbor {
-                    x: p.position[a],
-                    v,
-                    rho,
-                    pressure_term: pressure / (rho * rho),
-                    mass: p.mass[a],
-                    volume: p.mass[a] / rho,
-                    wall: is_wall,
+                    self::record(p, a, p.density[a], p.pressure[a], p.velocity[a])
                 };
             })
     })
+}
+
+/// The momentum loop's record of wall particle `a` with its state (Adami et al. 2012): ρ_w,
+/// p_w, and the wall velocity v_w = −ṽ of the no-slip condition (zero otherwise).
+pub(crate) fn wall_record<const D: usize>(
+    p: &Particles<D>,
+    a: usize,
+    state: &WallState<D>,
+    wall: WallCondition,
+) -> Neighbor<D> {
+    let v = match wall {
+        WallCondition::NoSlip => state.velocity.map(|v| -v),
+        _ => [0.0; D],
+    };
+    record(p, a, state.density, state.pressure, v)
+}
+
+/// The record of particle `a` with density `rho`, pressure and velocity `v`.
+#[inline]
+fn record<const D: usize>(
+    p: &Particles<D>,
+    a: usize,
+    rho: f64,
+    pressure: f64,
+    v: [f64; D],
+) -> Neighbor<D> {
+    Neighbor {
+        x: p.position[a],
+        v,
+        rho,
+        pressure_term: pressure / (rho * rho),
+        mass: p.mass[a],
+        volume: p.mass[a] / rho,
+        wall: p.is_wall[a],
+    }
 }
 
 /// Stage computing dv_a/dt (m/s²) and ⟨∇ρ⟩ᴸ_a (kg/m^{D+1}) of fluid particles (zero on
