@@ -149,7 +149,7 @@ RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
 # --- tests ---------------------------------------------------------------------------------------
 cargo test --release
 # the rest of the suite does not change with the feature: its own tests and unit tests only
-cargo test --release --features mpi --test mpi --test mpi_check
+cargo test --release --features mpi --test mpi --test mpi_check --test mpi_run
 cargo test --release --features mpi --lib distributed
 bash python/ci.sh
 bash python/tests_paraview/ci.sh

@@ -201,7 +201,9 @@ impl Comm {
         let mut len = bytes.len() as u64;
         p.broadcast_into(&mut len);
         bytes.resize(len as usize, 0);
-        p.broadcast_into(&mut bytes[..]);
+        if len > 0 {
+            p.broadcast_into(&mut bytes[..]);
+        }
         if self.rank == root {
             self.note(8 + bytes.len());
         }

@@ -1,0 +1,207 @@
+//! `mpirun -n P sphmoments run`: for P = 2…4 the run's files are byte for byte those of the
+//! single-process run (the same binary with SPHMOMENTS_NO_MPI set): probes.csv, every snapshot
+//! and the checkpoint, and summary.json but for its wall times; in 2D and in 3D with disc sensors
+//! sampled every step and gauges; a checkpoint resumes on another number of ranks; a density
+//! stop and a refused case end as the single-process run ends. Needs Open MPI's `mpirun`
+//! (cargo feature `mpi`).
+#![cfg(feature = "mpi")]
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+const BIN: &str = env!("CARGO_BIN_EXE_sphmoments");
+
+fn mpirun(p: usize, args: &[&str], dir: &Path) -> Output {
+    Command::new("mpirun")
+        .args(["--oversubscribe", "-np", &p.to_string()])
+        .arg(BIN)
+        .args(args)
+        .current_dir(dir)
+        .env("RAYON_NUM_THREADS", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+        .env("OMPI_MCA_btl_vader_single_copy_mechanism", "none")
+        .env("OMPI_MCA_rmaps_base_oversubscribe", "1")
+        .output()
+        .expect("mpirun (Open MPI) must be installed for the mpi feature's tests")
+}
+
+fn serial(args: &[&str], dir: &Path) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .current_dir(dir)
+        .env("SPHMOMENTS_NO_MPI", "1")
+        .output()
+        .unwrap()
+}
+
+fn ok(o: &Output, what: &str) {
+    assert!(
+        o.status.success(),
+        "{what} failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+fn case(name: &str) -> String {
+    format!("{}/cases/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Every file the runs in `a` and `b` both write is the same, byte for byte, but
+/// summary.json, whose fields are the same but for the wall times.
+fn same_files(a: &Path, b: &Path, what: &str) {
+    same_files_but(a, b, what, &[]);
+}
+
+/// [`same_files`], summary.json's fields `skip` left out too (the figures of one invocation).
+fn same_files_but(a: &Path, b: &Path, what: &str, skip: &[&str]) {
+    let mut names: Vec<String> = std::fs::read_dir(a)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n != "summary.json")
+        .collect();
+    names.sort();
+    assert!(
+        names.iter().any(|n| n.starts_with("snapshot_")),
+        "{what}: no snapshot"
+    );
+    assert!(
+        names.iter().any(|n| n == "checkpoint.bin"),
+        "{what}: no checkpoint"
+    );
+    for n in &names {
+        let (x, y) = (std::fs::read(a.join(n)).unwrap(), std::fs::read(b.join(n)));
+        assert!(y.as_ref().is_ok_and(|y| *y == x), "{what}: {n} differs");
+    }
+    let read = |d: &Path| -> serde_json::Value {
+        let mut v: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(d.join("summary.json")).unwrap()).unwrap();
+        let m = v.as_object_mut().unwrap();
+        for field in ["wall_time", "particle_steps_per_second", "phases"]
+            .iter()
+            .chain(skip)
+        {
+            m.remove(*field);
+        }
+        v
+    };
+    assert_eq!(read(a), read(b), "{what}: summary.json");
+}
+
+fn run_args<'a>(case: &'a str, out: &'a str, end: &'a str, res: &'a str) -> Vec<&'a str> {
+    vec![
+        "run",
+        case,
+        "--resolution",
+        res,
+        "--end-time",
+        end,
+        "--output-interval",
+        "0.1",
+        "--out",
+        out,
+        "--no-figures",
+    ]
+}
+
+#[test]
+fn run_2d_equals_the_serial_run_on_2_3_and_4_ranks() {
+    let dir = tempfile::tempdir().unwrap();
+    let c = case("dambreak_colagrossi_2d.toml");
+    ok(
+        &serial(&run_args(&c, "s", "0.3", "20"), dir.path()),
+        "serial",
+    );
+    for p in 2..=4 {
+        let out = format!("p{p}");
+        ok(
+            &mpirun(p, &run_args(&c, &out, "0.3", "20"), dir.path()),
+            &out,
+        );
+        same_files(&dir.path().join("s"), &dir.path().join(&out), &out);
+    }
+}
+
+#[test]
+fn run_3d_with_sampled_disc_sensors_and_gauges_equals_the_serial_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let c = case("spheric_test2.toml");
+    ok(
+        &serial(&run_args(&c, "s", "0.2", "8"), dir.path()),
+        "serial",
+    );
+    for p in [2, 3] {
+        let out = format!("p{p}");
+        ok(
+            &mpirun(p, &run_args(&c, &out, "0.2", "8"), dir.path()),
+            &out,
+        );
+        same_files(&dir.path().join("s"), &dir.path().join(&out), &out);
+    }
+}
+
+#[test]
+fn a_checkpoint_resumes_on_another_number_of_ranks_and_without_mpi() {
+    let dir = tempfile::tempdir().unwrap();
+    let c = case("dambreak_colagrossi_2d.toml");
+    ok(
+        &serial(&run_args(&c, "s", "0.3", "20"), dir.path()),
+        "serial",
+    );
+    ok(
+        &mpirun(2, &run_args(&c, "r", "0.2", "20"), dir.path()),
+        "2 ranks to 0.2 s",
+    );
+    let resume = ["run", "--resume", "r", "--end-time", "0.3", "--no-figures"];
+    ok(&mpirun(3, &resume, dir.path()), "3 ranks from 0.2 s");
+    // the rebuilds and steps of the last invocation differ from a run from t = 0
+    let this_run = ["neighbor_rebuilds", "steps_this_run"];
+    let (s, r) = (dir.path().join("s"), dir.path().join("r"));
+    same_files_but(&s, &r, "resumed on 3 ranks", &this_run);
+    ok(
+        &mpirun(2, &run_args(&c, "q", "0.2", "20"), dir.path()),
+        "2 ranks to 0.2 s",
+    );
+    ok(
+        &serial(
+            &["run", "--resume", "q", "--end-time", "0.3", "--no-figures"],
+            dir.path(),
+        ),
+        "serial from 0.2 s",
+    );
+    let q = dir.path().join("q");
+    same_files_but(&s, &q, "resumed without MPI", &this_run);
+}
+
+#[test]
+fn a_density_stop_ends_as_the_serial_run_ends() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(case("dambreak_colagrossi_2d.toml")).unwrap();
+    let strict = format!("{text}\n[numerics]\nmax_density_deviation = 0.003\n");
+    std::fs::write(dir.path().join("strict.toml"), strict).unwrap();
+    let want = serial(&run_args("strict.toml", "s", "0.3", "20"), dir.path());
+    assert_eq!(want.status.code(), Some(1), "the strict case stops");
+    let last = |d: &str| std::fs::read(dir.path().join(d).join("snapshot_last_good.vtu")).unwrap();
+    let line = |o: &Output| {
+        String::from_utf8_lossy(&o.stderr)
+            .lines()
+            .filter(|l| l.starts_with("error"))
+            .map(|l| l.replace("to p2/", "to s/"))
+            .collect::<Vec<_>>()
+    };
+    let got = mpirun(2, &run_args("strict.toml", "p2", "0.3", "20"), dir.path());
+    assert_eq!(got.status.code(), want.status.code());
+    assert_eq!(line(&got), line(&want));
+    assert_eq!(last("p2"), last("s"), "the last good state");
+}
+
+#[test]
+fn adaptive_cases_are_refused_on_more_than_one_rank() {
+    let dir = tempfile::tempdir().unwrap();
+    let c = case("dambreak_colagrossi_2d_adaptive.toml");
+    let o = mpirun(2, &run_args(&c, "p2", "0.01", "20"), dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("[adaptivity]") && err.contains("MPI"), "{err}");
+    assert!(!dir.path().join("p2").join("summary.json").exists());
+}
