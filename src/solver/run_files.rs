@@ -185,7 +185,7 @@ pub(crate) fn write_output<const D: usize>(
     let t0 = Instant::now();
     // rows in id order, the moments of that copy: the file does not depend on the order in
     // which the solver holds its particles
-    let p = &output::in_id_order(&solver.particles);
+    let p = &output::in_id_order(solver.particles);
     let moments = if case.file.output.moments {
         let diag = output::diagnostics(p, solver.kernel)?;
         let flags = output::criterion_flags(p, &diag, solver.kernel.support_radius())?;
@@ -228,7 +228,7 @@ pub(crate) fn save_checkpoint<const D: usize>(
         steps: solver.steps,
         next_output: run.next_output,
         next_probe: run.next_probe,
-        particles: Cow::Borrowed(&solver.particles),
+        particles: Cow::Borrowed(solver.particles),
         acceleration: Cow::Borrowed(solver.acceleration),
         probe_rows: Cow::Borrowed(&run.probe_rows),
         snapshots: Cow::Borrowed(&run.snapshots),

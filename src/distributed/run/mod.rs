@@ -73,6 +73,9 @@ fn share<const D: usize>(
     (p, acceleration)
 }
 
+/// Particles with their accelerations.
+type Gathered<const D: usize> = (Particles<D>, Vec<[f64; D]>);
+
 /// The particles this rank owns, gathered on rank 0 in the single-process order (rank by rank,
 /// each in its order), with their accelerations; `None` on the other ranks.
 fn gather<const D: usize>(
@@ -80,7 +83,7 @@ fn gather<const D: usize>(
     p: &Particles<D>,
     acceleration: &[[f64; D]],
     keep: &[bool],
-) -> Result<Option<(Particles<D>, Vec<[f64; D]>)>, Error> {
+) -> Result<Option<Gathered<D>>, Error> {
     let packed = Packed::of(p, acceleration, None, keep);
     Ok(comm.gather_to_root(packed.words())?.map(|(words, _)| {
         let all = Packed::from_words(words, packed.width());
