@@ -130,3 +130,48 @@ fn with_keys_the_visits_do_not_depend_on_the_input_order() {
     assert!((1..order.len()).all(|s| k(s - 1) < k(s)));
     assert!(CellList::with_keys(&shuffled, h, &perm[1..]).is_err());
 }
+
+/// A part of a set on the grid of the whole set (a distributed run's rank): every particle of
+/// the part whose neighbours all lie in it visits them in the whole set's order, and the part's
+/// storage order is the whole set's restricted to the part.
+fn part_on_the_whole_grid<const D: usize>(n: usize, h: f64) {
+    let pos = random::<D>(n, 7 + D as u64);
+    let keys: Vec<u32> = (0..n as u32)
+        .map(|i| i.wrapping_mul(2_654_435_761) % 1_000_003)
+        .collect();
+    let whole = CellList::with_keys(&pos, h, &keys).unwrap();
+    // the part: x < 0.6; its inner particles: x < 0.6 − h
+    let part: Vec<usize> = (0..n).filter(|&i| pos[i][0] < 0.6).collect();
+    let ppos: Vec<[f64; D]> = part.iter().map(|&i| pos[i]).collect();
+    let pkeys: Vec<u32> = part.iter().map(|&i| keys[i]).collect();
+    let local = CellList::on_grid(&ppos, h, &pkeys, grid(&pos, h)).unwrap();
+    let mut inner = 0;
+    for (j, &i) in part.iter().enumerate() {
+        if pos[i][0] >= 0.6 - h {
+            continue;
+        }
+        inner += 1;
+        let got: Vec<u32> = visits(&local, j)
+            .iter()
+            .map(|&k| part[k as usize] as u32)
+            .collect();
+        assert_eq!(got, visits(&whole, i), "particle {i}");
+    }
+    assert!(inner > n / 4, "{inner} inner particles");
+    let whole_order: Vec<usize> = (whole.order().iter())
+        .map(|&i| i as usize)
+        .filter(|&i| pos[i][0] < 0.6)
+        .collect();
+    let local_order: Vec<usize> = local.order().iter().map(|&j| part[j as usize]).collect();
+    assert_eq!(local_order, whole_order);
+    // a grid that does not hold the part is refused
+    let left: Vec<[f64; D]> = ppos.iter().copied().filter(|x| x[0] < 0.3).collect();
+    let small = grid(&left, h);
+    assert!(CellList::on_grid(&ppos, h, &pkeys, small).is_err());
+}
+
+#[test]
+fn a_part_on_the_whole_sets_grid_visits_as_the_whole_set() {
+    part_on_the_whole_grid::<2>(4000, 0.05);
+    part_on_the_whole_grid::<3>(6000, 0.12);
+}

@@ -1,14 +1,14 @@
 //! `run` under `mpirun` with more than one rank (cargo feature `mpi`): the library's
 //! distributed run ([`crate::distributed::run`]), the single-process messages on rank 0.
 
-use super::run::print_summary;
 use crate::case::Case;
 use crate::distributed::Session;
 use crate::solver::RunOptions;
+use crate::solver::summary::RunSummary;
 
-/// Run `case` on all ranks; `None` when there is one rank or SPHMOMENTS_NO_MPI is set (the
-/// single-process run).
-pub fn run(case: &Case, options: &RunOptions) -> Option<anyhow::Result<()>> {
+/// Run `case` on all ranks: rank 0's summary; `None` when there is one rank or
+/// SPHMOMENTS_NO_MPI is set (the single-process run).
+pub fn run(case: &Case, options: &RunOptions) -> Option<anyhow::Result<Option<RunSummary>>> {
     if std::env::var_os("SPHMOMENTS_NO_MPI").is_some() {
         return None;
     }
@@ -21,10 +21,7 @@ pub fn run(case: &Case, options: &RunOptions) -> Option<anyhow::Result<()>> {
         return None;
     }
     let r = crate::distributed::run::run_case(comm, case, options).map_err(anyhow::Error::from);
-    let r = r.map(|summary| {
-        if let Some(s) = summary {
-            print_summary(&s, options);
-        }
-    });
-    Some(super::distributed::reported(comm, r))
+    let mut summary = None;
+    let r = r.map(|s| summary = s);
+    Some(super::distributed::reported(comm, r).map(|()| summary))
 }

@@ -81,7 +81,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     #[cfg(feature = "mpi")]
     if let Some(r) = super::distributed_run::run(&case, &options) {
-        return r;
+        if let Some(summary) = r? {
+            print_summary(&summary, &options);
+        }
+        return Ok(());
     }
     let summary = solver::run_case(&case, &options)?;
     print_summary(&summary, &options);
@@ -89,7 +92,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 }
 
 /// The run's last lines on stdout.
-pub(super) fn print_summary(summary: &solver::summary::RunSummary, options: &RunOptions) {
+fn print_summary(summary: &solver::summary::RunSummary, options: &RunOptions) {
     println!(
         "{}: {} at t = {:.6} s after {} steps ({} fluid + {} wall particles), {:.1} s wall time, {:.3e} particle-steps/s; output in {}",
         summary.case,
