@@ -46,6 +46,12 @@ pub struct HaloStats {
     pub ghosts: u64,
     /// Particles owned at the last repartition.
     pub owned: u64,
+    /// Ghost renewals (three per step).
+    pub exchanges: u64,
+    /// Wall time in the renewals, waiting for the other ranks included (s).
+    pub exchange_time: f64,
+    /// Wall time in the repartitions (s).
+    pub repartition_time: f64,
 }
 
 /// The solver's halo of one rank (see the module docs).
@@ -272,6 +278,7 @@ impl<const D: usize> Halo<D> for CurveHalo<'_, D> {
         cost: Option<&[u32]>,
         radius: f64,
     ) -> Result<GridShape<D>, Error> {
+        let start = std::time::Instant::now();
         let me = self.comm.rank();
         let n = particles.len();
         // this rank's own particles, with their work
@@ -332,6 +339,7 @@ impl<const D: usize> Halo<D> for CurveHalo<'_, D> {
         let all = mine.append(ghosts);
         all.unpack(particles, acceleration);
         self.owned = (0..particles.len()).map(|i| i < n_own).collect();
+        self.stats.repartition_time += start.elapsed().as_secs_f64();
         Ok(grid)
     }
 
@@ -381,6 +389,7 @@ impl<const D: usize> Halo<D> for CurveHalo<'_, D> {
         width: usize,
         pack: &dyn Fn(usize, &mut Vec<f64>),
     ) -> Result<Received<'_>, Error> {
+        let start = std::time::Instant::now();
         let sends: Vec<(usize, Vec<f64>)> = (self.links.iter())
             .filter(|l| !l.1.is_empty())
             .map(|(q, send, _)| {
@@ -412,6 +421,8 @@ impl<const D: usize> Halo<D> for CurveHalo<'_, D> {
             }
         }
         self.comm.exchange_f64(&sends, &mut recvs);
+        self.stats.exchanges += 1;
+        self.stats.exchange_time += start.elapsed().as_secs_f64();
         Ok(Received {
             ghosts: &self.ghosts,
             words: &self.words,

@@ -10,10 +10,12 @@
 //! (snapshot, moments, criterion, checkpoint) and at the end (summary, figures). So probes.csv,
 //! the snapshots, the checkpoint and the summary's figures are those of the single-process run,
 //! bit for bit, on any number of ranks, and a checkpoint resumes on any number of ranks or
-//! without MPI.
+//! without MPI. Rank 0 also writes `mpi.json`: per rank its particles, ghosts, work balance
+//! and the time in the halo's messages ([`report`]).
 
 pub mod halo;
 mod probes;
+mod report;
 pub mod state;
 
 use super::Comm;
@@ -176,6 +178,8 @@ fn run_dim<const D: usize>(
         Ok(None)
     };
     let summary = comm.agree(summary)?;
+    let report = report::write(comm, &halo, &solver, loop_time, out);
+    comm.agree(report)?;
     match ending.failure {
         Some((message, _)) => Err(Error::Simulation(message)),
         None => Ok(summary),
