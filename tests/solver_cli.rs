@@ -385,3 +385,42 @@ fn bench_solver_prints_one_row_per_resolution_and_rejects_zero_counts() {
     let e = sphmoments::solver::bench::solver_benchmark(12.0, 4, 0).unwrap_err();
     assert!(e.to_string().contains("at least one"), "{e}");
 }
+
+/// A build without MPI started by an MPI launcher as one of several ranks stops with exit code 2
+/// instead of running the whole job once per rank into the same files.
+#[cfg(not(feature = "mpi"))]
+#[test]
+fn a_build_without_mpi_refuses_to_run_as_one_of_several_ranks() {
+    let dir = tempfile::tempdir().unwrap();
+    for (var, args) in [
+        (
+            "OMPI_COMM_WORLD_SIZE",
+            vec!["run".to_owned(), case_path().to_str().unwrap().to_owned()],
+        ),
+        (
+            "PMI_SIZE",
+            vec![
+                "moments".into(),
+                "-i".into(),
+                "x.csv".into(),
+                "--dim".into(),
+                "2".into(),
+                "--h".into(),
+                "0.1".into(),
+                "-o".into(),
+                "y.csv".into(),
+            ],
+        ),
+    ] {
+        let o = bin()
+            .args(&args)
+            .current_dir(dir.path())
+            .env(var, "2")
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{var}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains("--features mpi"), "{var}: {err}");
+        assert!(!dir.path().join("out").exists(), "{var}: nothing is run");
+    }
+}

@@ -49,6 +49,7 @@ fn parse_method(s: &str) -> Result<SurfaceMethod, String> {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    super::refuse_ranks_without_mpi()?;
     #[cfg(feature = "mpi")]
     if let Some(r) = super::distributed::run(
         &args.input,

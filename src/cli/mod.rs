@@ -127,6 +127,27 @@ pub(crate) fn usage(msg: impl Into<String>) -> anyhow::Error {
     UsageError(msg.into()).into()
 }
 
+/// An error when this process is one of several that an MPI launcher started but the build has
+/// no MPI (without the `mpi` feature every rank would run the whole job alone, all writing the
+/// same files). The launcher is recognised by the world size it puts in the environment (Open
+/// MPI's `OMPI_COMM_WORLD_SIZE`, MPICH's and Slurm's `PMI_SIZE`).
+pub(crate) fn refuse_ranks_without_mpi() -> anyhow::Result<()> {
+    if cfg!(feature = "mpi") {
+        return Ok(());
+    }
+    let ranks = ["OMPI_COMM_WORLD_SIZE", "PMI_SIZE"]
+        .iter()
+        .filter_map(|v| std::env::var(v).ok()?.trim().parse::<u64>().ok())
+        .max()
+        .unwrap_or(1);
+    if ranks > 1 {
+        return Err(usage(format!(
+            "started as one of {ranks} MPI ranks, but this build has no MPI: build it with `cargo build --release --features mpi` (docs/mpi.md)"
+        )));
+    }
+    Ok(())
+}
+
 /// Parse a kernel name for clap.
 pub(crate) fn parse_kernel(s: &str) -> Result<crate::kernel::KernelKind, String> {
     crate::kernel::KernelKind::from_name(s).map_err(|e| e.to_string())

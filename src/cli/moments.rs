@@ -24,6 +24,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    super::refuse_ranks_without_mpi()?;
     #[cfg(feature = "mpi")]
     if let Some(r) = super::distributed::run(
         &args.input,
