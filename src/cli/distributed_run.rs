@@ -12,16 +12,20 @@ pub fn run(case: &Case, options: &RunOptions) -> Option<anyhow::Result<Option<Ru
     if std::env::var_os("SPHMOMENTS_NO_MPI").is_some() {
         return None;
     }
-    let session = match Session::start() {
-        Ok(s) => s,
-        Err(e) => return Some(Err(e.into())),
-    };
-    let comm = session.comm();
-    if comm.size() == 1 {
-        return None;
-    }
-    let r = crate::distributed::run::run_case(comm, case, options).map_err(anyhow::Error::from);
-    let mut summary = None;
-    let r = r.map(|s| summary = s);
-    Some(super::distributed::reported(comm, r).map(|()| summary))
+    // MPI starts on the thread that runs the time loop (the solver's pool, as the
+    // single-process run), so that every MPI call comes from the thread that initialised it
+    crate::solver::in_pool(|| {
+        let session = match Session::start() {
+            Ok(s) => s,
+            Err(e) => return Some(Err(e.into())),
+        };
+        let comm = session.comm();
+        if comm.size() == 1 {
+            return None;
+        }
+        let r = crate::distributed::run::run_case(comm, case, options).map_err(anyhow::Error::from);
+        let mut summary = None;
+        let r = r.map(|s| summary = s);
+        Some(super::distributed::reported(comm, r).map(|()| summary))
+    })
 }

@@ -33,8 +33,10 @@ use std::sync::atomic::Ordering;
 use std::time::Instant;
 
 /// Run a case on all ranks (collective); rank 0 writes the files and returns the summary, the
-/// other ranks `None`. The run stays on the calling thread, which makes every MPI call; the
-/// steps' loops use rayon's global pool (`RAYON_NUM_THREADS` threads per rank).
+/// other ranks `None`. Every MPI call is made on the calling thread; the steps' loops use
+/// rayon's global pool (`RAYON_NUM_THREADS` threads per rank). Call it inside
+/// [`crate::solver::in_pool`] (the command line does) for the single-process run's
+/// busy-waiting pool.
 pub fn run_case(
     comm: &Comm,
     case: &Case,

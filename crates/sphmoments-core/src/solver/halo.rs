@@ -13,6 +13,8 @@
 //!
 //! Everything else a ghost needs follows from these by the same per-particle operations its
 //! owner applies (the kicks, the drift of x, the no-penetration guard), so it has the same bits.
+//! A ghost's own rates are never needed: its Verlet row is left empty, so the step's loops pass
+//! over it at no cost, and whatever they leave in its rates is replaced by its owner's.
 //! Every collective decision is global: the Verlet list is rebuilt on every part when some
 //! particle of any part has moved too far, the time step's maxima are those of all owned
 //! particles. With all particles within the Verlet reach of an owned particle present, on the
@@ -287,8 +289,15 @@ impl<const D: usize> Solver<D> {
         self.apply_cell_order(&cells, true);
         halo.sorted(&self.particles)?;
         let own = self.own_support();
-        self.verlet
-            .rebuild(&cells, &self.particles.is_wall, None, own, skin);
+        // the ghosts' rows stay empty: their rates come from their owners
+        self.verlet.rebuild_rows_of(
+            &cells,
+            &self.particles.is_wall,
+            None,
+            own,
+            skin,
+            Some(halo.owned()),
+        );
         self.rebuilds += 1;
         Ok(())
     }

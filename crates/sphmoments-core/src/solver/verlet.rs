@@ -73,6 +73,21 @@ impl<const D: usize> VerletList<D> {
         own_support: bool,
         skin: f64,
     ) {
+        self.rebuild_rows_of(cells, is_wall, support, own_support, skin, None);
+    }
+
+    /// [`VerletList::rebuild`] with the rows of the particles `a` with `rows[a]` false left
+    /// empty (a distributed run's ghosts, whose rates come from their owners): their own sums
+    /// then cost nothing, and every other row is unchanged.
+    pub fn rebuild_rows_of(
+        &mut self,
+        cells: &CellList<D>,
+        is_wall: &[bool],
+        support: Option<&[f64]>,
+        own_support: bool,
+        skin: f64,
+        rows: Option<&[bool]>,
+    ) {
         let n = cells.len();
         self.skin = skin;
         self.reference.clear();
@@ -91,6 +106,9 @@ impl<const D: usize> VerletList<D> {
         let fluid_upto = &*fluid_upto;
         let (sorted, h2) = (cells.sorted_positions(), cells.h2());
         self.rows.fill(n, |a, cand| {
+            if rows.is_some_and(|r| !r[a]) {
+                return;
+            }
             let wall = is_wall[a];
             let mut visit = |b: usize, _: [f64; D], r2: f64| {
                 if wall && is_wall[b] {
