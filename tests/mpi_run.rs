@@ -205,3 +205,57 @@ fn adaptive_cases_are_refused_on_more_than_one_rank() {
     assert!(err.contains("[adaptivity]") && err.contains("MPI"), "{err}");
     assert!(!dir.path().join("p2").join("summary.json").exists());
 }
+
+#[test]
+fn a_bad_case_ends_as_the_serial_run_ends() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(case("dambreak_colagrossi_2d.toml")).unwrap();
+    std::fs::write(
+        dir.path().join("bad.toml"),
+        text.replace("[fluid]", "[fluid]\nviscosity_typo = 1.0"),
+    )
+    .unwrap();
+    let want = serial(&run_args("bad.toml", "s", "0.1", "20"), dir.path());
+    assert_eq!(
+        want.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&want.stderr)
+    );
+    let first_error = |o: &Output| {
+        String::from_utf8_lossy(&o.stderr)
+            .lines()
+            .find(|l| l.starts_with("error"))
+            .map(str::to_owned)
+    };
+    let got = mpirun(2, &run_args("bad.toml", "p2", "0.1", "20"), dir.path());
+    assert_eq!(got.status.code(), Some(2));
+    assert_eq!(first_error(&got), first_error(&want));
+    assert!(!dir.path().join("p2").exists(), "nothing written");
+}
+
+#[test]
+fn the_pieces_are_balanced_and_every_rank_reports() {
+    let dir = tempfile::tempdir().unwrap();
+    let c = case("spheric_test2.toml");
+    ok(
+        &mpirun(3, &run_args(&c, "p3", "0.05", "8"), dir.path()),
+        "3 ranks",
+    );
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("p3/mpi.json")).unwrap()).unwrap();
+    assert_eq!(report["ranks"], 3);
+    let imbalance = report["imbalance"].as_f64().unwrap();
+    assert!(
+        (0.0..=0.1).contains(&imbalance),
+        "work imbalance {imbalance}"
+    );
+    let ranks = report["per_rank"].as_array().unwrap();
+    let owned: u64 = ranks.iter().map(|r| r["owned"].as_u64().unwrap()).sum();
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("p3/summary.json")).unwrap())
+            .unwrap();
+    let all = summary["n_fluid"].as_u64().unwrap() + summary["n_wall"].as_u64().unwrap();
+    assert_eq!(owned, all, "every particle owned once");
+    assert!(ranks.iter().all(|r| r["ghosts"].as_u64().unwrap() > 0));
+}
