@@ -259,3 +259,73 @@ fn the_pieces_are_balanced_and_every_rank_reports() {
     assert_eq!(owned, all, "every particle owned once");
     assert!(ranks.iter().all(|r| r["ghosts"].as_u64().unwrap() > 0));
 }
+
+/// The rows of a snapshot (`.vtu`, or `.pvtu` with its pieces), ordered by id: per column its
+/// name and values (integers as floats).
+fn rows_by_id(path: &Path) -> Vec<(String, Vec<f64>)> {
+    use sphmoments::io::{Column, Table, pvtu, read_table};
+    let mut t = Table::default();
+    if pvtu::is_pvtu(path) {
+        for piece in pvtu::pieces(path).unwrap() {
+            let more = read_table(&piece).unwrap();
+            if t.columns.is_empty() {
+                t = more;
+            } else {
+                pvtu::append_rows(&mut t, more).unwrap();
+            }
+        }
+    } else {
+        t = read_table(path).unwrap();
+    }
+    let values = |c: &Column| -> Vec<f64> {
+        match c {
+            Column::F64(v) => v.clone(),
+            Column::U32(v) => v.iter().map(|&x| f64::from(x)).collect(),
+            other => panic!("unexpected column {other:?}"),
+        }
+    };
+    let id = values(t.get("id").unwrap());
+    let mut order: Vec<usize> = (0..id.len()).collect();
+    order.sort_by(|&a, &b| id[a].total_cmp(&id[b]));
+    (t.names.iter().zip(&t.columns))
+        .map(|(n, c)| {
+            let v = values(c);
+            (n.clone(), order.iter().map(|&a| v[a]).collect())
+        })
+        .collect()
+}
+
+#[test]
+fn pieces_hold_the_serial_snapshots_rows() {
+    let dir = tempfile::tempdir().unwrap();
+    for (c, res, p) in [("dambreak_colagrossi_2d.toml", "20", 3), ("spheric_test2.toml", "8", 2)] {
+        let c = case(c);
+        ok(&serial(&run_args(&c, "s", "0.2", res), dir.path()), "serial");
+        let mut args = run_args(&c, "p", "0.2", res);
+        args.push("--pieces");
+        ok(&mpirun(p, &args, dir.path()), "pieces");
+        for k in 0..3 {
+            let want = rows_by_id(&dir.path().join(format!("s/snapshot_{k:04}.vtu")));
+            let index = dir.path().join(format!("p/snapshot_{k:04}.pvtu"));
+            assert!(index.exists(), "{}", index.display());
+            let got = rows_by_id(&index);
+            assert_eq!(got.len(), want.len(), "columns");
+            for ((gn, gv), (wn, wv)) in got.iter().zip(&want) {
+                assert_eq!(gn, wn);
+                assert_eq!(gv.len(), wv.len(), "{c}: {gn} rows");
+                for (g, w) in gv.iter().zip(wv) {
+                    assert!(g.to_bits() == w.to_bits() || (g.is_nan() && w.is_nan()), "{c}: snapshot {k}, {gn}: {g} against {w}");
+                }
+            }
+        }
+        let pvd = std::fs::read_to_string(dir.path().join("p/snapshots.pvd")).unwrap();
+        assert!(pvd.contains("snapshot_0002.pvtu"), "{pvd}");
+        // the checkpoint lists the snapshots by name (.pvtu here), so only the probes compare
+        let probes = |d: &str| std::fs::read(dir.path().join(d).join("probes.csv")).unwrap();
+        assert_eq!(probes("p"), probes("s"), "probes.csv");
+        std::fs::remove_dir_all(dir.path().join("s")).unwrap();
+        std::fs::remove_dir_all(dir.path().join("p")).unwrap();
+    }
+    let o = serial(&["run", &case("dambreak_colagrossi_2d.toml"), "--pieces", "--out", "x"], dir.path());
+    assert_eq!(o.status.code(), Some(2), "--pieces without ranks");
+}

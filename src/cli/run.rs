@@ -31,6 +31,11 @@ pub struct Args {
     /// Skip the figures at the end.
     #[arg(long)]
     no_figures: bool,
+    /// Under mpirun with more than one rank: write each snapshot as one .vtu piece per rank
+    /// under a .pvtu index (default: one .vtu gathered on rank 0). fig_moments.csv is not
+    /// written.
+    #[arg(long)]
+    pieces: bool,
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -43,6 +48,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         progress: true,
         stop: Some(stop.clone()),
         figures: !args.no_figures,
+        pieces: args.pieces,
         ..Default::default()
     };
     let case = if let Some(dir) = &args.resume {

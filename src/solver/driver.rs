@@ -33,10 +33,19 @@ pub struct RunOptions {
     pub stop: Option<Arc<AtomicBool>>,
     /// Write the figures at the end.
     pub figures: bool,
+    /// Write each snapshot as one `.vtu` piece per MPI rank under a `.pvtu` index (a
+    /// distributed run only; docs/mpi.md).
+    pub pieces: bool,
 }
 
 /// Run a case (dimension chosen by the case file).
 pub fn run_case(case: &Case, options: &RunOptions) -> Result<RunSummary, Error> {
+    if options.pieces {
+        return Err(Error::InvalidInput(
+            "--pieces writes one snapshot piece per MPI rank: run under mpirun with more than one rank"
+                .into(),
+        ));
+    }
     let levels = case
         .file
         .adaptivity

@@ -169,7 +169,7 @@ fn gauge_height<'a, const D: usize>(
 
 /// The files rewritten after every output: `probes.csv` ([`write`]) and the snapshot series
 /// `snapshots.pvd` (`snapshots`: time (s) and file name in `out` of each snapshot so far).
-pub(super) fn write_with_series(
+pub(crate) fn write_with_series(
     case: &Case,
     rows: &[Vec<f64>],
     snapshots: &[(f64, String)],

@@ -14,6 +14,7 @@
 //! and the time in the halo's messages ([`report`]).
 
 pub mod halo;
+mod pieces;
 mod probes;
 mod report;
 pub mod state;
@@ -318,6 +319,10 @@ impl<const D: usize> Loop<'_, '_, D> {
     /// An output (`snapshot`: the snapshot with the checkpoint, else the checkpoint alone):
     /// every owned particle gathered on rank 0, which writes the files.
     fn output(&mut self, solver: &Solver<D>, run: &mut Run, snapshot: bool) -> Result<(), Error> {
+        if snapshot && self.options.pieces {
+            pieces::write(self.comm, self.case, solver, &self.halo, run, &self.options.out)?;
+            return self.output(solver, run, false);
+        }
         let owned = crate::solver::halo::Halo::owned(&self.halo).to_vec();
         let gathered = gather(self.comm, &solver.particles, solver.acceleration(), &owned)?;
         let written = match &gathered {

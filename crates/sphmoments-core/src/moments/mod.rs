@@ -48,7 +48,7 @@ mod variable;
 pub use input::MomentsInput;
 use pair_kernel::{PairKernel, Uniform, Variable};
 pub use search::{NeighborSearch, compute_subset};
-pub use variable::{compute_variable, compute_variable_rows};
+pub use variable::{compute_variable, compute_variable_rows, compute_variable_rows_on_grid};
 
 use crate::dim;
 use crate::error::Error;

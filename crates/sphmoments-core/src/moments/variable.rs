@@ -19,7 +19,7 @@ pub fn compute_variable<const D: usize>(
     kind: crate::kernel::KernelKind,
     cheap: bool,
 ) -> Result<Diagnostics, Error> {
-    compute_variable_impl(positions, volumes, support, kind, cheap, None)
+    compute_variable_impl(positions, volumes, support, kind, cheap, None, None)
 }
 
 /// [`compute_variable`] for the particles `rows` only (input indices; the output holds them
@@ -34,7 +34,23 @@ pub fn compute_variable_rows<const D: usize>(
     cheap: bool,
     rows: &[usize],
 ) -> Result<Diagnostics, Error> {
-    compute_variable_impl(positions, volumes, support, kind, cheap, Some(rows))
+    compute_variable_impl(positions, volumes, support, kind, cheap, Some(rows), None)
+}
+
+/// [`compute_variable_rows`] on the cell grid `grid` of a larger set that these particles are
+/// part of (for the search radius max h_a of the larger set): a distributed run's rank, whose
+/// `rows` have all their neighbours among `positions`. With the particles in the larger set's
+/// order, each row's sums are the larger set's bit for bit.
+pub fn compute_variable_rows_on_grid<const D: usize>(
+    positions: &[[f64; D]],
+    volumes: &[f64],
+    support: &[f64],
+    kind: crate::kernel::KernelKind,
+    cheap: bool,
+    rows: &[usize],
+    grid: crate::neighbors::grid::GridShape<D>,
+) -> Result<Diagnostics, Error> {
+    compute_variable_impl(positions, volumes, support, kind, cheap, Some(rows), Some(grid))
 }
 
 fn compute_variable_impl<const D: usize>(
@@ -44,6 +60,7 @@ fn compute_variable_impl<const D: usize>(
     kind: crate::kernel::KernelKind,
     cheap: bool,
     rows: Option<&[usize]>,
+    grid: Option<crate::neighbors::grid::GridShape<D>>,
 ) -> Result<Diagnostics, Error> {
     if let Some(&a) = rows.and_then(|r| r.iter().find(|&&a| a >= positions.len())) {
         return Err(Error::InvalidInput(format!(
@@ -66,7 +83,13 @@ fn compute_variable_impl<const D: usize>(
     }
     let h_max = support.iter().copied().fold(0.0, f64::max);
     let kernel = Kernel::new(kind, if support.is_empty() { 1.0 } else { h_max })?;
-    let cells = CellList::new(positions, kernel.support_radius())?;
+    let cells = match grid {
+        None => CellList::new(positions, kernel.support_radius())?,
+        Some(grid) => {
+            let index: Vec<u32> = (0..positions.len() as u32).collect();
+            CellList::on_grid(positions, kernel.support_radius(), &index, grid)?
+        }
+    };
     let uniform = support.iter().all(|&h| h == h_max);
     let picked: Vec<u32>;
     let targets = match rows {

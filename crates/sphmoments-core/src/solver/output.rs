@@ -57,7 +57,9 @@ pub fn diagnostics<const D: usize>(
 
 /// The diagnostics `sub` of the particles `rows` as rows of a set of `n` particles, the others
 /// NaN (n_h 0).
-fn spread<const D: usize>(sub: &Diagnostics, rows: &[usize], n: usize) -> Diagnostics {
+/// The diagnostics `sub` of the rows `rows` of a set of `n` particles placed at those rows
+/// (NaN, and no neighbours, elsewhere).
+pub fn spread<const D: usize>(sub: &Diagnostics, rows: &[usize], n: usize) -> Diagnostics {
     let side = (D + 1) * (D + 1);
     let column = |v: &[f64]| {
         let mut out = vec![f64::NAN; n];
@@ -96,6 +98,17 @@ pub fn criterion_flags<const D: usize>(
     diag: &Diagnostics,
     h: f64,
 ) -> Result<Flags, Error> {
+    criterion_flags_of_part(p, diag, h, None)
+}
+
+/// [`criterion_flags`] of one part of a uniform set (a distributed run's rank), the robust
+/// statistics taken over all parts by `stats` (the same flags as over the whole set).
+pub fn criterion_flags_of_part<const D: usize>(
+    p: &Particles<D>,
+    diag: &Diagnostics,
+    h: f64,
+    stats: Option<&dyn crate::criterion::StatSource>,
+) -> Result<Flags, Error> {
     let fluid: Vec<usize> = (0..p.len()).filter(|&a| !p.is_wall[a]).collect();
     let side = (D + 1) * (D + 1);
     let sub = Diagnostics {
@@ -116,7 +129,14 @@ pub fn criterion_flags<const D: usize>(
     };
     let positions: Vec<[f64; D]> = fluid.iter().map(|&a| p.position[a]).collect();
     let params = crate::criterion::Params::default();
-    let c = if sub.mean_offset.is_some() {
+    let c = if let Some(stats) = stats {
+        if sub.mean_offset.is_some() {
+            return Err(Error::InvalidInput(
+                "the criterion of a part is for sets of one resolution".into(),
+            ));
+        }
+        crate::criterion::classify_part(&positions, &sub, h, &params, stats)?
+    } else if sub.mean_offset.is_some() {
         let support: Vec<f64> = fluid.iter().map(|&a| p.support_radius[a]).collect();
         let volume: Vec<f64> = fluid.iter().map(|&a| p.mass[a] / p.density[a]).collect();
         crate::criterion::classify_variable(&positions, &sub, &support, &volume, &params)?
