@@ -298,9 +298,15 @@ fn rows_by_id(path: &Path) -> Vec<(String, Vec<f64>)> {
 #[test]
 fn pieces_hold_the_serial_snapshots_rows() {
     let dir = tempfile::tempdir().unwrap();
-    for (c, res, p) in [("dambreak_colagrossi_2d.toml", "20", 3), ("spheric_test2.toml", "8", 2)] {
+    for (c, res, p) in [
+        ("dambreak_colagrossi_2d.toml", "20", 3),
+        ("spheric_test2.toml", "8", 2),
+    ] {
         let c = case(c);
-        ok(&serial(&run_args(&c, "s", "0.2", res), dir.path()), "serial");
+        ok(
+            &serial(&run_args(&c, "s", "0.2", res), dir.path()),
+            "serial",
+        );
         let mut args = run_args(&c, "p", "0.2", res);
         args.push("--pieces");
         ok(&mpirun(p, &args, dir.path()), "pieces");
@@ -314,7 +320,10 @@ fn pieces_hold_the_serial_snapshots_rows() {
                 assert_eq!(gn, wn);
                 assert_eq!(gv.len(), wv.len(), "{c}: {gn} rows");
                 for (g, w) in gv.iter().zip(wv) {
-                    assert!(g.to_bits() == w.to_bits() || (g.is_nan() && w.is_nan()), "{c}: snapshot {k}, {gn}: {g} against {w}");
+                    assert!(
+                        g.to_bits() == w.to_bits() || (g.is_nan() && w.is_nan()),
+                        "{c}: snapshot {k}, {gn}: {g} against {w}"
+                    );
                 }
             }
         }
@@ -326,6 +335,15 @@ fn pieces_hold_the_serial_snapshots_rows() {
         std::fs::remove_dir_all(dir.path().join("s")).unwrap();
         std::fs::remove_dir_all(dir.path().join("p")).unwrap();
     }
-    let o = serial(&["run", &case("dambreak_colagrossi_2d.toml"), "--pieces", "--out", "x"], dir.path());
+    let o = serial(
+        &[
+            "run",
+            &case("dambreak_colagrossi_2d.toml"),
+            "--pieces",
+            "--out",
+            "x",
+        ],
+        dir.path(),
+    );
     assert_eq!(o.status.code(), Some(2), "--pieces without ranks");
 }

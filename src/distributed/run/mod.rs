@@ -320,7 +320,14 @@ impl<const D: usize> Loop<'_, '_, D> {
     /// every owned particle gathered on rank 0, which writes the files.
     fn output(&mut self, solver: &Solver<D>, run: &mut Run, snapshot: bool) -> Result<(), Error> {
         if snapshot && self.options.pieces {
-            pieces::write(self.comm, self.case, solver, &self.halo, run, &self.options.out)?;
+            pieces::write(
+                self.comm,
+                self.case,
+                solver,
+                &self.halo,
+                run,
+                &self.options.out,
+            )?;
             return self.output(solver, run, false);
         }
         let owned = crate::solver::halo::Halo::owned(&self.halo).to_vec();

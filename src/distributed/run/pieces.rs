@@ -24,20 +24,29 @@ use std::time::Instant;
 
 /// This rank's own particles in id order, and the same with its ghosts (in id order), with the
 /// places of the own fluid particles in the latter.
-fn by_id<const D: usize>(p: &Particles<D>, owned: &[bool]) -> (Particles<D>, Particles<D>, Vec<usize>) {
+fn by_id<const D: usize>(
+    p: &Particles<D>,
+    owned: &[bool],
+) -> (Particles<D>, Particles<D>, Vec<usize>) {
     let mut order: Vec<u32> = (0..p.len() as u32).collect();
     order.sort_unstable_by_key(|&a| p.id[a as usize]);
     let mut all = p.clone();
     all.permute(&order, &mut Particles::default());
     let own: Vec<bool> = order.iter().map(|&a| owned[a as usize]).collect();
-    let rows: Vec<usize> = (0..all.len()).filter(|&a| own[a] && !all.is_wall[a]).collect();
+    let rows: Vec<usize> = (0..all.len())
+        .filter(|&a| own[a] && !all.is_wall[a])
+        .collect();
     let mut mine = all.clone();
     mine.retain(&own);
     (mine, all, rows)
 }
 
 /// The grid of all particles for the radius `h` (collective).
-fn global_grid<const D: usize>(comm: &Comm, mine: &Particles<D>, h: f64) -> Result<GridShape<D>, Error> {
+fn global_grid<const D: usize>(
+    comm: &Comm,
+    mine: &Particles<D>,
+    h: f64,
+) -> Result<GridShape<D>, Error> {
     let mut bounds = vec![f64::INFINITY; 2 * D];
     for x in &mine.position {
         for k in 0..D {
@@ -67,7 +76,9 @@ pub(super) fn write<const D: usize>(
     let h = kernel.support_radius();
     let moments = if case.file.output.moments {
         let grid = comm.agree(global_grid(comm, &mine, h))?;
-        let volumes: Vec<f64> = (0..all.len()).map(|a| all.mass[a] / all.density[a]).collect();
+        let volumes: Vec<f64> = (0..all.len())
+            .map(|a| all.mass[a] / all.density[a])
+            .collect();
         let sub = comm.agree(crate::moments::compute_variable_rows_on_grid(
             &all.position,
             &volumes,
@@ -80,7 +91,12 @@ pub(super) fn write<const D: usize>(
         let fluid: Vec<usize> = (0..mine.len()).filter(|&a| !mine.is_wall[a]).collect();
         let diag = output::spread::<D>(&sub, &fluid, mine.len());
         let stats = GlobalStats { comm };
-        let flags = comm.agree(output::criterion_flags_of_part(&mine, &diag, h, Some(&stats)))?;
+        let flags = comm.agree(output::criterion_flags_of_part(
+            &mine,
+            &diag,
+            h,
+            Some(&stats),
+        ))?;
         Some((diag, flags))
     } else {
         None
@@ -90,7 +106,11 @@ pub(super) fn write<const D: usize>(
     let name = format!("snapshot_{:04}.pvtu", run.next_output);
     let index = out.join(&name);
     let piece = pvtu::piece_path(&index, comm.rank());
-    comm.agree(crate::io::vtk_xml::write_vtu::<D>(&piece, &mine.position, &table))?;
+    comm.agree(crate::io::vtk_xml::write_vtu::<D>(
+        &piece,
+        &mine.position,
+        &table,
+    ))?;
     let r = if comm.is_root() {
         pvtu::write_index(&index, &table.view(), comm.size()).and_then(|()| {
             run.snapshots.push((solver.time, name));

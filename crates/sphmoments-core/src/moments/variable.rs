@@ -50,7 +50,15 @@ pub fn compute_variable_rows_on_grid<const D: usize>(
     rows: &[usize],
     grid: crate::neighbors::grid::GridShape<D>,
 ) -> Result<Diagnostics, Error> {
-    compute_variable_impl(positions, volumes, support, kind, cheap, Some(rows), Some(grid))
+    compute_variable_impl(
+        positions,
+        volumes,
+        support,
+        kind,
+        cheap,
+        Some(rows),
+        Some(grid),
+    )
 }
 
 fn compute_variable_impl<const D: usize>(
