@@ -347,3 +347,31 @@ fn pieces_hold_the_serial_snapshots_rows() {
     );
     assert_eq!(o.status.code(), Some(2), "--pieces without ranks");
 }
+
+#[test]
+fn particles_excluded_on_their_owners_are_recorded_as_the_serial_run_records_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let c = case("spheric_test2.toml");
+    let args = |out: &'static str| {
+        let mut a = run_args(&c, out, "1.1", "8");
+        a[7] = "0.55";
+        a.iter().map(|s| s.to_string()).collect::<Vec<_>>()
+    };
+    let s_args = args("s");
+    let s_args: Vec<&str> = s_args.iter().map(String::as_str).collect();
+    ok(&serial(&s_args, dir.path()), "serial");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("s/summary.json")).unwrap()).unwrap();
+    assert!(
+        summary["excluded"].as_u64().unwrap() >= 1,
+        "the serial run excludes particles"
+    );
+    let p_args = args("p2");
+    let p_args: Vec<&str> = p_args.iter().map(String::as_str).collect();
+    ok(&mpirun(2, &p_args, dir.path()), "2 ranks");
+    same_files(
+        &dir.path().join("s"),
+        &dir.path().join("p2"),
+        "with exclusions",
+    );
+}

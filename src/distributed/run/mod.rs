@@ -150,6 +150,7 @@ fn run_dim<const D: usize>(
         options,
         halo,
         last_good: (Particles::default(), Vec::new()),
+        removed: false,
     };
     let ending = looped.time_loop(&mut solver, &mut run)?;
     let loop_time = loop_start.elapsed().as_secs_f64();
@@ -230,6 +231,8 @@ struct Loop<'a, 'c, const D: usize> {
     halo: CurveHalo<'c, D>,
     /// The particles before the current step, with their owned flags.
     last_good: (Particles<D>, Vec<bool>),
+    /// True after a step that removed particles (the counts are then renewed).
+    removed: bool,
 }
 
 impl<const D: usize> Loop<'_, '_, D> {
@@ -293,8 +296,10 @@ impl<const D: usize> Loop<'_, '_, D> {
                 };
                 break;
             }
-            let c = comm.sum_u64(&counts(solver, &self.halo));
-            [n_all, fluid_now] = [c[0], c[1]];
+            if std::mem::take(&mut self.removed) {
+                let c = comm.sum_u64(&counts(solver, &self.halo));
+                [n_all, fluid_now] = [c[0], c[1]];
+            }
             if rated {
                 probes::acquire(
                     comm,
@@ -374,7 +379,8 @@ impl<const D: usize> Loop<'_, '_, D> {
         let o = &case.file.output;
         let t = solver.time;
         let target = (run.next_output as f64 * o.output_interval).min(o.end_time);
-        let mut dt = comm.agree(solver.stable_dt_shared(&mut self.halo))?;
+        // every rank gets the same maxima, so the same dt (no agreement needed)
+        let mut dt = solver.stable_dt_shared(&mut self.halo)?;
         let land = t + dt >= target - 1e-9 * dt;
         if land {
             dt = target - t;
@@ -425,6 +431,7 @@ impl<const D: usize> Loop<'_, '_, D> {
         if comm.sum_u64(&[lost.len() as u64])[0] == 0 {
             return Ok(None);
         }
+        self.removed = true;
         let mut words = Vec::new();
         for l in lost {
             words.push(u64::from(l.id));
