@@ -7,40 +7,13 @@
 #![cfg(feature = "mpi")]
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
+mod common;
+use common::mpi::{BIN, ok, serial};
 
-const BIN: &str = env!("CARGO_BIN_EXE_sphmoments");
-
+/// `sphmoments args` on `p` ranks.
 fn mpirun(p: usize, args: &[&str], dir: &Path) -> Output {
-    Command::new("mpirun")
-        .args(["--oversubscribe", "-np", &p.to_string()])
-        .arg(BIN)
-        .args(args)
-        .current_dir(dir)
-        .env("RAYON_NUM_THREADS", "1")
-        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
-        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
-        .env("OMPI_MCA_btl_vader_single_copy_mechanism", "none")
-        .env("OMPI_MCA_rmaps_base_oversubscribe", "1")
-        .output()
-        .expect("mpirun (Open MPI) must be installed for the mpi feature's tests")
-}
-
-fn serial(args: &[&str], dir: &Path) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .current_dir(dir)
-        .env("SPHMOMENTS_NO_MPI", "1")
-        .output()
-        .unwrap()
-}
-
-fn ok(o: &Output, what: &str) {
-    assert!(
-        o.status.success(),
-        "{what} failed: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    common::mpi::mpirun(p, Path::new(BIN), args, dir)
 }
 
 fn case(name: &str) -> String {

@@ -8,10 +8,12 @@
 
 use super::adaptivity;
 use super::checkpoint::{self, Checkpoint};
-use super::run_files::{Before, Ending, Run, View, save_checkpoint, summarize, write_output};
+use super::run_files::{
+    Before, Ending, Run, View, save_checkpoint, summarize, write_last_good, write_output,
+};
 use super::setup;
 use super::summary::{RunStatus, RunSummary};
-use super::{Solver, output, probes};
+use super::{Solver, probes};
 use crate::case::Case;
 use crate::error::Error;
 use crate::report::Section;
@@ -260,19 +262,9 @@ fn advance<const D: usize>(
     last_good.clone_from(&solver.particles);
     let n_all = solver.particles.len() as u64;
     if let Err(e) = solver.step(dt) {
-        let stem = out.join("snapshot_last_good");
-        let by_id = output::in_id_order(last_good);
-        output::write_snapshot(
-            &stem,
-            &by_id.position,
-            &output::snapshot_table(&by_id, None),
-        )?;
+        let message = write_last_good(out, last_good, &e)?;
         // the summary describes the last good state; probes up to it are kept
         solver.particles = std::mem::take(last_good);
-        let message = format!(
-            "{e}; last good state written to {}",
-            stem.with_extension("vtu").display()
-        );
         return Ok(Some((message, t)));
     }
     if land {

@@ -27,6 +27,20 @@ pub(crate) struct View<'a, const D: usize> {
 }
 
 impl<'a, const D: usize> View<'a, D> {
+    /// `solver`'s time, counters and kernel with other particles (a distributed run's, gathered
+    /// on rank 0).
+    pub(crate) fn with_particles(
+        solver: &'a Solver<D>,
+        particles: &'a Particles<D>,
+        acceleration: &'a [[f64; D]],
+    ) -> Self {
+        Self {
+            particles,
+            acceleration,
+            ..Self::of(solver)
+        }
+    }
+
     /// The view of a single-process solver.
     pub(crate) fn of(solver: &'a Solver<D>) -> Self {
         Self {
@@ -237,4 +251,24 @@ pub(crate) fn save_checkpoint<const D: usize>(
         acquisition: Cow::Borrowed(&run.acquisition.sums),
     }
     .save(&checkpoint::path_in(out))
+}
+
+/// Write `last_good` (the state before a failed step) as `out/snapshot_last_good.vtu`, in id
+/// order; the failure's message: `error` and where the state went.
+pub(crate) fn write_last_good<const D: usize>(
+    out: &Path,
+    last_good: &Particles<D>,
+    error: &Error,
+) -> Result<String, Error> {
+    let stem = out.join("snapshot_last_good");
+    let by_id = output::in_id_order(last_good);
+    let path = output::write_snapshot(
+        &stem,
+        &by_id.position,
+        &output::snapshot_table(&by_id, None),
+    )?;
+    Ok(format!(
+        "{error}; last good state written to {}",
+        path.display()
+    ))
 }

@@ -2,6 +2,8 @@
 #![allow(dead_code)]
 
 pub mod levels;
+#[cfg(feature = "mpi")]
+pub mod mpi;
 
 /// Square lattice of n×n particles with spacing dx, centred at the origin (n odd ⇒ a particle
 /// sits at the origin), x fastest.

@@ -106,30 +106,6 @@ impl<'c, const D: usize> CurveHalo<'c, D> {
         self.cuts[1..self.comm.size()].partition_point(|&c| c <= key)
     }
 
-    /// The grid of all particles (collective): global bounding box and count.
-    fn global_grid(&self, positions: &[[f64; D]], radius: f64) -> Result<GridShape<D>, Error> {
-        let finite = positions.iter().flatten().all(|x| x.is_finite());
-        self.comm.agree(if finite {
-            Ok(())
-        } else {
-            Err(Error::Simulation(
-                "a particle has a non-finite position".into(),
-            ))
-        })?;
-        let mut bounds = vec![f64::INFINITY; 2 * D];
-        for x in positions {
-            for k in 0..D {
-                bounds[k] = bounds[k].min(x[k]);
-                bounds[D + k] = bounds[D + k].min(-x[k]);
-            }
-        }
-        let bounds = self.comm.min_f64(&bounds);
-        let n = self.comm.sum_u64(&[positions.len() as u64])[0] as usize;
-        let lo: [f64; D] = std::array::from_fn(|k| bounds[k]);
-        let hi: [f64; D] = std::array::from_fn(|k| -bounds[D + k]);
-        GridShape::new(lo, hi, n, radius)
-    }
-
     /// Cut the curve anew when the grid changed shape or the work is out of balance
     /// (collective).
     fn balance(&mut self, keys: &[u64], cost: &[u64]) -> Result<(), Error> {
@@ -224,6 +200,35 @@ impl<'c, const D: usize> CurveHalo<'c, D> {
     }
 }
 
+/// The cell grid of all ranks' `positions` (each rank's own) for the search radius `radius`
+/// (collective): the single-process grid of the global bounding box and count.
+pub(super) fn global_grid<const D: usize>(
+    comm: &Comm,
+    positions: &[[f64; D]],
+    radius: f64,
+) -> Result<GridShape<D>, Error> {
+    let finite = positions.iter().flatten().all(|x| x.is_finite());
+    comm.agree(if finite {
+        Ok(())
+    } else {
+        Err(Error::Simulation(
+            "a particle has a non-finite position".into(),
+        ))
+    })?;
+    let mut bounds = vec![f64::INFINITY; 2 * D];
+    for x in positions {
+        for k in 0..D {
+            bounds[k] = bounds[k].min(x[k]);
+            bounds[D + k] = bounds[D + k].min(-x[k]);
+        }
+    }
+    let bounds = comm.min_f64(&bounds);
+    let n = comm.sum_u64(&[positions.len() as u64])[0] as usize;
+    let lo: [f64; D] = std::array::from_fn(|k| bounds[k]);
+    let hi: [f64; D] = std::array::from_fn(|k| -bounds[D + k]);
+    comm.agree(GridShape::new(lo, hi, n, radius))
+}
+
 /// Merge the entries of equal place (sorted by place), adding their work.
 fn merge(sorted: Vec<(u64, u64)>) -> Vec<(u64, u64)> {
     let mut out: Vec<(u64, u64)> = Vec::with_capacity(sorted.len());
@@ -289,7 +294,7 @@ impl<const D: usize> Halo<D> for CurveHalo<'_, D> {
         };
         let own = Packed::of(particles, acceleration, cost, &keep);
         let positions = own.positions::<D>();
-        let grid = self.global_grid(&positions, radius)?;
+        let grid = global_grid(self.comm, &positions, radius)?;
         if grid.dims != self.dims {
             self.curve = curve_ranks(grid.dims);
             self.dims = grid.dims;

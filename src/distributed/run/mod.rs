@@ -24,7 +24,7 @@ use crate::case::Case;
 use crate::error::Error;
 use crate::solver::checkpoint::{self, Checkpoint};
 use crate::solver::run_files::{
-    Before, Ending, Run, View, save_checkpoint, summarize, write_output,
+    Before, Ending, Run, View, save_checkpoint, summarize, write_last_good, write_output,
 };
 use crate::solver::summary::{RunStatus, RunSummary};
 use crate::solver::{LostParticle, Particles, RunOptions, Solver, setup};
@@ -167,14 +167,7 @@ fn run_dim<const D: usize>(
         };
     let gathered = gather(comm, set, acc, &owned)?;
     let summary = if let Some((p, acc)) = &gathered {
-        let view = View {
-            particles: p,
-            acceleration: acc,
-            kernel: solver.kernel(),
-            time: solver.time,
-            steps: solver.steps,
-            rebuilds: solver.rebuilds,
-        };
+        let view = View::with_particles(&solver, p, acc);
         finish(
             case, options, &view, &mut run, &solver, &before, loop_time, &ending,
         )
@@ -339,14 +332,7 @@ impl<const D: usize> Loop<'_, '_, D> {
         let gathered = gather(self.comm, &solver.particles, solver.acceleration(), &owned)?;
         let written = match &gathered {
             Some((p, acc)) => {
-                let view = View {
-                    particles: p,
-                    acceleration: acc,
-                    kernel: solver.kernel(),
-                    time: solver.time,
-                    steps: solver.steps,
-                    rebuilds: solver.rebuilds,
-                };
+                let view = View::with_particles(solver, p, acc);
                 let t0 = Instant::now();
                 let r = if snapshot {
                     write_output(self.case, &view, run, &self.options.out)
@@ -386,28 +372,18 @@ impl<const D: usize> Loop<'_, '_, D> {
             dt = target - t;
         }
         self.last_good.0.clone_from(&solver.particles);
-        self.last_good.1 = crate::solver::halo::Halo::owned(&self.halo).to_vec();
+        self.last_good.1.clear();
+        (self.last_good.1).extend_from_slice(crate::solver::halo::Halo::owned(&self.halo));
         if let Err(e) = comm.agree(solver.step_shared(dt, &mut self.halo)) {
-            let stem = self.options.out.join("snapshot_last_good");
             let (p, owned) = &self.last_good;
             let written = match gather(comm, p, &[], owned)? {
-                Some((all, _)) => {
-                    let by_id = crate::solver::output::in_id_order(&all);
-                    crate::solver::output::write_snapshot(
-                        &stem,
-                        &by_id.position,
-                        &crate::solver::output::snapshot_table(&by_id, None),
-                    )
-                    .map(|_| ())
-                }
-                None => Ok(()),
+                Some((all, _)) => write_last_good(&self.options.out, &all, &e).map(Some),
+                None => Ok(None),
             };
-            comm.agree(written)?;
-            let message = format!(
-                "{e}; last good state written to {}",
-                stem.with_extension("vtu").display()
-            );
-            return Ok(Some((message, t)));
+            // every rank returns rank 0's message
+            let mut bytes = comm.agree(written)?.unwrap_or_default().into_bytes();
+            comm.broadcast_bytes(0, &mut bytes);
+            return Ok(Some((String::from_utf8_lossy(&bytes).into_owned(), t)));
         }
         if land {
             solver.time = target;

@@ -15,7 +15,6 @@ use crate::distributed::Comm;
 use crate::distributed::select::GlobalStats;
 use crate::error::Error;
 use crate::io::pvtu;
-use crate::neighbors::grid::GridShape;
 use crate::solver::halo::Halo;
 use crate::solver::run_files::Run;
 use crate::solver::{Particles, Solver, output};
@@ -41,26 +40,6 @@ fn by_id<const D: usize>(
     (mine, all, rows)
 }
 
-/// The grid of all particles for the radius `h` (collective).
-fn global_grid<const D: usize>(
-    comm: &Comm,
-    mine: &Particles<D>,
-    h: f64,
-) -> Result<GridShape<D>, Error> {
-    let mut bounds = vec![f64::INFINITY; 2 * D];
-    for x in &mine.position {
-        for k in 0..D {
-            bounds[k] = bounds[k].min(x[k]);
-            bounds[D + k] = bounds[D + k].min(-x[k]);
-        }
-    }
-    let bounds = comm.min_f64(&bounds);
-    let n = comm.sum_u64(&[mine.len() as u64])[0] as usize;
-    let lo: [f64; D] = std::array::from_fn(|k| bounds[k]);
-    let hi: [f64; D] = std::array::from_fn(|k| -bounds[D + k]);
-    GridShape::new(lo, hi, n, h)
-}
-
 /// Write snapshot `run.next_output` as pieces (collective); rank 0 adds it to the series.
 pub(super) fn write<const D: usize>(
     comm: &Comm,
@@ -75,7 +54,7 @@ pub(super) fn write<const D: usize>(
     let kernel = solver.kernel();
     let h = kernel.support_radius();
     let moments = if case.file.output.moments {
-        let grid = comm.agree(global_grid(comm, &mine, h))?;
+        let grid = super::halo::global_grid(comm, &mine.position, h)?;
         let volumes: Vec<f64> = (0..all.len())
             .map(|a| all.mass[a] / all.density[a])
             .collect();

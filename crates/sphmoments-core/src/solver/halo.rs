@@ -143,17 +143,23 @@ impl<const D: usize> Solver<D> {
     /// processes' owned fluid particles.
     pub fn stable_dt_shared(&mut self, halo: &mut impl Halo<D>) -> Result<f64, Error> {
         if self.maxima.is_none() {
-            let owned = halo.owned();
-            let p = &self.particles;
-            let mut local = [0.0f64; 2];
-            for a in (0..p.len()).filter(|&a| owned[a] && !p.is_wall[a]) {
-                local[0] = local[0].max(norm(&p.velocity[a]));
-                local[1] = local[1].max(norm(&self.acceleration[a]));
-            }
-            let [v_max, a_max] = halo.max(local)?;
-            self.maxima = Some((v_max, a_max));
+            self.global_maxima(halo)?;
         }
         Ok(self.stable_dt())
+    }
+
+    /// The maxima of |v| and |a| over all processes' owned fluid particles (collective).
+    fn global_maxima(&mut self, halo: &mut impl Halo<D>) -> Result<(), Error> {
+        let owned = halo.owned();
+        let p = &self.particles;
+        let mut local = [0.0f64; 2];
+        for a in (0..p.len()).filter(|&a| owned[a] && !p.is_wall[a]) {
+            local[0] = local[0].max(norm(&p.velocity[a]));
+            local[1] = local[1].max(norm(&self.acceleration[a]));
+        }
+        let [v_max, a_max] = halo.max(local)?;
+        self.maxima = Some((v_max, a_max));
+        Ok(())
     }
 
     /// [`Solver::step`] of a shared run (collective). Errors when an owned particle fails the
@@ -162,13 +168,7 @@ impl<const D: usize> Solver<D> {
         if halo.any(!self.verlet.is_current_for(self.particles.len()))? {
             self.refresh_shared(halo)?;
         }
-        self.maxima = None;
-        let half = 0.5 * dt;
-        self.timed(Phase::Forces, |s| {
-            s.half_kick(half);
-            s.continuity();
-        });
-        let moved = self.timed(Phase::Integration, |s| s.drift(dt));
+        let moved = self.kick_and_drift(dt);
         let p = &self.particles;
         let received = halo.exchange(2, &|i, w| w.extend([p.density[i], p.pressure[i]]))?;
         for (g, w) in received.iter() {
@@ -177,7 +177,9 @@ impl<const D: usize> Solver<D> {
         }
         let moved = halo.any(moved)?;
         self.forces_shared(moved, halo)?;
-        let first = self.timed(Phase::Integration, |s| s.closing_kick_shared(half, halo))?;
+        let first = self.timed(Phase::Integration, |s| {
+            s.closing_kick_shared(0.5 * dt, halo)
+        })?;
         self.time += dt;
         self.steps += 1;
         match first {
@@ -194,28 +196,14 @@ impl<const D: usize> Solver<D> {
         tau: f64,
         halo: &mut impl Halo<D>,
     ) -> Result<Option<usize>, Error> {
-        let rho0 = self.params.eos.rest_density;
-        let limit = self.params.max_density_deviation;
-        let healthy = |x: &[f64; D], v: &[f64; D], rho: f64| {
-            rho.is_finite()
-                && (rho / rho0 - 1.0).abs() <= limit
-                && x.iter().all(|x| x.is_finite())
-                && v.iter().all(|v| v.is_finite())
-        };
+        let healthy = self.health_check();
         kick_and_report(&mut self.particles, &self.acceleration, tau, healthy);
         let owned = halo.owned();
         let p = &self.particles;
-        let mut local = [0.0f64; 2];
-        let mut first = None;
-        for a in (0..p.len()).filter(|&a| owned[a] && !p.is_wall[a]) {
-            local[0] = local[0].max(norm(&p.velocity[a]));
-            local[1] = local[1].max(norm(&self.acceleration[a]));
-            if first.is_none() && !healthy(&p.position[a], &p.velocity[a], p.density[a]) {
-                first = Some(a);
-            }
-        }
-        let [v_max, a_max] = halo.max(local)?;
-        self.maxima = Some((v_max, a_max));
+        let first = (0..p.len()).find(|&a| {
+            owned[a] && !p.is_wall[a] && !healthy(&p.position[a], &p.velocity[a], p.density[a])
+        });
+        self.global_maxima(halo)?;
         Ok(first)
     }
 

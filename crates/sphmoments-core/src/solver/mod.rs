@@ -29,6 +29,7 @@ pub mod continuity;
 pub mod eos;
 pub mod gauge;
 pub mod halo;
+mod health;
 pub mod integrator;
 pub mod levels;
 pub mod lost;
@@ -299,15 +300,9 @@ impl<const D: usize> Solver<D> {
         if !self.verlet.is_current_for(self.particles.len()) {
             self.refresh()?;
         }
-        self.maxima = None;
-        let half = 0.5 * dt;
-        self.timed(Phase::Forces, |s| {
-            s.half_kick(half);
-            s.continuity();
-        });
-        let moved = self.timed(Phase::Integration, |s| s.drift(dt));
+        let moved = self.kick_and_drift(dt);
         self.forces(moved)?;
-        let report = self.timed(Phase::Integration, |s| s.closing_kick(half));
+        let report = self.timed(Phase::Integration, |s| s.closing_kick(0.5 * dt));
         self.maxima = Some((report.v_max, report.a_max));
         self.time += dt;
         self.steps += 1;
@@ -315,6 +310,17 @@ impl<const D: usize> Solver<D> {
             None => Ok(()),
             Some(a) => Err(self.unhealthy(a)),
         }
+    }
+
+    /// Steps 1–3 of [`Solver::step`] (the half kick, continuity, the drift); true when some
+    /// particle left the Verlet list's reach.
+    fn kick_and_drift(&mut self, dt: f64) -> bool {
+        self.maxima = None;
+        self.timed(Phase::Forces, |s| {
+            s.half_kick(0.5 * dt);
+            s.continuity();
+        });
+        self.timed(Phase::Integration, |s| s.drift(dt))
     }
 
     /// Half kick v += τ a of the fluid particles (τ in s), packing the continuity loop's
@@ -356,21 +362,6 @@ impl<const D: usize> Solver<D> {
             &self.params.eos,
             self.verlet.displacement(),
         )
-    }
-
-    /// Closing half kick v += τ a with the next step's maxima and the health check: a fluid
-    /// particle is unhealthy with a non-finite position, velocity or density, or with
-    /// |ρ/ρ₀ − 1| beyond [`Params::max_density_deviation`].
-    fn closing_kick(&mut self, tau: f64) -> integrator::KickReport {
-        let rho0 = self.params.eos.rest_density;
-        let limit = self.params.max_density_deviation;
-        let healthy = |x: &[f64; D], v: &[f64; D], rho: f64| {
-            rho.is_finite()
-                && (rho / rho0 - 1.0).abs() <= limit
-                && x.iter().all(|x| x.is_finite())
-                && v.iter().all(|v| v.is_finite())
-        };
-        integrator::kick_and_report(&mut self.particles, &self.acceleration, tau, healthy)
     }
 
     /// The renormalised density gradient ⟨∇ρ⟩ᴸ of the current pairs and densities, in its own
@@ -494,21 +485,5 @@ impl<const D: usize> Solver<D> {
                 self.acceleration = acc;
             }
         }
-    }
-
-    /// The error that stops the run at fluid particle `a`, which has a NaN or a density
-    /// deviation beyond the limit (step, time, particle).
-    fn unhealthy(&self, a: usize) -> Error {
-        let p = &self.particles;
-        Error::Simulation(format!(
-            "step {}, t = {:.6e} s: particle {} has density {} kg/m^{D} (rest {}, limit ±{:.0} %), position {:?}",
-            self.steps,
-            self.time,
-            p.id[a],
-            p.density[a],
-            self.params.eos.rest_density,
-            100.0 * self.params.max_density_deviation,
-            p.position[a]
-        ))
     }
 }
