@@ -29,6 +29,7 @@ pub(crate) struct View<'a, const D: usize> {
 impl<'a, const D: usize> View<'a, D> {
     /// `solver`'s time, counters and kernel with other particles (a distributed run's, gathered
     /// on rank 0).
+    #[cfg(feature = "mpi")]
     pub(crate) fn with_particles(
         solver: &'a Solver<D>,
         particles: &'a Particles<D>,
