@@ -1,8 +1,9 @@
 //! `mpirun -n P sphmoments run`: for P = 2…4 the run's files are byte for byte those of the
 //! single-process run (the same binary with SPHMOMENTS_NO_MPI set): probes.csv, every snapshot
 //! and the checkpoint, and summary.json but for its wall times; in 2D and in 3D with disc sensors
-//! sampled every step and gauges; a checkpoint resumes on another number of ranks; a density
-//! stop and a refused case end as the single-process run ends. Needs Open MPI's `mpirun`
+//! sampled every step and gauges, with split-and-merge adaptivity and with graded support radii;
+//! a checkpoint resumes on another number of ranks; a density stop and a refused case end as the
+//! single-process run ends. Needs Open MPI's `mpirun`
 //! (cargo feature `mpi`).
 #![cfg(feature = "mpi")]
 
@@ -169,13 +170,78 @@ fn a_density_stop_ends_as_the_serial_run_ends() {
 }
 
 #[test]
-fn adaptive_cases_are_refused_on_more_than_one_rank() {
+fn split_and_merge_equals_the_serial_run_and_resumes_on_another_number_of_ranks() {
     let dir = tempfile::tempdir().unwrap();
     let c = case("dambreak_colagrossi_2d_adaptive.toml");
+    ok(
+        &serial(&run_args(&c, "s", "0.3", "20"), dir.path()),
+        "serial",
+    );
+    let read = |d: &str| -> serde_json::Value {
+        serde_json::from_slice(&std::fs::read(dir.path().join(d).join("summary.json")).unwrap())
+            .unwrap()
+    };
+    let summary = read("s");
+    // the run adapts: particles split and merged, and the count changed
+    assert!(summary["splits"].as_u64().unwrap() > 50, "{summary}");
+    assert!(summary["merges"].as_u64().unwrap() > 0, "{summary}");
+    for p in [2, 3] {
+        let out = format!("p{p}");
+        ok(
+            &mpirun(p, &run_args(&c, &out, "0.3", "20"), dir.path()),
+            &out,
+        );
+        same_files(&dir.path().join("s"), &dir.path().join(&out), &out);
+    }
+    // the adaptivity's bookkeeping (next id, lineage) travels in rank 0's checkpoint
+    ok(
+        &mpirun(2, &run_args(&c, "r", "0.2", "20"), dir.path()),
+        "2 ranks to 0.2 s",
+    );
+    let resume = ["run", "--resume", "r", "--end-time", "0.3", "--no-figures"];
+    ok(&mpirun(3, &resume, dir.path()), "3 ranks from 0.2 s");
+    // `fluid_mass` starts from this invocation's first state, whose masses (split daughters)
+    // sum to other last bits than at t = 0; `mass` still compares the run's start and end
+    let this_run = ["neighbor_rebuilds", "steps_this_run", "fluid_mass"];
+    let (s, r) = (dir.path().join("s"), dir.path().join("r"));
+    same_files_but(&s, &r, "resumed on 3 ranks", &this_run);
+}
+
+#[test]
+fn graded_support_radii_equal_the_serial_run() {
+    // h from each particle's own spacing: a mixed set, its range taken over all ranks
+    let dir = tempfile::tempdir().unwrap();
+    let c = case("hydrostatic_tank_2d_graded.toml");
+    let args = |out: &'static str| {
+        [
+            "run",
+            c.as_str(),
+            "--end-time",
+            "0.2",
+            "--output-interval",
+            "0.1",
+            "--out",
+            out,
+            "--no-figures",
+        ]
+    };
+    ok(&serial(&args("s"), dir.path()), "serial");
+    ok(&mpirun(3, &args("p3"), dir.path()), "3 ranks");
+    same_files(
+        &dir.path().join("s"),
+        &dir.path().join("p3"),
+        "graded on 3 ranks",
+    );
+}
+
+#[test]
+fn resolution_levels_are_refused_on_more_than_one_rank() {
+    let dir = tempfile::tempdir().unwrap();
+    let c = case("dambreak_colagrossi_2d_levels.toml");
     let o = mpirun(2, &run_args(&c, "p2", "0.01", "20"), dir.path());
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("[adaptivity]") && err.contains("MPI"), "{err}");
+    assert!(err.contains("levels") && err.contains("MPI"), "{err}");
     assert!(!dir.path().join("p2").join("summary.json").exists());
 }
 
@@ -231,6 +297,34 @@ fn the_pieces_are_balanced_and_every_rank_reports() {
     let all = summary["n_fluid"].as_u64().unwrap() + summary["n_wall"].as_u64().unwrap();
     assert_eq!(owned, all, "every particle owned once");
     assert!(ranks.iter().all(|r| r["ghosts"].as_u64().unwrap() > 0));
+}
+
+#[test]
+fn rebalance_zero_cuts_at_every_rebuild_and_keeps_the_serial_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let c = case("dambreak_colagrossi_2d.toml");
+    ok(
+        &serial(&run_args(&c, "s", "0.1", "20"), dir.path()),
+        "serial",
+    );
+    let mut args = run_args(&c, "p3", "0.1", "20");
+    args.extend(["--rebalance", "0"]);
+    ok(&mpirun(3, &args, dir.path()), "3 ranks, --rebalance 0");
+    same_files(
+        &dir.path().join("s"),
+        &dir.path().join("p3"),
+        "--rebalance 0",
+    );
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("p3/mpi.json")).unwrap()).unwrap();
+    let (cuts, repartitions) = (&report["cuts"], &report["repartitions"]);
+    assert!(cuts.as_u64().unwrap() > 1, "{report}");
+    assert_eq!(cuts, repartitions, "a cut at every rebuild");
+    let mut bad = run_args(&c, "bad", "0.1", "20");
+    bad.push("--rebalance=-0.5");
+    let o = mpirun(2, &bad, dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--rebalance"));
 }
 
 /// The rows of a snapshot (`.vtu`, or `.pvtu` with its pieces), ordered by id: per column its

@@ -36,6 +36,10 @@ pub struct Args {
     /// written.
     #[arg(long)]
     pieces: bool,
+    /// Under mpirun with more than one rank: cut the particles into new pieces when the
+    /// largest rank's work exceeds the mean by more than this fraction.
+    #[arg(long, value_name = "FRACTION", default_value_t = 0.1)]
+    rebalance: f64,
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -49,8 +53,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         stop: Some(stop.clone()),
         figures: !args.no_figures,
         pieces: args.pieces,
+        rebalance: args.rebalance,
         ..Default::default()
     };
+    if !(args.rebalance.is_finite() && args.rebalance >= 0.0) {
+        return Err(super::usage(
+            "--rebalance is the tolerated imbalance, a fraction >= 0 (default 0.1)",
+        ));
+    }
     let case = if let Some(dir) = &args.resume {
         if args.resolution.is_some() || args.output_interval.is_some() {
             return Err(super::usage(
@@ -64,7 +74,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 .with_context(|| format!("creating {}", options.out.display()))?;
             for f in ["checkpoint.bin", "probes.csv", "fig_moments.csv"] {
                 if dir.join(f).exists() {
-                    std::fs::copy(dir.join(f), options.out.join(f))
+                    copy_whole(&dir.join(f), &options.out.join(f))
                         .with_context(|| format!("copying {f}"))?;
                 }
             }
@@ -96,6 +106,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let summary = solver::run_case(&case, &options)?;
     print_summary(&summary, &options);
     Ok(())
+}
+
+/// Copy `from` to `to` through a file of this process's own, renamed into place: under
+/// mpirun every rank copies, and every reader sees a whole file.
+fn copy_whole(from: &std::path::Path, to: &std::path::Path) -> std::io::Result<()> {
+    let mut part = to.as_os_str().to_owned();
+    part.push(format!(".part{}", std::process::id()));
+    let part = PathBuf::from(part);
+    std::fs::copy(from, &part)?;
+    std::fs::rename(&part, to)
 }
 
 /// The run's last lines on stdout.

@@ -23,7 +23,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 /// How to run a case.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct RunOptions {
     /// Output directory (created if missing).
     pub out: PathBuf,
@@ -38,6 +38,24 @@ pub struct RunOptions {
     /// Write each snapshot as one `.vtu` piece per MPI rank under a `.pvtu` index (a
     /// distributed run only; docs/mpi.md).
     pub pieces: bool,
+    /// The largest tolerated imbalance of a distributed run's work (the largest rank's over
+    /// the mean, minus one) before its pieces are cut anew; 0 cuts at every rebuild. Default
+    /// 0.1.
+    pub rebalance: f64,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self {
+            out: PathBuf::new(),
+            resume: false,
+            progress: false,
+            stop: None,
+            figures: false,
+            pieces: false,
+            rebalance: 0.1,
+        }
+    }
 }
 
 /// Run a case (dimension chosen by the case file).

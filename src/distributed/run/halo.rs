@@ -40,7 +40,7 @@ pub struct HaloStats {
     pub repartitions: u64,
     /// Times the curve was cut anew.
     pub cuts: u64,
-    /// The imbalance at the last repartition.
+    /// The imbalance after the last repartition (after its cuts, when it cut anew).
     pub imbalance: f64,
     /// Ghosts held at the last repartition.
     pub ghosts: u64,
@@ -96,6 +96,15 @@ impl<'c, const D: usize> CurveHalo<'c, D> {
         }
     }
 
+    /// Count all `n` particles held as owned, as before the first repartition (after the
+    /// arrays were replaced by a share of a new set: the next repartition hands them to their
+    /// owners).
+    pub fn hold_all(&mut self, n: usize) {
+        self.owned = vec![true; n];
+        self.links.clear();
+        self.ghosts.clear();
+    }
+
     /// What the halo has done so far.
     pub fn stats(&self) -> HaloStats {
         self.stats
@@ -110,19 +119,10 @@ impl<'c, const D: usize> CurveHalo<'c, D> {
     /// (collective).
     fn balance(&mut self, keys: &[u64], cost: &[u64]) -> Result<(), Error> {
         let p = self.comm.size();
-        let mut fresh = self.cuts.len() != p + 1;
-        if !fresh {
-            let mut load = vec![0u64; p];
-            for (&k, &c) in keys.iter().zip(cost) {
-                load[self.owner(k)] += c;
-            }
-            let load = self.comm.sum_u64(&load);
-            let total: u64 = load.iter().sum();
-            let mean = total as f64 / p as f64;
-            let max = load.iter().copied().max().unwrap_or(0) as f64;
-            self.stats.imbalance = if mean > 0.0 { max / mean - 1.0 } else { 0.0 };
-            fresh = self.stats.imbalance > self.balance.threshold;
-        }
+        let fresh = self.cuts.len() != p + 1 || {
+            self.stats.imbalance = self.imbalance(keys, cost);
+            self.stats.imbalance > self.balance.threshold
+        };
         if !fresh {
             return Ok(());
         }
@@ -164,7 +164,21 @@ impl<'c, const D: usize> CurveHalo<'c, D> {
             .collect();
         self.cuts[0] = 0;
         self.stats.cuts += 1;
+        self.stats.imbalance = self.imbalance(keys, cost);
         Ok(())
+    }
+
+    /// The largest rank's work over the mean, minus one, with the current cuts (collective).
+    fn imbalance(&self, keys: &[u64], cost: &[u64]) -> f64 {
+        let mut load = vec![0u64; self.comm.size()];
+        for (&k, &c) in keys.iter().zip(cost) {
+            load[self.owner(k)] += c;
+        }
+        let load = self.comm.sum_u64(&load);
+        let total: u64 = load.iter().sum();
+        let mean = total as f64 / load.len() as f64;
+        let max = load.iter().copied().max().unwrap_or(0) as f64;
+        if mean > 0.0 { max / mean - 1.0 } else { 0.0 }
     }
 
     /// The ranks other than `me` owning a cell next to (or at) cell `c` of `grid`.

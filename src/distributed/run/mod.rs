@@ -13,6 +13,7 @@
 //! without MPI. Rank 0 also writes `mpi.json`: per rank its particles, ghosts, work balance
 //! and the time in the halo's messages ([`report`]).
 
+mod adapt;
 pub mod halo;
 mod pieces;
 mod probes;
@@ -20,7 +21,7 @@ mod report;
 pub mod state;
 
 use super::Comm;
-use crate::case::Case;
+use crate::case::{Case, Method};
 use crate::error::Error;
 use crate::solver::checkpoint::{self, Checkpoint};
 use crate::solver::run_files::{
@@ -50,11 +51,12 @@ pub fn run_case(
     }
 }
 
-/// Cases the distributed run does not take yet.
+/// Cases the distributed run does not take yet: resolution levels.
 fn supported(case: &Case) -> Result<(), Error> {
-    if case.file.adaptivity.is_some() {
+    let levels = (case.file.adaptivity.as_ref()).is_some_and(|a| a.method == Method::Levels);
+    if levels {
         return Err(Error::InvalidInput(
-            "cases with [adaptivity] do not run on more than one MPI rank yet; run them without mpirun"
+            "cases with [adaptivity] method = \"levels\" do not run on more than one MPI rank yet; run them without mpirun"
                 .into(),
         ));
     }
@@ -111,7 +113,10 @@ fn run_dim<const D: usize>(
     } else {
         comm.agree(Ok(()))?;
     }
-    let mut halo = CurveHalo::<D>::new(comm, Balance::default());
+    let balance = Balance {
+        threshold: options.rebalance,
+    };
+    let mut halo = CurveHalo::<D>::new(comm, balance);
     let prm = setup::params::<D>(case);
     let (mut solver, mut run, mass) = if options.resume {
         let mut ck = comm.agree(Checkpoint::<D>::load(&checkpoint::path_in(out)))?;
@@ -251,6 +256,7 @@ impl<const D: usize> Loop<'_, '_, D> {
             [s[0], s[1]]
         };
         let rated = case.file.probe.iter().any(|p| p.sample_rate.is_some());
+        let adapt = crate::solver::setup::adaptivity_params::<D>(case);
         let mut ending = Ending {
             status: RunStatus::Completed,
             failure: None,
@@ -302,6 +308,16 @@ impl<const D: usize> Loop<'_, '_, D> {
                     &mut run.acquisition,
                     solver.time - t,
                 )?;
+            }
+            if let Some(ap) = &adapt
+                && solver.steps.is_multiple_of(ap.every)
+            {
+                let t0 = Instant::now();
+                adapt::gathered(comm, solver, &mut self.halo, ap, run)?;
+                run.phases.adaptivity += t0.elapsed().as_secs_f64();
+                let c = comm.sum_u64(&counts(solver, &self.halo));
+                [n_all, fluid_now] = [c[0], c[1]];
+                run.totals.fluid_max = run.totals.fluid_max.max(fluid_now);
             }
             let done = solver.steps - steps0;
             if done.is_multiple_of(50) {

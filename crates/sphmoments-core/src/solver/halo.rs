@@ -127,7 +127,7 @@ impl<const D: usize> Solver<D> {
     /// the cell order, the pairs and the density gradient, the ghosts' gradients renewed.
     pub fn refresh_shared(&mut self, halo: &mut impl Halo<D>) -> Result<(), Error> {
         self.maxima = None;
-        self.h_range = (self.params.support_radius, self.params.support_radius);
+        self.h_range = self.global_support_range(halo)?;
         self.rebuild_shared(true, halo)?;
         self.fill_pairs();
         self.density_gradient();
@@ -137,6 +137,27 @@ impl<const D: usize> Solver<D> {
             self.gradient[g].copy_from_slice(w);
         }
         Ok(())
+    }
+
+    /// [`Particles::support_range`] of all processes' owned particles (collective; every held
+    /// particle counts as owned before the first repartition), with [`Solver::refresh`]'s
+    /// fallback to the base h for an empty or degenerate set. Minima and maxima are exact, so
+    /// every process gets the single-process range.
+    fn global_support_range(&self, halo: &mut impl Halo<D>) -> Result<(f64, f64), Error> {
+        let owned = halo.owned();
+        let p = &self.particles;
+        let all = owned.len() != p.len();
+        let mut local = [f64::NEG_INFINITY, 0.0f64];
+        for a in (0..p.len()).filter(|&a| all || owned[a]) {
+            local[0] = local[0].max(-p.support_radius[a]);
+            local[1] = local[1].max(p.support_radius[a]);
+        }
+        let [lo, hi] = halo.max(local)?;
+        let h0 = self.params.support_radius;
+        if !(hi > 0.0 && -lo > 0.0 && hi.is_finite()) {
+            return Ok((h0, h0));
+        }
+        Ok((-lo, hi))
     }
 
     /// [`Solver::stable_dt`] of a shared run (collective): the maxima of |v| and |a| over all
@@ -277,11 +298,14 @@ impl<const D: usize> Solver<D> {
         self.apply_cell_order(&cells, true);
         halo.sorted(&self.particles)?;
         let own = self.own_support();
+        let support = self
+            .is_mixed()
+            .then_some(self.particles.support_radius.as_slice());
         // the ghosts' rows stay empty: their rates come from their owners
         self.verlet.rebuild_rows_of(
             &cells,
             &self.particles.is_wall,
-            None,
+            support,
             own,
             skin,
             Some(halo.owned()),

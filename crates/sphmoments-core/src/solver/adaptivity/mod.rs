@@ -195,6 +195,10 @@ pub fn adapt<const D: usize>(
     params: &Params<D>,
     state: &mut State,
 ) -> Result<Outcome, Error> {
+    // the plans read the pairs in the order of a fresh neighbour search, so that they depend on
+    // the particles alone, not on when the Verlet list was last rebuilt (a distributed run plans
+    // on a set gathered from its parts)
+    solver.refresh()?;
     solver.fill_full_pairs();
     // 1. triggers
     let triggered = triggers(solver, params, state)?;
