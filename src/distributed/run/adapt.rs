@@ -3,7 +3,7 @@
 //!
 //! Every adaptation gathers the owned particles on rank 0 in the single-process order, with
 //! their accelerations; rank 0 sets up the single-process solver on them (the cell order and a
-//! fresh neighbour search, as the adaptation itself starts with) and adapts it with the run's
+//! fresh neighbour search the adaptation itself starts with) and adapts it with the run's
 //! bookkeeping (counters, next id, lineage), which only rank 0 keeps. The adapted set goes back
 //! in shares (every P-th particle to each rank), and the parts are refreshed
 //! ([`Solver::refresh_shared`]: each particle to its owner, the ghosts, the pairs). So the
@@ -71,10 +71,10 @@ fn adapt_whole<const D: usize>(
     params: &Params<D>,
     run: &mut Run,
 ) -> Result<(Packed, u64), Error> {
-    let mut whole = Solver::from_state(solver.params.clone(), p, acc, solver.time, solver.steps)?;
-    let before = whole.rebuilds;
-    adaptivity::adapt(&mut whole, params, &mut run.adaptivity)?;
-    let extra = whole.rebuilds - before;
+    let (time, steps) = (solver.time, solver.steps);
+    let prm = solver.params.clone();
+    let whole = adaptivity::adapt_state(prm, p, acc, time, steps, params, &mut run.adaptivity)?;
+    let extra = whole.rebuilds;
     let keep = vec![true; whole.particles.len()];
     let packed = Packed::of(&whole.particles, whole.acceleration(), None, &keep);
     Ok((packed, extra))

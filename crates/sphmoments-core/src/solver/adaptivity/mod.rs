@@ -33,6 +33,7 @@ pub mod vorticity;
 
 use super::Solver;
 use super::output;
+use super::particles::Particles;
 use crate::case::{AdaptivitySpec, SupportRule, Trigger};
 use crate::error::Error;
 use std::collections::BTreeMap;
@@ -187,6 +188,25 @@ fn inside<const D: usize>(x: &[f64; D], lo: &[f64; D], hi: &[f64; D], margin: f6
 fn flags_of<const D: usize>(solver: &Solver<D>) -> Result<output::Flags, Error> {
     let diag = output::diagnostics(&solver.particles, solver.kernel())?;
     output::criterion_flags(&solver.particles, &diag, solver.kernel().support_radius())
+}
+
+/// [`adapt`] of a set given by its state (a distributed run's particles gathered from its
+/// parts, with the accelerations of the last evaluation): the solver set up on them and
+/// adapted. Its first neighbour search is the adaptation's own, so the solver's `rebuilds` are
+/// those the adaptation made in a running solver.
+#[allow(clippy::too_many_arguments)]
+pub fn adapt_state<const D: usize>(
+    solver_params: super::Params<D>,
+    particles: Particles<D>,
+    acceleration: Vec<[f64; D]>,
+    time: f64,
+    steps: u64,
+    params: &Params<D>,
+    state: &mut State,
+) -> Result<Solver<D>, Error> {
+    let mut solver = Solver::unsorted(solver_params, particles, acceleration, time, steps)?;
+    adapt(&mut solver, params, state)?;
+    Ok(solver)
 }
 
 /// One adaptation of the solver's fluid particles (see the module docs).
