@@ -41,6 +41,7 @@ pub mod input;
 pub mod interpolate;
 mod pair_kernel;
 mod search;
+mod sums;
 pub mod support;
 mod table;
 mod variable;
@@ -319,9 +320,10 @@ fn run_job<const D: usize, N: NeighborSearch<D>, K: PairKernel>(
         .enumerate()
         .for_each(
             |(chunk, ((((((m, det_err), sum_r), n_h), lambda_min), con), offset))| {
+                let mut scratch = sums::Scratch::default();
                 for k in 0..det_err.len() {
                     let s = rank[chunk * CHUNK + k] as usize;
-                    let acc = accumulate(cells, vol, kernel, s, cheap);
+                    let acc = sums::accumulate(cells, vol, kernel, s, cheap, &mut scratch);
                     let mm = &mut m[k * nn..(k + 1) * nn];
                     mm.copy_from_slice(&acc.m[..nn]);
                     det_err[k] = (dim::det(mm, side) - 1.0).abs();
@@ -364,79 +366,6 @@ fn cheap_matrix<const D: usize>(acc: &Acc<D>, c: f64) -> [f64; 16] {
         }
     }
     mc
-}
-
-#[inline(always)]
-fn accumulate<const D: usize, N: NeighborSearch<D>, K: PairKernel>(
-    cells: &N,
-    vol: &[f64],
-    kernel: &K,
-    s: usize,
-    cheap: bool,
-) -> Acc<D> {
-    // Scalar locals (not the output array) so that the sums stay in registers.
-    let mut m00 = vol[s] * kernel.w0(s); // self term V_a W(0)
-    let mut first = [0.0; D]; // −Σ V r^j W
-    let mut grad = [0.0; D]; // Σ V ∂_i W
-    let mut block = [[0.0; D]; D]; // −Σ V r^j ∂_i W
-    let mut s2 = [[0.0; D]; D]; // Σ V W r^i r^j (cheap matrix)
-    let mut sum_r = [0.0; D];
-    let mut vsum_r = [0.0; D];
-    let mut vsum = 0.0;
-    let mut n_h = 0u32;
-    cells.for_each_neighbor(s, |t, r, r2| {
-        let Some((w, gs)) = kernel.pair(s, t, r2) else {
-            return;
-        };
-        let vb = vol[t];
-        let vw = vb * w;
-        let g = vb * gs; // V_b ∇_a W_ab = g · r_ab
-        m00 += vw;
-        for j in 0..D {
-            first[j] -= vw * r[j];
-            sum_r[j] += r[j];
-        }
-        if K::WEIGHTED_OFFSET {
-            for j in 0..D {
-                vsum_r[j] += vb * r[j];
-            }
-            vsum += vb;
-        }
-        for i in 0..D {
-            let gi = g * r[i]; // V_b ∂_i W_ab
-            grad[i] += gi;
-            for j in 0..D {
-                block[i][j] -= r[j] * gi;
-            }
-        }
-        if cheap {
-            for i in 0..D {
-                for j in 0..D {
-                    s2[i][j] += vw * r[i] * r[j];
-                }
-            }
-        }
-        n_h += 1;
-    });
-    let side = D + 1;
-    let mut acc = Acc::<D> {
-        m: [0.0; 16],
-        s2: [0.0; 9],
-        sum_r,
-        n_h,
-        vsum_r,
-        vsum,
-    };
-    acc.m[0] = m00;
-    for i in 0..D {
-        acc.m[1 + i] = first[i];
-        acc.m[(1 + i) * side] = grad[i];
-        for j in 0..D {
-            acc.m[(1 + i) * side + 1 + j] = block[i][j];
-            acc.s2[i * D + j] = s2[i][j];
-        }
-    }
-    acc
 }
 
 /// The traversal-only baseline of the benchmark: the same cell-list loop over the same pairs,

@@ -11,6 +11,31 @@ pub(super) trait PairKernel: Sync {
     /// (W, s) with ∇_a W = s r_ab for the pair (s, t) of sorted indices, `None` when
     /// |r_ab| ≥ h_ab.
     fn pair(&self, s: usize, t: usize, r2: f64) -> Option<(f64, f64)>;
+    /// [`Self::pair`] of the neighbours `t` of s at squared distances `r2` (as many): (W, s)
+    /// into `w`, `gs` and whether the pair counts into `keep` ((0, 0) where not); true when
+    /// every pair counts.
+    #[inline(always)]
+    fn pairs(
+        &self,
+        s: usize,
+        t: &[u32],
+        r2: &[f64],
+        w: &mut [f64],
+        gs: &mut [f64],
+        keep: &mut [bool],
+    ) -> bool {
+        let mut all = true;
+        for (k, (&t, &r2)) in t.iter().zip(r2).enumerate() {
+            let (pair, inside) = match self.pair(s, t as usize, r2) {
+                Some(pair) => (pair, true),
+                None => ((0.0, 0.0), false),
+            };
+            (w[k], gs[k]) = pair;
+            keep[k] = inside;
+            all &= inside;
+        }
+        all
+    }
     /// W(0, h_s).
     fn w0(&self, s: usize) -> f64;
     /// c = c_K/h_s² of the cheap matrix.
@@ -27,6 +52,23 @@ impl<const D: usize, S: Shape> PairKernel for Uniform<D, S> {
     #[inline(always)]
     fn pair(&self, _: usize, _: usize, r2: f64) -> Option<(f64, f64)> {
         Some(self.k.value_and_gradient_factor(r2))
+    }
+    /// One loop over r² alone, without a branch out of it, which the compiler vectorises
+    /// (two pairs per square root and per multiplication).
+    #[inline(always)]
+    fn pairs(
+        &self,
+        _: usize,
+        _: &[u32],
+        r2: &[f64],
+        w: &mut [f64],
+        gs: &mut [f64],
+        _: &mut [bool],
+    ) -> bool {
+        for ((w, gs), &r2) in w.iter_mut().zip(gs.iter_mut()).zip(r2) {
+            (*w, *gs) = self.k.value_and_gradient_factor(r2);
+        }
+        true
     }
     fn w0(&self, _: usize) -> f64 {
         self.w0

@@ -5,6 +5,7 @@ use super::{Diagnostics, compute_impl};
 use crate::error::Error;
 use crate::kernel::Kernel;
 use crate::neighbors::CellList;
+use crate::neighbors::batch::NeighborBatch;
 
 /// A neighbour search with a fixed visiting order, over particles kept in a sorted order
 /// ([`CellList`], or a distributed run's local cell grid that reproduces the serial one):
@@ -21,6 +22,29 @@ pub trait NeighborSearch<const D: usize>: Sync {
     /// Visit every neighbour b ≠ a (|r_ab| < h) of the particle at sorted position `s`,
     /// calling `visit(t, r_ab, r²)` with t the neighbour's sorted position, in a fixed order.
     fn for_each_neighbor(&self, s: usize, visit: impl FnMut(usize, [f64; D], f64));
+    /// The neighbours of [`Self::for_each_neighbor`], in its order, in batches
+    /// ([`crate::neighbors::batch`]): `consume(acc, batch)` for every full batch and for the
+    /// last one, which holds at least one neighbour (no call without neighbours). `batch` is
+    /// scratch space, reused from particle to particle; the consumer may change it.
+    #[inline(always)]
+    fn for_each_batch<A>(
+        &self,
+        s: usize,
+        batch: &mut NeighborBatch<D>,
+        acc: &mut A,
+        mut consume: impl FnMut(&mut A, &mut NeighborBatch<D>),
+    ) {
+        batch.clear();
+        self.for_each_neighbor(s, |t, r, r2| {
+            if batch.push(t, r, r2) {
+                consume(acc, batch);
+                batch.clear();
+            }
+        });
+        if !batch.is_empty() {
+            consume(acc, batch);
+        }
+    }
 }
 
 impl<const D: usize> NeighborSearch<D> for CellList<D> {

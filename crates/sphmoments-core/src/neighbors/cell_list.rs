@@ -377,6 +377,17 @@ impl<const D: usize> CellList<D> {
     }
 }
 
+/// Bit k of a 64-bit mask, for k = 0..64 ([`visit_range`]).
+const BITS: [u64; 64] = {
+    let mut bits = [0u64; 64];
+    let mut k = 0;
+    while k < 64 {
+        bits[k] = 1 << k;
+        k += 1;
+    }
+    bits
+};
+
 /// Visit the particles of the sorted-index `range` within √h2 of sorted particle `s` (itself
 /// excluded) in order, calling `visit(t, r_st, r²)`: the inner loop of every cell-list
 /// traversal (this one's and the per-rank grid's of `distributed`), so both sum alike.
@@ -417,8 +428,10 @@ pub fn visit_range<const D: usize>(
     while start < range.end {
         let end = (start + 64).min(range.end);
         let mut mask = 0u64;
-        for (k, xb) in sorted[start..end].iter().enumerate() {
-            mask |= u64::from(separation(xb).1 < h2) << k;
+        // the bits from a table rather than by a shift of a lane's own count, which SSE2 has
+        // not (a shift per lane and a shuffle for every two candidates)
+        for (xb, &bit) in sorted[start..end].iter().zip(&BITS) {
+            mask |= if separation(xb).1 < h2 { bit } else { 0 };
         }
         while mask != 0 {
             let t = start + mask.trailing_zeros() as usize;

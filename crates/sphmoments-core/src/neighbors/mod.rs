@@ -6,6 +6,7 @@
 //! same floating-point test `Σ_k (x_a^k − x_b^k)² < h²`, so they agree exactly, also for pairs at
 //! distance h·(1 ± 1e−12).
 
+pub mod batch;
 mod cell_list;
 pub mod curve;
 pub mod grid;
