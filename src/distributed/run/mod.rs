@@ -10,7 +10,8 @@
 //! (snapshot, moments, criterion, checkpoint) and at the end (summary, figures). So probes.csv,
 //! the snapshots, the checkpoint and the summary's figures are those of the single-process run,
 //! bit for bit, on any number of ranks, and a checkpoint resumes on any number of ranks or
-//! without MPI. Rank 0 also writes `mpi.json`: per rank its particles, ghosts, work balance
+//! without MPI. Split-and-merge adaptations are planned on rank 0 on the gathered set and
+//! shared out again ([`adapt`]); resolution levels are refused. Rank 0 also writes `mpi.json`: per rank its particles, ghosts, work balance
 //! and the time in the halo's messages ([`report`]).
 
 mod adapt;
