@@ -11,8 +11,9 @@
 //! the snapshots, the checkpoint and the summary's figures are those of the single-process run,
 //! bit for bit, on any number of ranks, and a checkpoint resumes on any number of ranks or
 //! without MPI. Split-and-merge adaptations are planned on rank 0 on the gathered set and
-//! shared out again ([`adapt`]); resolution levels are refused. Rank 0 also writes `mpi.json`: per rank its particles, ghosts, work balance
-//! and the time in the halo's messages ([`report`]).
+//! shared out again (module `adapt`); resolution levels are refused. Rank 0 also writes
+//! `mpi.json`: per rank its particles, ghosts, work balance and the time in the halo's messages
+//! (module `report`).
 
 mod adapt;
 pub mod halo;
