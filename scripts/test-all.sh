@@ -145,6 +145,9 @@ cargo clippy --all-targets -- -D warnings
 # the core alone, as the Python package and other programs build it (without `progress`)
 cargo clippy -p sphmoments-core --all-targets -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
+# the same with the `mpi` feature (its modules are compiled only with it)
+cargo clippy --all-targets --features mpi -- -D warnings
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --features mpi
 
 # --- tests ---------------------------------------------------------------------------------------
 cargo test --release
