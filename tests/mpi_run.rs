@@ -78,40 +78,29 @@ fn run_args<'a>(case: &'a str, out: &'a str, end: &'a str, res: &'a str) -> Vec<
     ]
 }
 
+/// `case` run alone into `dir/s` and on each of `ranks` into `dir/pP` (to `end` s at H/dx
+/// `res`): every rank count writes the serial run's files.
+fn equals_the_serial_run(dir: &Path, case: &str, end: &str, res: &str, ranks: &[usize]) {
+    ok(&serial(&run_args(case, "s", end, res), dir), "serial");
+    for &p in ranks {
+        let out = format!("p{p}");
+        ok(&mpirun(p, &run_args(case, &out, end, res), dir), &out);
+        same_files(&dir.join("s"), &dir.join(&out), &out);
+    }
+}
+
 #[test]
 fn run_2d_equals_the_serial_run_on_2_3_and_4_ranks() {
     let dir = tempfile::tempdir().unwrap();
     let c = case("dambreak_colagrossi_2d.toml");
-    ok(
-        &serial(&run_args(&c, "s", "0.3", "20"), dir.path()),
-        "serial",
-    );
-    for p in 2..=4 {
-        let out = format!("p{p}");
-        ok(
-            &mpirun(p, &run_args(&c, &out, "0.3", "20"), dir.path()),
-            &out,
-        );
-        same_files(&dir.path().join("s"), &dir.path().join(&out), &out);
-    }
+    equals_the_serial_run(dir.path(), &c, "0.3", "20", &[2, 3, 4]);
 }
 
 #[test]
 fn run_3d_with_sampled_disc_sensors_and_gauges_equals_the_serial_run() {
     let dir = tempfile::tempdir().unwrap();
     let c = case("spheric_test2.toml");
-    ok(
-        &serial(&run_args(&c, "s", "0.2", "8"), dir.path()),
-        "serial",
-    );
-    for p in [2, 3] {
-        let out = format!("p{p}");
-        ok(
-            &mpirun(p, &run_args(&c, &out, "0.2", "8"), dir.path()),
-            &out,
-        );
-        same_files(&dir.path().join("s"), &dir.path().join(&out), &out);
-    }
+    equals_the_serial_run(dir.path(), &c, "0.2", "8", &[2, 3]);
 }
 
 #[test]
@@ -173,10 +162,7 @@ fn a_density_stop_ends_as_the_serial_run_ends() {
 fn split_and_merge_equals_the_serial_run_and_resumes_on_another_number_of_ranks() {
     let dir = tempfile::tempdir().unwrap();
     let c = case("dambreak_colagrossi_2d_adaptive.toml");
-    ok(
-        &serial(&run_args(&c, "s", "0.3", "20"), dir.path()),
-        "serial",
-    );
+    equals_the_serial_run(dir.path(), &c, "0.3", "20", &[2, 3]);
     let read = |d: &str| -> serde_json::Value {
         serde_json::from_slice(&std::fs::read(dir.path().join(d).join("summary.json")).unwrap())
             .unwrap()
@@ -185,14 +171,6 @@ fn split_and_merge_equals_the_serial_run_and_resumes_on_another_number_of_ranks(
     // the run adapts: particles split and merged, and the count changed
     assert!(summary["splits"].as_u64().unwrap() > 50, "{summary}");
     assert!(summary["merges"].as_u64().unwrap() > 0, "{summary}");
-    for p in [2, 3] {
-        let out = format!("p{p}");
-        ok(
-            &mpirun(p, &run_args(&c, &out, "0.3", "20"), dir.path()),
-            &out,
-        );
-        same_files(&dir.path().join("s"), &dir.path().join(&out), &out);
-    }
     // the adaptivity's bookkeeping (next id, lineage) travels in rank 0's checkpoint
     ok(
         &mpirun(2, &run_args(&c, "r", "0.2", "20"), dir.path()),

@@ -66,6 +66,38 @@ fn resume_is_bitwise_identical_to_an_uninterrupted_run() {
             "{f} differs between the resumed and the uninterrupted run"
         );
     }
+    // resumed into another directory: the checkpoint and probes are copied there (through a
+    // temporary file renamed into place), the original is left as it was
+    let c_dir = dir.path().join("c");
+    run(&[&[c, "--end-time", "0.1"], &common[..]].concat(), &c_dir);
+    let before = bytes(c_dir.join("checkpoint.bin"));
+    let d = dir.path().join("d");
+    run(
+        &[
+            "--no-figures",
+            "--end-time",
+            "0.2",
+            "--resume",
+            c_dir.to_str().unwrap(),
+        ],
+        &d,
+    );
+    for f in ["checkpoint.bin", "snapshot_0004.vtu", "probes.csv"] {
+        assert!(
+            bytes(a.join(f)) == bytes(d.join(f)),
+            "{f} differs between the run resumed elsewhere and the uninterrupted run"
+        );
+    }
+    assert!(
+        bytes(c_dir.join("checkpoint.bin")) == before,
+        "the resumed directory changed"
+    );
+    let leftovers: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
     let vtu = String::from_utf8_lossy(&bytes(a.join("snapshot_0004.vtu"))).into_owned();
     for col in [
         "id",

@@ -74,8 +74,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 .with_context(|| format!("creating {}", options.out.display()))?;
             for f in ["checkpoint.bin", "probes.csv", "fig_moments.csv"] {
                 if dir.join(f).exists() {
-                    copy_whole(&dir.join(f), &options.out.join(f))
-                        .with_context(|| format!("copying {f}"))?;
+                    // through a temporary file renamed into place: under mpirun every rank
+                    // copies, and every reader sees a whole file
+                    let mut from =
+                        std::fs::File::open(dir.join(f)).with_context(|| format!("opening {f}"))?;
+                    crate::io::atomic_write(&options.out.join(f), |w| {
+                        std::io::copy(&mut from, w).map(|_| ())
+                    })
+                    .with_context(|| format!("copying {f}"))?;
                 }
             }
         }
@@ -106,16 +112,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let summary = solver::run_case(&case, &options)?;
     print_summary(&summary, &options);
     Ok(())
-}
-
-/// Copy `from` to `to` through a file of this process's own, renamed into place: under
-/// mpirun every rank copies, and every reader sees a whole file.
-fn copy_whole(from: &std::path::Path, to: &std::path::Path) -> std::io::Result<()> {
-    let mut part = to.as_os_str().to_owned();
-    part.push(format!(".part{}", std::process::id()));
-    let part = PathBuf::from(part);
-    std::fs::copy(from, &part)?;
-    std::fs::rename(&part, to)
 }
 
 /// The run's last lines on stdout.

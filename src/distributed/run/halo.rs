@@ -23,14 +23,9 @@ use crate::solver::halo::{Halo, Received};
 /// When the pieces are cut anew.
 #[derive(Clone, Copy, Debug)]
 pub struct Balance {
-    /// Largest tolerated imbalance (the largest rank's work over the mean, minus one).
+    /// Largest tolerated imbalance (the largest rank's work over the mean, minus one; the
+    /// run's `--rebalance`, [`crate::solver::RunOptions::rebalance`]).
     pub threshold: f64,
-}
-
-impl Default for Balance {
-    fn default() -> Self {
-        Self { threshold: 0.1 }
-    }
 }
 
 /// What the halo has done so far (for the run's report).
